@@ -180,6 +180,49 @@ impl BondSet {
         }
     }
 
+    /// The beams (intact or broken, with their rest state and breaking step) whose two ends
+    /// are both kept, renumbered by `new_index` (`u32::MAX` for a particle not kept;
+    /// `n_particles` kept). Returns the set and the old index of every kept beam.
+    pub fn subset(&self, new_index: &[u32], n_particles: usize) -> (Self, Vec<u32>) {
+        let old: Vec<u32> = (0..self.len() as u32)
+            .filter(|&b| {
+                let [i, j] = self.pairs[b as usize];
+                new_index[i as usize] != u32::MAX && new_index[j as usize] != u32::MAX
+            })
+            .collect();
+        fn pick<T: Clone>(v: &[T], keep: &[u32]) -> Vec<T> {
+            keep.iter().map(|&b| v[b as usize].clone()).collect()
+        }
+        let mut s = Self {
+            pairs: old
+                .iter()
+                .map(|&b| {
+                    let [i, j] = self.pairs[b as usize];
+                    let (a, c) = (new_index[i as usize], new_index[j as usize]);
+                    [a.min(c), a.max(c)]
+                })
+                .collect(),
+            rest_length: pick(&self.rest_length, &old),
+            radius: pick(&self.radius, &old),
+            dir_i: pick(&self.dir_i, &old),
+            dir_j: pick(&self.dir_j, &old),
+            rel0: pick(&self.rel0, &old),
+            broken: pick(&self.broken, &old),
+            broken_at: pick(&self.broken_at, &old),
+            offsets: Vec::new(),
+            links: Vec::new(),
+            n_broken: 0,
+        };
+        // The kept particles keep their order, so `i < j` and the directions still hold.
+        debug_assert!(old.iter().zip(&s.pairs).all(|(&b, p)| {
+            let [i, _] = self.pairs[b as usize];
+            new_index[i as usize] == p[0]
+        }));
+        s.n_broken = s.broken.iter().filter(|&&b| b).count();
+        s.build_adjacency(n_particles);
+        (s, old)
+    }
+
     /// Mean number of beams per particle `N_b / N` (the paper's 8.75 is 105,000 / 12,000).
     pub fn per_particle(&self, n_particles: usize) -> f64 {
         self.len() as f64 / n_particles.max(1) as f64

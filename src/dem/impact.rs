@@ -59,9 +59,12 @@
 //! own as `fast_forward_change`; the rigid step is exact for the centre of mass, first order
 //! for the rotation). Tested in `tests/dem_impact_energy.rs` and `tests/dem_impact_balance.rs`.
 
+use super::flight::{advance_rigidly, contact_clusters, flight_horizon, MAX_CLUSTERS};
+pub use super::flight::{clears_wall_rigidly, rigid_flight, Flight};
 use super::fragments::Fragments;
 use super::hertz::hertz_energy;
 use super::params::DemParams;
+use super::retire::Retired;
 use super::sample::Sample;
 use super::world::{DemError, DemWorld};
 use crate::error::InputError;
@@ -96,6 +99,22 @@ pub struct ImpactParams {
     /// Safety cap on the number of steps; reaching it is an error ([`ImpactError::StepCap`]).
     /// Default 500,000. Range: ≥ 1.
     pub max_steps: u64,
+    /// Retire the fragments that have flown off (see the module documentation): the run
+    /// goes on with the rest only. Default true; the observer of [`impact_with`] then sees
+    /// the particles still simulated.
+    pub retire: bool,
+    /// Retire when the fragments that may retire hold at least this fraction of the
+    /// particles still simulated (or when the rest would be a single fragment, which can then
+    /// be fast-forwarded). Default 0.25. Range: (0, 1].
+    pub retire_fraction: f64,
+    /// Fragments within this gap of each other (surface to surface, in mean particle radii)
+    /// retire together or not at all. Default 0.5. Range: ≥ 0.
+    pub retire_gap: f64,
+    /// Fragments retire only once the body has stopped cracking (no beam broken since the
+    /// last look-ahead: while cracks still run, the debris flying among the pieces can still
+    /// break them), and only while every intact beam of theirs is below this load ratio.
+    /// Default 0.5. Range: (0, 1].
+    pub retire_load_ratio: f64,
 }
 
 impl Default for ImpactParams {
@@ -109,6 +128,10 @@ impl Default for ImpactParams {
             fast_forward: true,
             fast_forward_lead: 50,
             max_steps: 500_000,
+            retire: true,
+            retire_fraction: 0.25,
+            retire_gap: 0.5,
+            retire_load_ratio: 0.5,
         }
     }
 }
@@ -148,6 +171,27 @@ impl ImpactParams {
         }
         if self.max_steps == 0 {
             return Err(InputError::new("max_steps", 0, "must be >= 1 step"));
+        }
+        if !(self.retire_fraction > 0.0 && self.retire_fraction <= 1.0) {
+            return Err(InputError::new(
+                "retire_fraction",
+                self.retire_fraction,
+                "must be in (0, 1]",
+            ));
+        }
+        if !(self.retire_load_ratio > 0.0 && self.retire_load_ratio <= 1.0) {
+            return Err(InputError::new(
+                "retire_load_ratio",
+                self.retire_load_ratio,
+                "must be in (0, 1]",
+            ));
+        }
+        if !(self.retire_gap.is_finite() && self.retire_gap >= 0.0) {
+            return Err(InputError::new(
+                "retire_gap",
+                self.retire_gap,
+                "must be a finite number >= 0 (mean radii)",
+            ));
         }
         Ok(())
     }
@@ -271,6 +315,25 @@ pub struct ImpactResult {
     /// Simulated time covered by rigid fast-forwards of the whole body's free flight \[s\]
     /// (included in `time`, not in `steps`).
     pub fast_forward_time: f64,
+    /// Particle-steps simulated (`Σ` over steps of the particles still simulated): the cost
+    /// of the run; `steps × particles` without retirement.
+    #[serde(default)]
+    pub particle_steps: u64,
+    /// Retirements done (each drops the fragments that have flown off).
+    #[serde(default)]
+    pub retirements: usize,
+    /// Particles retired before the stop.
+    #[serde(default)]
+    pub retired_particles: usize,
+    /// Retired fragments whose bounding sphere (moving with the retirement's centre-of-mass
+    /// velocity) a particle still simulated entered later: an upper bound on the collisions
+    /// retirement may have missed. Fragments whose bounding sphere already held a simulated
+    /// particle at their retirement are not watched (`retired_unwatched`).
+    #[serde(default)]
+    pub retired_encounters: usize,
+    /// Retired fragments not watched for encounters (see `retired_encounters`).
+    #[serde(default)]
+    pub retired_unwatched: usize,
     /// The orientation drawn (unit quaternion `[w, x, y, z]`).
     pub orientation: [f64; 4],
     /// Seed of the orientation.
@@ -395,137 +458,6 @@ pub fn fragment_motions(w: &DemWorld, f: &Fragments) -> Vec<FragmentMotion> {
     out
 }
 
-/// Outcome of a rigid free flight ([`rigid_flight`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Flight {
-    /// The fragment rises clear of the wall (bounding sphere off it) without touching.
-    Clears,
-    /// Some sphere comes within the margin of the wall at time `t` \[s\] from now.
-    Touches {
-        /// Time of the approach \[s\].
-        t: f64,
-    },
-    /// The flight reached the requested stop time: rotation `rot` and angular velocity
-    /// `omega` then.
-    Stopped {
-        /// Rotation since the start.
-        rot: nalgebra::Rotation3<f64>,
-        /// Angular velocity at the stop \[rad/s\].
-        omega: Vec3,
-        /// Angular velocity at the start \[rad/s\].
-        omega0: Vec3,
-    },
-}
-
-/// Rigid free flight of fragment `label`: its particles move as one rigid body (centre of mass
-/// at constant velocity, torque-free rotation with the fragment's angular momentum `L`
-/// conserved: `Ω = R I₀⁻¹ Rᵀ L`, `R ← exp(Ω Δt) R`, steps of at most 0.01 rad and `margin` of
-/// travel) until it clears the wall (bounding sphere off it and rising), a sphere comes within
-/// `margin` of the wall, or time `t_stop`. Exact up to the second-order error of the rotation
-/// steps (explicit midpoint) and the fragment's vibrations, which `margin` covers.
-pub fn rigid_flight(
-    w: &DemWorld,
-    f: &Fragments,
-    m: &FragmentMotion,
-    label: u32,
-    margin: f64,
-    t_stop: Option<f64>,
-) -> Flight {
-    use nalgebra::{Matrix3, Rotation3};
-    let p = &w.particles;
-    let members: Vec<usize> = (0..p.len()).filter(|&i| f.label[i] == label).collect();
-    let mut inertia = Matrix3::zeros();
-    let mut l = Vec3::zeros();
-    let rel: Vec<Vec3> = members.iter().map(|&i| p.position[i] - m.centre).collect();
-    for (k, &i) in members.iter().enumerate() {
-        let r = rel[k];
-        let mi = p.mass[i];
-        inertia += mi * (Matrix3::identity() * r.norm_squared() - r * r.transpose())
-            + Matrix3::identity() * p.inertia(i);
-        l += mi * r.cross(&(p.velocity[i] - m.velocity)) + p.inertia(i) * p.omega[i];
-    }
-    let Some(inv) = inertia.try_inverse() else {
-        return Flight::Touches { t: 0.0 };
-    };
-    let omega0 = inv * l;
-    let mut rot = Rotation3::identity();
-    let mut t = 0.0;
-    for _ in 0..1_000_000 {
-        let rm = rot.matrix();
-        let omega = rm * inv * rm.transpose() * l;
-        if let Some(ts) = t_stop {
-            if t >= ts {
-                return Flight::Stopped { rot, omega, omega0 };
-            }
-        }
-        let z_c = m.centre.z + m.velocity.z * t;
-        if m.velocity.z > 0.0 && z_c > m.bound + margin {
-            return Flight::Clears;
-        }
-        let low = members
-            .iter()
-            .zip(&rel)
-            .map(|(&i, r)| (rot * r).z - p.radius[i])
-            .fold(f64::INFINITY, f64::min);
-        if z_c + low <= margin {
-            return Flight::Touches { t };
-        }
-        let speed = m.velocity.norm() + omega.norm() * m.bound;
-        let mut dt = (0.01 / omega.norm().max(1e-300)).min(margin / speed.max(1e-300));
-        if let Some(ts) = t_stop {
-            dt = dt.min(ts - t);
-        }
-        // Explicit midpoint on SO(3) (second order): a first-order step `exp(Ω dt) R` drifts
-        // the rotational energy `½ L · I⁻¹ L` (in the body frame) by 1e-4 of E_0 over a
-        // fast-forward at 5 m/s; the midpoint step conserves it to the measured
-        // `fast_forward_change` of `impact.json`.
-        let half = Rotation3::new(omega * (0.5 * dt)) * rot;
-        let hm = half.matrix();
-        let omega_mid = hm * inv * hm.transpose() * l;
-        rot = Rotation3::new(omega_mid * dt) * rot;
-        t += dt;
-    }
-    Flight::Touches { t }
-}
-
-/// Whether fragment `label` rises clear of the wall without touching it
-/// ([`rigid_flight`] ends in [`Flight::Clears`]).
-pub fn clears_wall_rigidly(
-    w: &DemWorld,
-    f: &Fragments,
-    m: &FragmentMotion,
-    label: u32,
-    margin: f64,
-) -> bool {
-    m.velocity.z > 0.0 && rigid_flight(w, f, m, label, margin, None) == Flight::Clears
-}
-
-/// Moves the whole body (a single fragment) rigidly along its free flight by `t` \[s\]: centre
-/// of mass at constant velocity, rotation `rot` with angular velocity `omega0 → omega`; each
-/// particle keeps its motion relative to the rotating frame (internal vibrations are carried
-/// along, frozen in phase). Returns `false` (and changes nothing) if the flight would touch
-/// the wall before `t`.
-fn fast_forward(w: &mut DemWorld, f: &Fragments, m: &FragmentMotion, margin: f64, t: f64) -> bool {
-    let Flight::Stopped { rot, omega, omega0 } = rigid_flight(w, f, m, 0, margin, Some(t)) else {
-        return false;
-    };
-    let q = Quat::from_rotation_matrix(&rot);
-    let shift = m.velocity * t;
-    let p = &mut w.particles;
-    for i in 0..p.len() {
-        let r = p.position[i] - m.centre;
-        let rr = rot * r;
-        let v_int = p.velocity[i] - m.velocity - omega0.cross(&r);
-        p.position[i] = m.centre + shift + rr;
-        p.velocity[i] = m.velocity + rot * v_int + omega.cross(&rr);
-        p.omega[i] = rot * (p.omega[i] - omega0) + omega;
-        p.orientation[i] = q * p.orientation[i];
-    }
-    w.time += t;
-    w.refresh();
-    true
-}
-
 /// What the stop criterion sees at one check.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StopCheck {
@@ -567,6 +499,19 @@ pub fn stop_check(
     contacts: usize,
     lookahead: Option<f64>,
 ) -> StopCheck {
+    stop_check_flags(w, f, wall_contacts, contacts, lookahead).0
+}
+
+/// [`stop_check`], and whether each fragment is done: a single particle off the wall, or a
+/// fragment rising with its bounding sphere off the wall (or predicted to rise off it without
+/// touching, with `lookahead`).
+pub fn stop_check_flags(
+    w: &DemWorld,
+    f: &Fragments,
+    wall_contacts: usize,
+    contacts: usize,
+    lookahead: Option<f64>,
+) -> (StopCheck, Vec<bool>) {
     let v = fragment_motions(w, f);
     let mut c = StopCheck {
         wall_contacts,
@@ -575,19 +520,32 @@ pub fn stop_check(
         approaching: 0,
         fragments: f.count(),
     };
+    let mut done = vec![false; v.len()];
+    let p = &w.particles;
     if wall_contacts > 0 {
         c.not_receding = v.iter().filter(|m| m.velocity.z <= 0.0).count();
         c.approaching = v.iter().filter(|m| m.velocity.z < 0.0).count();
-        return c;
+    }
+    let mut single_off = vec![false; v.len()];
+    for i in 0..p.len() {
+        let k = f.label[i] as usize;
+        if v[k].particles == 1 {
+            single_off[k] = p.position[i].z > p.radius[i];
+        }
     }
     for (k, m) in v.iter().enumerate() {
         if m.particles == 1 {
             // A single particle off the wall has nothing left to break.
+            done[k] = single_off[k];
             continue;
         }
         let clear = m.clear()
             || (m.velocity.z > 0.0
                 && lookahead.is_some_and(|g| clears_wall_rigidly(w, f, m, k as u32, g)));
+        done[k] = m.velocity.z > 0.0 && clear;
+        if wall_contacts > 0 {
+            continue;
+        }
         if m.velocity.z <= 0.0 || !clear {
             c.not_receding += 1;
         }
@@ -595,7 +553,7 @@ pub fn stop_check(
             c.approaching += 1;
         }
     }
-    c
+    (c, done)
 }
 
 /// Runs one impact of `sample` at `ip.v0` with the orientation drawn from `seed`
@@ -624,8 +582,16 @@ pub fn impact_with(
     let mut ff_change = 0.0;
     let mut contact_at_break = 0.0;
     let e_star = dem.particle_effective_modulus();
+    let mut ret: Option<Retired> = None;
+    let mut particle_steps = 0u64;
+    let mut last_break = 0u64;
+    let retire_gap = ip.retire_gap * mean_r;
     let reason = loop {
         let info = w.step();
+        particle_steps += w.particles.len() as u64;
+        if !info.newly_broken.is_empty() {
+            last_break = w.step;
+        }
         for b in &info.newly_broken {
             broken_energy += w.beam_energy(b.0 as usize);
             contact_at_break += contact_energy_of(&w, e_star, b.0 as usize);
@@ -639,27 +605,79 @@ pub fn impact_with(
             // The rigid look-ahead costs a few steps' worth: run it every
             // `lookahead_every` steps only.
             let look = (w.step % ip.lookahead_every == 0).then_some(margin);
-            let c = stop_check(&w, &frag, info.wall_contacts, info.contacts, look);
+            let (c, done) = stop_check_flags(&w, &frag, info.wall_contacts, info.contacts, look);
             if let Some(r) = c.reason() {
                 break r;
             }
-            // Free flight of the whole body toward a later wall contact: fast-forward it
-            // rigidly to `ff_lead` steps before the predicted approach.
-            if ip.fast_forward
-                && look.is_some()
-                && c.wall_contacts == 0
-                && c.contacts == 0
-                && frag.count() == 1
-            {
-                let m = fragment_motions(&w, &frag)[0];
-                if let Flight::Touches { t } = rigid_flight(&w, &frag, &m, 0, margin, None) {
+            if let Some(r) = ret.as_mut() {
+                if look.is_some() {
+                    r.watch(&w);
+                }
+            }
+            // Retire the fragments that have flown off (`retire`): whole clusters of
+            // fragments within `retire_gap` of each other, all of them done.
+            // Only once the body has stopped cracking: no beam broke since the last
+            // look-ahead (and, below, every beam of a retiring cluster below
+            // `retire_load_ratio`).
+            let quiet = last_break + ip.lookahead_every <= w.step;
+            if ip.retire && quiet && look.is_some() && frag.count() > 1 {
+                let m = fragment_motions(&w, &frag);
+                let cl = contact_clusters(&w, &frag, retire_gap);
+                let mut cluster_done = vec![true; cl.count()];
+                for (i, &l) in frag.label.iter().enumerate() {
+                    if !done[l as usize] {
+                        cluster_done[cl.label[i] as usize] = false;
+                    }
+                }
+                let ratios = w.load_ratios();
+                for (b, &[i, _]) in w.bonds.pairs.iter().enumerate() {
+                    if !w.bonds.broken[b] && ratios[b] >= ip.retire_load_ratio {
+                        cluster_done[cl.label[i as usize] as usize] = false;
+                    }
+                }
+                // Singles retire only once rising (one falling back may hit a fragment).
+                for (i, &l) in frag.label.iter().enumerate() {
+                    if m[l as usize].particles == 1 && m[l as usize].velocity.z <= 0.0 {
+                        cluster_done[cl.label[i] as usize] = false;
+                    }
+                }
+                let mut go = vec![false; frag.count()];
+                for (i, &l) in frag.label.iter().enumerate() {
+                    go[l as usize] = cluster_done[cl.label[i] as usize];
+                }
+                let n_go: usize = (0..frag.count())
+                    .filter(|&k| go[k])
+                    .map(|k| m[k].particles)
+                    .sum();
+                let left = cluster_done.iter().filter(|&&g| !g).count();
+                if n_go > 0
+                    && left > 0
+                    && (n_go as f64 >= ip.retire_fraction * w.particles.len() as f64 || left == 1)
+                {
+                    ret.get_or_insert_with(|| Retired::new(&w))
+                        .retire(&mut w, &frag, &m, &go);
+                    frag = fragments_of(&w);
+                    frag_broken = w.bonds.broken_count();
+                    observe(&w);
+                    continue;
+                }
+            }
+            // Free flight toward a later contact: when nothing touches the wall, move every
+            // cluster (fragments and the fragments they touch) rigidly to `ff_lead` steps
+            // before the first contact that can start ([`flight_horizon`]).
+            if ip.fast_forward && look.is_some() && c.wall_contacts == 0 {
+                let cl = contact_clusters(&w, &frag, margin);
+                if cl.count() <= MAX_CLUSTERS {
+                    let m = fragment_motions(&w, &cl);
                     let lead = ip.fast_forward_lead as f64 * w.dt();
-                    if t > 2.0 * lead {
-                        let before = w.energies().total();
-                        if fast_forward(&mut w, &frag, &m, margin, t - lead) {
-                            skipped += t - lead;
-                            ff_change += w.energies().total() - before;
-                            observe(&w);
+                    if let Some(t) = flight_horizon(&w, &cl, &m, margin) {
+                        if t.is_finite() && t > 2.0 * lead {
+                            let before = w.energies().total();
+                            if advance_rigidly(&mut w, &cl, &m, margin, t - lead) {
+                                skipped += t - lead;
+                                ff_change += w.energies().total() - before;
+                                observe(&w);
+                            }
                         }
                     }
                 }
@@ -675,8 +693,27 @@ pub fn impact_with(
             }
         }
     };
+    // The whole body: the simulated world, and what was retired from it.
+    let mut e = w.energies();
+    let mut d = w.dissipated();
+    let (retirements, retired_particles, retired_encounters, retired_unwatched) = match ret.as_mut()
+    {
+        Some(r) => {
+            r.sync(&w);
+            r.energies.kinetic_translational += e.kinetic_translational;
+            r.energies.kinetic_rotational += e.kinetic_rotational;
+            r.energies.beam += e.beam;
+            r.energies.contact += e.contact;
+            r.energies.wall += e.wall;
+            e = r.energies;
+            d += r.dissipated;
+            let out = (r.retirements, r.particles, r.encounters(), r.unwatched());
+            w = r.full.clone();
+            out
+        }
+        None => (0, 0, 0, 0),
+    };
     let frag = fragments_of(&w);
-    let e = w.energies();
     let final_kinetic = e.kinetic_translational + e.kinetic_rotational;
     let elastic_left = e.beam + e.contact + e.wall;
     let fv = fragment_motions(&w, &frag);
@@ -687,7 +724,6 @@ pub fn impact_with(
     let total_mass: f64 = fv.iter().map(|m| m.mass).sum();
     let vz_com = fv.iter().map(|m| m.mass * m.velocity.z).sum::<f64>() / total_mass;
     let q = rot.into_inner();
-    let d = w.dissipated();
     let balance_error = initial_total + contact_at_break
         - (final_kinetic + elastic_left + broken_energy + d.total());
     Ok(ImpactResult {
@@ -720,6 +756,11 @@ pub fn impact_with(
         time: w.time,
         stop: reason,
         fast_forward_time: skipped,
+        particle_steps,
+        retirements,
+        retired_particles,
+        retired_encounters,
+        retired_unwatched,
         orientation: [q.w, q.i, q.j, q.k],
         seed,
     })

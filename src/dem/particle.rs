@@ -156,6 +156,26 @@ impl ParticleSet {
             / m
     }
 
+    /// The particles `keep` (indices, in that order) with all their state.
+    pub fn subset(&self, keep: &[u32]) -> Self {
+        fn pick<T: Clone>(v: &[T], keep: &[u32]) -> Vec<T> {
+            keep.iter().map(|&i| v[i as usize].clone()).collect()
+        }
+        Self {
+            position: pick(&self.position, keep),
+            velocity: pick(&self.velocity, keep),
+            omega: pick(&self.omega, keep),
+            orientation: pick(&self.orientation, keep),
+            rotation: pick(&self.rotation, keep),
+            frame: pick(&self.frame, keep),
+            force: pick(&self.force, keep),
+            torque: pick(&self.torque, keep),
+            radius: pick(&self.radius, keep),
+            mass: pick(&self.mass, keep),
+            driven: pick(&self.driven, keep),
+        }
+    }
+
     /// Applies the rigid motion `x ↦ c + R (x − c)`, `v ↦ R v`, `ω ↦ R ω`, `q ↦ R q`.
     pub fn rotate_about(&mut self, centre: Vec3, rot: &Quat) {
         for i in 0..self.len() {

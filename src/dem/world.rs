@@ -626,7 +626,22 @@ impl DemWorld {
             (None, Some(c)) => params.time.dt_fraction * c.dt_critical,
             (None, None) => return Err(CriticalDtError::NoBeams.into()),
         };
-        let mean_r = sample.radii.iter().sum::<f64>() / sample.len().max(1) as f64;
+        let mut w = Self::assemble(params, particles, bonds, dt, critical);
+        w.compute_forces();
+        Ok(w)
+    }
+
+    /// The world of `particles` and `bonds` (their state as given) with step `dt`: builds the
+    /// neighbour list, the beam stiffnesses and chunks, but evaluates no force.
+    fn assemble(
+        params: &DemParams,
+        particles: ParticleSet,
+        bonds: BondSet,
+        dt: f64,
+        critical: Option<CriticalDtInfo>,
+    ) -> Self {
+        let beam_mat = BeamMaterial::new(&params.beam);
+        let mean_r = particles.radius.iter().sum::<f64>() / particles.len().max(1) as f64;
         let neighbors = NeighborList::build(
             &particles.position,
             &particles.radius,
@@ -688,8 +703,47 @@ impl DemWorld {
             .map(|b| BeamStiffness::new(&Self::rest(&w.bonds, b), &w.beam_mat))
             .collect();
         w.build_chunks();
+        w
+    }
+
+    /// The world restricted to the particles with `keep[i]` (in their order) and the beams
+    /// between them, at the same step, time and time step: every particle keeps its state,
+    /// every beam its rest state and breaking record. Returns the world and the old index of
+    /// every kept particle and beam.
+    ///
+    /// Meant for dropping fragments that no longer interact with the rest (an impact
+    /// retires the fragments that have flown off, see [`super::impact`]): the kept
+    /// particles' forces are evaluated again at the half-step velocities
+    /// `v − (dt/2) F/m` they were evaluated at in [`DemWorld::step`], so they and their
+    /// dissipative parts are this world's to rounding if no dropped particle touches a kept
+    /// one. The new world's `dissipated()` starts at zero; the next step adds the second
+    /// half-kick of these forces, so the two worlds' dissipations add up.
+    pub fn subset(&self, keep: &[bool]) -> (Self, Vec<u32>, Vec<u32>) {
+        let old: Vec<u32> = (0..self.particles.len() as u32)
+            .filter(|&i| keep[i as usize])
+            .collect();
+        let mut new_index = vec![u32::MAX; self.particles.len()];
+        for (k, &i) in old.iter().enumerate() {
+            new_index[i as usize] = k as u32;
+        }
+        let particles = self.particles.subset(&old);
+        let (bonds, old_beams) = self.bonds.subset(&new_index, old.len());
+        let mut w = Self::assemble(&self.params, particles, bonds, self.dt, self.critical);
+        w.step = self.step;
+        w.time = self.time;
+        let half = 0.5 * self.dt;
+        let p = &mut w.particles;
+        let saved = (p.velocity.clone(), p.omega.clone());
+        for i in 0..p.len() {
+            if !p.driven[i] {
+                let inertia = p.inertia(i);
+                p.velocity[i] -= p.force[i] * (half / p.mass[i]);
+                p.omega[i] -= p.torque[i] * (half / inertia);
+            }
+        }
         w.compute_forces();
-        Ok(w)
+        (w.particles.velocity, w.particles.omega) = saved;
+        (w, old, old_beams)
     }
 
     /// The time step \[s\].
