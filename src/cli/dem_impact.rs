@@ -8,7 +8,9 @@
 //! (tangential), `dissipated_beam_damping` (only if nonzero), `fast_forward_change`, and the
 //! check `balance_error` = initial + contact at break − (kinetic + elastic + broken +
 //! dissipated) with
-//! `balance_error_relative`, all in J), `DIR/params.toml` (the resolved parameters,
+//! `balance_error_relative`, all in J), the cost `particle_steps` and what retirement did
+//! (`retirements`, `retired_particles`, `retired_encounters`, `retired_unwatched`; see
+//! `attrition::dem::retire`), `DIR/params.toml` (the resolved parameters,
 //! seeds included) and with `--vtk` ParaView frames `DIR/vtk/particles_NNNNNN.vtk`,
 //! `DIR/vtk/beams_NNNNNN.vtk` every `--vtk-every` steps
 //! (step 0, the set-up, included). Everything is
@@ -156,11 +158,17 @@ pub struct ImpactArgs {
     /// Safety cap on the number of steps (reaching it is an error, never a silent stop).
     #[arg(long, default_value_t = ImpactParams::default().max_steps)]
     pub max_steps: u64,
-    /// Simulate every step of the free flight between wall contacts instead of
-    /// fast-forwarding the whole body rigidly.
+    /// Simulate every step of the free flight between contacts instead of fast-forwarding the
+    /// fragments rigidly to the next contact that can start.
     #[arg(long)]
     pub no_fast_forward: bool,
+    /// Keep simulating the fragments that have flown off (by default they are retired once
+    /// the body has stopped cracking, and the run goes on with the rest; see impact.json
+    /// `retirements`, `retired_encounters`).
+    #[arg(long)]
+    pub no_retire: bool,
     /// Write ParaView frames (legacy VTK) to DIR/vtk/ every --vtk-every steps (from step 0).
+    /// Implies --no-retire, so that every frame holds every particle.
     #[arg(long)]
     pub vtk: bool,
     /// Steps between two VTK frames (with --vtk), >= 1.
@@ -249,6 +257,7 @@ pub fn run(a: &ImpactArgs) -> Result<()> {
         v0: a.v0,
         max_steps: a.max_steps,
         fast_forward: !a.no_fast_forward,
+        retire: !(a.no_retire || a.vtk),
         ..ImpactParams::default()
     };
     ip.validate()
@@ -302,8 +311,8 @@ pub fn run(a: &ImpactArgs) -> Result<()> {
         "v0 = {} m/s: m_1st = {:.4}, m_2nd = {:.4}, {} fragments, {} of {} beams broken, \
          restitution {:.3}; energy [J]: initial {:.4e}, kinetic left {:.4e}, elastic left {:.4e}, \
          broken beams {:.4e}, damping {:.4e}, friction {:.4e}{}, balance error {:.2e} ({:.2e} \
-         of initial); {} steps of {:.3e} s ({:?}) in {:.2} s \
-         wall{} -> {}",
+         of initial); {} steps of {:.3e} s ({:?}; {:.3e} particle-steps, {} particles retired \
+         in {} retirements, {} possible encounters) in {:.2} s wall{} -> {}",
         r.v0,
         r.m_1st,
         r.m_2nd,
@@ -327,6 +336,10 @@ pub fn run(a: &ImpactArgs) -> Result<()> {
         r.steps,
         r.dt,
         r.stop,
+        r.particle_steps as f64,
+        r.retired_particles,
+        r.retirements,
+        r.retired_encounters,
         wall_seconds,
         cpu.map(|c| format!(", {c:.2} s CPU")).unwrap_or_default(),
         out.display()

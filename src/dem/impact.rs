@@ -34,16 +34,25 @@
 //! later (the faster one below). A safety cap on the number of steps
 //! ends a run that does not meet the criterion with [`ImpactError::StepCap`], never silently.
 //!
-//! Fast-forward: an oblique hit sets the body spinning, and a body that is still whole often
-//! swings a corner back onto the wall after a long free flight (a millisecond at a few m/s,
-//! tens of thousands of steps). When the body is whole, off the wall and without contacts, and
-//! the rigid look-ahead predicts a later wall contact, the body is moved along that rigid
-//! free flight to `fast_forward_lead` steps before the approach (torque-free rotation with its
-//! angular momentum; each particle keeps its motion relative to the rotating frame, so internal
-//! vibrations are carried along frozen in phase), and the full simulation resumes for the
-//! contact. Free flight of a fragment conserves momentum and angular momentum exactly; the
-//! rigid step conserves both and the kinetic energy of the rigid motion to the rotation steps'
-//! error. Switch it off with `fast_forward = false` to simulate every step.
+//! Fast-forward ([`super::flight`]): an oblique hit sets the body spinning, and a body that
+//! is still whole often swings a corner back onto the wall after a long free flight (a
+//! millisecond at a few m/s, tens of thousands of steps); a dimer chipped off may skim along
+//! the wall at 45 m/s with `v_z = −0.4 m/s`. When nothing touches the wall and there are at
+//! most [`super::flight::MAX_CLUSTERS`] clusters (fragments joined by the contacts between
+//! them), [`super::flight::flight_horizon`] bounds the time before any contact can start,
+//! and every cluster is moved along its rigid free flight to `fast_forward_lead` steps before
+//! it (torque-free rotation with its angular momentum; each particle keeps its motion
+//! relative to the rotating frame, so internal vibrations are carried along frozen in phase);
+//! the full simulation resumes for the contact. Free flight conserves momentum and angular
+//! momentum exactly; the rigid step conserves both and the kinetic energy of the rigid motion
+//! to the rotation steps' error. Switch it off with `fast_forward = false`.
+//!
+//! Retirement ([`super::retire`]): once the body has stopped cracking, fragments that have
+//! flown off (done in the sense of the stop criterion, rising, their beams below
+//! `retire_load_ratio`) are dropped from the simulation with the fragments within
+//! `retire_gap` of them, and the run goes on with the rest. Their masses, centre-of-mass
+//! velocities and energies at retirement enter the result. Switch it off with
+//! `retire = false`.
 //!
 //! Energy bookkeeping: the world reports kinetic and elastic energies of the current state and
 //! the energy its dissipative forces removed, measured step by step

@@ -8,11 +8,11 @@ BIN=${1:-target/release/attrition}
 SAMPLE=out/n12000/sample
 [ -f "$SAMPLE/sample.json" ] || "$BIN" dem pack --particles 12000 --seed 1 --out "$SAMPLE" --threads 2
 D=validation/dem/phases
-/usr/bin/time -v "$BIN" dem phases --sample "$SAMPLE/sample.json" --v0-min 4 --v0-max 1000 \
-  --velocities 14 --samples 4 --va-tolerance 0.02 --seed 1 --threads 2 --out "$D/n12000/run" \
+/usr/bin/time -v "$BIN" dem phases --sample "$SAMPLE/sample.json" --v0-min 1 --v0-max 1000 \
+  --velocities 16 --samples 4 --va-tolerance 0.02 --seed 1 --threads 2 --out "$D/n12000/run" \
   2> "$D/n12000/time.txt"
 cp "$D/n12000/run/phases.png" figures/dem_phases_n12000.png
 /usr/bin/time -v "$BIN" dem phases --sample "$SAMPLE/sample.json" --params "$D/tension_only.toml" \
-  --v0-min 4 --v0-max 1000 --velocities 14 --samples 4 --va-tolerance 0.02 --seed 1 --threads 2 \
+  --v0-min 1 --v0-max 1000 --velocities 16 --samples 4 --va-tolerance 0.02 --seed 1 --threads 2 \
   --out "$D/n12000_tension/run" 2> "$D/n12000_tension/time.txt"
 cp "$D/n12000_tension/run/phases.png" figures/dem_phases_n12000_tension.png

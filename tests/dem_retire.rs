@@ -1,0 +1,141 @@
+//! Retiring the fragments of an impact that have flown off, and the rigid free flight of
+//! several clusters (src/dem/retire.rs, src/dem/flight.rs).
+//!
+//! Expected:
+//! * `DemWorld::subset` of every particle is the same world: stepped on, it follows the
+//!   original to round-off (the forces are evaluated again at the half-step velocities the
+//!   original used);
+//! * a subset that drops a fragment out of contact leaves the rest's motion as it was: the
+//!   kept particles' forces do not change;
+//! * on fragmenting impacts of a 300-sphere body, retirement changes neither the fragment masses
+//!   nor the broken beams, costs fewer particle-steps, and the energy balance still closes
+//!   (within the 4e-3 E_0 of `tests/dem_impact_balance.rs` for damaging impacts);
+//! * `flight_horizon` of two spheres flying apart is infinite; of two spheres approaching head
+//!   on it is the gap's closing time, and never later.
+
+use attrition::dem::bond::BondId;
+use attrition::dem::flight::{contact_clusters, flight_horizon};
+use attrition::dem::impact::{fragment_motions, fragments_of, impact, impact_world, ImpactParams};
+use attrition::dem::lattice::{lattice_sample, LatticeParams};
+use attrition::dem::pack::{make_sample, PackParams};
+use attrition::dem::params::DemParams;
+use attrition::dem::sample::Sample;
+use attrition::dem::world::DemWorld;
+use attrition::math::{Quat, Vec3};
+use std::sync::OnceLock;
+
+fn sample() -> &'static Sample {
+    static S: OnceLock<Sample> = OnceLock::new();
+    S.get_or_init(|| {
+        make_sample(&PackParams {
+            particles: 300,
+            seed: 1,
+            ..PackParams::default()
+        })
+        .unwrap()
+        .0
+    })
+}
+
+fn ip(v0: f64, retire: bool) -> ImpactParams {
+    ImpactParams {
+        v0,
+        retire,
+        ..ImpactParams::default()
+    }
+}
+
+#[test]
+fn a_subset_of_everything_steps_like_the_world() {
+    let dem = DemParams::default();
+    let rot = Quat::from_axis_angle(&Vec3::x_axis(), 0.3);
+    let mut w = impact_world(sample(), &dem, &ip(60.0, true), &rot).unwrap();
+    w.run(300);
+    assert!(
+        w.bonds.broken_count() > 0,
+        "the body should be damaged by now"
+    );
+    let (mut s, old, old_beams) = w.subset(&vec![true; w.particles.len()]);
+    assert_eq!(old.len(), w.particles.len());
+    assert_eq!(old_beams.len(), w.bonds.len());
+    assert_eq!(s.bonds.broken_count(), w.bonds.broken_count());
+    for _ in 0..200 {
+        w.step();
+        s.step();
+    }
+    let size = 2.0 * sample().radii.iter().sum::<f64>() / sample().len() as f64;
+    let dx = (0..w.particles.len())
+        .map(|i| (w.particles.position[i] - s.particles.position[i]).norm())
+        .fold(0.0f64, f64::max);
+    assert!(
+        dx < 1e-9 * size,
+        "subset drifted {dx:e} m (diameter {size:e} m)"
+    );
+    assert_eq!(s.bonds.broken_count(), w.bonds.broken_count());
+}
+
+#[test]
+fn retirement_keeps_the_fragments_and_closes_the_balance() {
+    let dem = DemParams::default();
+    let mut retired_any = false;
+    for (v0, seed) in [(150.0, 1), (300.0, 2), (300.0, 3), (600.0, 4)] {
+        let a = impact(sample(), &dem, &ip(v0, true), seed).unwrap();
+        let b = impact(sample(), &dem, &ip(v0, false), seed).unwrap();
+        assert_eq!(a.broken_beams, b.broken_beams, "v0 {v0} seed {seed}");
+        assert_eq!(a.fragments, b.fragments, "v0 {v0} seed {seed}");
+        assert_eq!(b.retirements, 0);
+        assert_eq!(b.particle_steps, b.steps * b.particles as u64);
+        assert!(a.particle_steps <= b.particle_steps);
+        let sum: f64 = a.fragments.iter().sum();
+        assert!((sum - 1.0).abs() < 1e-12);
+        let bal = a.energies.balance_error_relative.abs();
+        assert!(bal < 4e-3, "v0 {v0} seed {seed}: balance {bal:e}");
+        retired_any |= a.retirements > 0;
+    }
+    assert!(retired_any, "no impact retired anything");
+}
+
+#[test]
+fn the_flight_horizon_of_two_free_spheres() {
+    // Two spheres of a 2 x 1 x 1 lattice, their beam broken, high above the wall.
+    let two = lattice_sample(&LatticeParams::new(2, 1, 1, 1));
+    let mut w = DemWorld::from_sample(&two, &DemParams::default()).unwrap();
+    w.bonds.break_bond(BondId(0), 0);
+    let r = w.particles.radius.clone();
+    let gap = 10.0 * r[0];
+    let speed = 2.0;
+    w.particles.position[0] = Vec3::new(0.0, 0.0, 1.0);
+    w.particles.position[1] = Vec3::new(r[0] + r[1] + gap, 0.0, 1.0);
+    w.particles.velocity[0] = Vec3::new(speed, 0.0, -0.5);
+    w.particles.velocity[1] = Vec3::new(-speed, 0.0, -0.5);
+    w.refresh();
+    let f = fragments_of(&w);
+    assert_eq!(f.count(), 2);
+    let cl = contact_clusters(&w, &f, 0.0);
+    assert_eq!(cl.count(), 2);
+    let m = fragment_motions(&w, &cl);
+    let margin = 0.01 * r[0];
+    // Closing head on at 2 × speed; the wall is 2 s away.
+    let t = flight_horizon(&w, &cl, &m, margin).unwrap();
+    let exact = (gap - margin) / (2.0 * speed);
+    assert!(
+        t <= exact * (1.0 + 1e-12),
+        "horizon {t:e} after the contact at {exact:e}"
+    );
+    assert!(t > 0.999 * exact, "horizon {t:e} far below {exact:e}");
+    // Flying apart: only the wall limits the flight, at (z − r − margin) / |v_z|.
+    w.particles.velocity[0].x = -speed;
+    w.particles.velocity[1].x = speed;
+    let m = fragment_motions(&w, &cl);
+    let t = flight_horizon(&w, &cl, &m, margin).unwrap();
+    let wall = (1.0 - r[0].max(r[1]) - margin) / 0.5;
+    assert!(
+        (t - wall).abs() < 1e-9 * wall,
+        "horizon {t:e}, wall at {wall:e}"
+    );
+    // Rising and apart: nothing ever touches.
+    w.particles.velocity[0].z = 0.5;
+    w.particles.velocity[1].z = 0.5;
+    let m = fragment_motions(&w, &cl);
+    assert_eq!(flight_horizon(&w, &cl, &m, margin), Some(f64::INFINITY));
+}
