@@ -28,7 +28,11 @@ fn bench(c: &mut Criterion) {
             retire,
             ..ImpactParams::default()
         };
-        let name = if retire { "n300_v300" } else { "n300_v300_no_retire" };
+        let name = if retire {
+            "n300_v300"
+        } else {
+            "n300_v300_no_retire"
+        };
         g.bench_function(name, |b| b.iter(|| impact(&s, &dem, &ip, 2).unwrap()));
     }
     g.finish();

@@ -123,12 +123,13 @@ fn the_flight_horizon_of_two_free_spheres() {
         "horizon {t:e} after the contact at {exact:e}"
     );
     assert!(t > 0.999 * exact, "horizon {t:e} far below {exact:e}");
-    // Flying apart: only the wall limits the flight, at (z − r − margin) / |v_z|.
+    // Flying apart: only the wall limits the flight, at (z − r) / |v_z| (a sphere's flight is
+    // exact: no margin).
     w.particles.velocity[0].x = -speed;
     w.particles.velocity[1].x = speed;
     let m = fragment_motions(&w, &cl);
     let t = flight_horizon(&w, &cl, &m, margin).unwrap();
-    let wall = (1.0 - r[0].max(r[1]) - margin) / 0.5;
+    let wall = (1.0 - r[0].max(r[1])) / 0.5;
     assert!(
         (t - wall).abs() < 1e-9 * wall,
         "horizon {t:e}, wall at {wall:e}"

@@ -86,6 +86,20 @@ pub fn rigid_flight(
     margin: f64,
     t_stop: Option<f64>,
 ) -> Flight {
+    flight(w, f, m, label, margin, t_stop, true)
+}
+
+/// [`rigid_flight`]; with `watch_wall = false` the flight goes on to `t_stop` whatever the
+/// wall (the caller knows it cannot touch it: [`flight_horizon`]).
+fn flight(
+    w: &DemWorld,
+    f: &Fragments,
+    m: &FragmentMotion,
+    label: u32,
+    margin: f64,
+    t_stop: Option<f64>,
+    watch_wall: bool,
+) -> Flight {
     use nalgebra::Rotation3;
     let p = &w.particles;
     let RigidState {
@@ -98,8 +112,20 @@ pub fn rigid_flight(
         return Flight::Touches { t: 0.0 };
     };
     let omega0 = inv * l;
+    // The margin covers the fragment's vibrations; a fragment already closer to the wall
+    // than the margin (not touching it) gets half its present clearance instead.
+    let clearance = members
+        .iter()
+        .map(|&i| p.position[i].z - p.radius[i])
+        .fold(f64::INFINITY, f64::min);
+    let margin = if clearance > 0.0 {
+        margin.min(0.5 * clearance)
+    } else {
+        margin
+    };
     let mut rot = Rotation3::identity();
     let mut t = 0.0;
+    let mut low_skip = false;
     for _ in 0..1_000_000 {
         let rm = rot.matrix();
         let omega = rm * inv * rm.transpose() * l;
@@ -109,19 +135,31 @@ pub fn rigid_flight(
             }
         }
         let z_c = m.centre.z + m.velocity.z * t;
+        // Clear of the wall for good (with a stop time, fly on to it).
         if m.velocity.z > 0.0 && z_c > m.bound + margin {
-            return Flight::Clears;
+            if t_stop.is_none() {
+                return Flight::Clears;
+            }
+            low_skip = true;
         }
-        let low = members
-            .iter()
-            .zip(&rel)
-            .map(|(&i, r)| (rot * r).z - p.radius[i])
-            .fold(f64::INFINITY, f64::min);
-        if z_c + low <= margin {
+        let low = if low_skip {
+            f64::INFINITY
+        } else {
+            members
+                .iter()
+                .zip(&rel)
+                .map(|(&i, r)| (rot * r).z - p.radius[i])
+                .fold(f64::INFINITY, f64::min)
+        };
+        if watch_wall && z_c + low <= margin {
             return Flight::Touches { t };
         }
         let speed = m.velocity.norm() + omega.norm() * m.bound;
-        let mut dt = (0.01 / omega.norm().max(1e-300)).min(margin / speed.max(1e-300));
+        let mut dt = 0.01 / omega.norm().max(1e-300);
+        if !low_skip {
+            // Near the wall: steps of at most `margin` of travel.
+            dt = dt.min(margin / speed.max(1e-300));
+        }
         if let Some(ts) = t_stop {
             dt = dt.min(ts - t);
         }
@@ -203,10 +241,10 @@ pub fn flight_horizon(
         };
         let t_wall = if mk.particles == 1 {
             let i = st.members[0];
-            let h = p.position[i].z - p.radius[i] - margin;
-            if h <= 0.0 {
-                0.0
-            } else if p.velocity[i].z < 0.0 {
+            // A sphere off the wall touches it only if it descends, at h / |v_z| (exact:
+            // no margin for vibrations needed).
+            let h = (p.position[i].z - p.radius[i]).max(0.0);
+            if p.velocity[i].z < 0.0 {
                 h / -p.velocity[i].z
             } else {
                 f64::INFINITY
@@ -231,7 +269,21 @@ pub fn flight_horizon(
             let d = mb.centre - ma.centre;
             let dv = mb.velocity - ma.velocity;
             let reach = ma.bound + mb.bound + margin;
-            let t = if d.norm() > reach {
+            let t = if ma.particles == 1 && mb.particles == 1 {
+                // Two spheres (exact): they touch only while approaching, when
+                // |d + Δv t| = r_a + r_b + margin (now, if already that close).
+                let (qa, qb, qc) = (
+                    dv.norm_squared(),
+                    d.dot(&dv),
+                    d.norm_squared() - reach * reach,
+                );
+                let disc = qb * qb - qa * qc;
+                if qb >= 0.0 || disc < 0.0 {
+                    f64::INFINITY
+                } else {
+                    ((-qb - disc.sqrt()) / qa).max(0.0)
+                }
+            } else if d.norm() > reach {
                 // Bounding spheres apart: first time |d + Δv t| = reach, if ever.
                 let (qa, qb, qc) = (
                     dv.norm_squared(),
@@ -273,8 +325,8 @@ pub fn flight_horizon(
 /// Moves every cluster of `c` (motions `m`) rigidly along its free flight by `t` \[s\]:
 /// centre of mass at constant velocity, torque-free rotation; each particle keeps its motion
 /// relative to the rotating frame (internal vibrations are carried along, frozen in phase).
-/// Returns `false` (and changes nothing) if a cluster's flight would touch the wall before
-/// `t`.
+/// `t` must not exceed the [`flight_horizon`]. Returns `false` (and changes nothing) if a
+/// cluster's flight cannot be followed (singular inertia).
 pub fn advance_rigidly(
     w: &mut DemWorld,
     c: &Fragments,
@@ -285,7 +337,7 @@ pub fn advance_rigidly(
     let mut moves = Vec::with_capacity(m.len());
     for (k, mk) in m.iter().enumerate() {
         let Flight::Stopped { rot, omega, omega0 } =
-            rigid_flight(w, c, mk, k as u32, margin, Some(t))
+            flight(w, c, mk, k as u32, margin, Some(t), false)
         else {
             return false;
         };
