@@ -1,5 +1,12 @@
-//! Diagnostic: what the stop criterion waits for in a fragmenting impact.
-//! usage: dem_cloud SAMPLE V0 S [EVERY]
+//! Diagnostic: what the stop criterion of an impact waits for (validation/dem/phases/RESULTS.md
+//! §3b). Runs the impact of orientation `S` of `dem phases --seed 1` at `V0` m/s and prints,
+//! every `EVERY` steps (default 2,000), the fragments, wall and inter-fragment contacts, the
+//! largest load ratio and the fragments not yet done; on stderr every 1,000 steps the size of
+//! the simulated world and the step timings; at the end the result (steps, masses, particle-
+//! steps, retirements, balance).
+//!
+//! usage: dem_cloud SAMPLE V0 S [EVERY]   (env: RETIRE=0 keeps every fragment simulated,
+//! RF=x sets `retire_fraction`)
 use attrition::dem::impact::{fragment_motions, fragments_of, impact_with, ImpactParams};
 use attrition::dem::params::DemParams;
 use attrition::dem::phases::orientation_seed;
