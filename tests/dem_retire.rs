@@ -140,3 +140,34 @@ fn the_flight_horizon_of_two_free_spheres() {
     let m = fragment_motions(&w, &cl);
     assert_eq!(flight_horizon(&w, &cl, &m, margin), Some(f64::INFINITY));
 }
+
+#[test]
+fn bad_retirement_settings_are_named() {
+    for (p, field) in [
+        (
+            ImpactParams {
+                retire_fraction: 0.0,
+                ..ImpactParams::default()
+            },
+            "retire_fraction",
+        ),
+        (
+            ImpactParams {
+                retire_load_ratio: 1.5,
+                ..ImpactParams::default()
+            },
+            "retire_load_ratio",
+        ),
+        (
+            ImpactParams {
+                retire_gap: f64::NAN,
+                ..ImpactParams::default()
+            },
+            "retire_gap",
+        ),
+    ] {
+        let e = p.validate().unwrap_err().to_string();
+        assert!(e.contains(field), "{e}");
+    }
+    assert!(ImpactParams::default().validate().is_ok());
+}
