@@ -12,8 +12,9 @@
 //!   1,500 more steps (≈ 75 µs, several times the contact duration) no particle touches the
 //!   wall again and the fragment masses do not change.
 
+mod dem_common;
+
 use attrition::dem::impact::{fragments_of, impact, impact_with, ImpactParams, StopReason};
-use attrition::dem::pack::{make_sample, PackParams};
 use attrition::dem::params::DemParams;
 use attrition::dem::sample::Sample;
 use attrition::dem::world::DemWorld;
@@ -21,15 +22,7 @@ use std::sync::OnceLock;
 
 fn sample() -> &'static Sample {
     static S: OnceLock<Sample> = OnceLock::new();
-    S.get_or_init(|| {
-        make_sample(&PackParams {
-            particles: 300,
-            seed: 1,
-            ..PackParams::default()
-        })
-        .unwrap()
-        .0
-    })
+    S.get_or_init(|| dem_common::packed(300, 1))
 }
 
 fn ip(v0: f64) -> ImpactParams {

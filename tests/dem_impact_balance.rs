@@ -29,23 +29,16 @@
 //! Bounds: 2e-6 below damage (5× the largest measured); 4e-3 at the default step with
 //! breaking, and a decrease by more than 2.2 when dt is halved (measured 3.6, 3.8).
 
+mod dem_common;
+
 use attrition::dem::impact::{impact, ImpactParams, ImpactResult};
-use attrition::dem::pack::{make_sample, PackParams};
 use attrition::dem::params::DemParams;
 use attrition::dem::sample::Sample;
 use std::sync::OnceLock;
 
 fn sample() -> &'static Sample {
     static S: OnceLock<Sample> = OnceLock::new();
-    S.get_or_init(|| {
-        make_sample(&PackParams {
-            particles: 300,
-            seed: 2,
-            ..PackParams::default()
-        })
-        .unwrap()
-        .0
-    })
+    S.get_or_init(|| dem_common::packed(300, 2))
 }
 
 fn run(v0: f64, seed: u64, dt_fraction: f64) -> ImpactResult {

@@ -18,7 +18,7 @@
 //!   step (it was 3e-2), and the error falls more than 2.2× when dt halves (below).
 
 use attrition::dem::impact::{impact, ImpactParams, ImpactResult};
-use attrition::dem::pack::{make_sample, PackParams};
+mod dem_common;
 use attrition::dem::params::DemParams;
 use attrition::dem::sample::Sample;
 
@@ -33,13 +33,7 @@ fn conservative(dt_fraction: f64) -> DemParams {
 }
 
 fn sample() -> Sample {
-    make_sample(&PackParams {
-        particles: 300,
-        seed: 2,
-        ..PackParams::default()
-    })
-    .unwrap()
-    .0
+    dem_common::packed(300, 2)
 }
 
 fn run(s: &Sample, p: &DemParams, v0: f64, seed: u64) -> ImpactResult {

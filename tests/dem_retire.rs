@@ -13,11 +13,12 @@
 //! * `flight_horizon` of two spheres flying apart is infinite; of two spheres approaching head
 //!   on it is the gap's closing time, and never later.
 
+mod dem_common;
+
 use attrition::dem::bond::BondId;
 use attrition::dem::flight::{contact_clusters, flight_horizon};
 use attrition::dem::impact::{fragment_motions, fragments_of, impact, impact_world, ImpactParams};
 use attrition::dem::lattice::{lattice_sample, LatticeParams};
-use attrition::dem::pack::{make_sample, PackParams};
 use attrition::dem::params::DemParams;
 use attrition::dem::sample::Sample;
 use attrition::dem::world::DemWorld;
@@ -26,15 +27,7 @@ use std::sync::OnceLock;
 
 fn sample() -> &'static Sample {
     static S: OnceLock<Sample> = OnceLock::new();
-    S.get_or_init(|| {
-        make_sample(&PackParams {
-            particles: 300,
-            seed: 1,
-            ..PackParams::default()
-        })
-        .unwrap()
-        .0
-    })
+    S.get_or_init(|| dem_common::packed(300, 1))
 }
 
 fn ip(v0: f64, retire: bool) -> ImpactParams {

@@ -269,33 +269,11 @@ pub fn flight_horizon(
             let d = mb.centre - ma.centre;
             let dv = mb.velocity - ma.velocity;
             let reach = ma.bound + mb.bound + margin;
-            let t = if ma.particles == 1 && mb.particles == 1 {
-                // Two spheres (exact): they touch only while approaching, when
-                // |d + Δv t| = r_a + r_b + margin (now, if already that close).
-                let (qa, qb, qc) = (
-                    dv.norm_squared(),
-                    d.dot(&dv),
-                    d.norm_squared() - reach * reach,
-                );
-                let disc = qb * qb - qa * qc;
-                if qb >= 0.0 || disc < 0.0 {
-                    f64::INFINITY
-                } else {
-                    ((-qb - disc.sqrt()) / qa).max(0.0)
-                }
-            } else if d.norm() > reach {
-                // Bounding spheres apart: first time |d + Δv t| = reach, if ever.
-                let (qa, qb, qc) = (
-                    dv.norm_squared(),
-                    d.dot(&dv),
-                    d.norm_squared() - reach * reach,
-                );
-                let disc = qb * qb - qa * qc;
-                if qb >= 0.0 || disc < 0.0 {
-                    f64::INFINITY
-                } else {
-                    (-qb - disc.sqrt()) / qa
-                }
+            // Two spheres: exact, they touch only while approaching, when |d + Δv t| =
+            // r_a + r_b + margin (now, if already that close). Other pairs: while their
+            // bounding spheres are apart, the first time those reach each other.
+            let t = if (ma.particles == 1 && mb.particles == 1) || d.norm() > reach {
+                first_reach(&d, &dv, reach)
             } else {
                 gap_pairs += members[a].len() * members[b].len();
                 if gap_pairs > MAX_GAP_PAIRS {
@@ -320,6 +298,22 @@ pub fn flight_horizon(
         }
     }
     Some(horizon)
+}
+
+/// First time `t ≥ 0` at which `|d + Δv t| = reach` while the distance shrinks (0 if already
+/// within `reach` and approaching), `∞` if the two points never come that close.
+fn first_reach(d: &Vec3, dv: &Vec3, reach: f64) -> f64 {
+    let (qa, qb, qc) = (
+        dv.norm_squared(),
+        d.dot(dv),
+        d.norm_squared() - reach * reach,
+    );
+    let disc = qb * qb - qa * qc;
+    if qb >= 0.0 || disc < 0.0 {
+        f64::INFINITY
+    } else {
+        ((-qb - disc.sqrt()) / qa).max(0.0)
+    }
 }
 
 /// Moves every cluster of `c` (motions `m`) rigidly along its free flight by `t` \[s\]:

@@ -508,20 +508,28 @@ pub fn stop_check(
     contacts: usize,
     lookahead: Option<f64>,
 ) -> StopCheck {
-    stop_check_flags(w, f, wall_contacts, contacts, lookahead).0
+    stop_check_flags(
+        w,
+        f,
+        &fragment_motions(w, f),
+        wall_contacts,
+        contacts,
+        lookahead,
+    )
+    .0
 }
 
-/// [`stop_check`], and whether each fragment is done: a single particle off the wall, or a
-/// fragment rising with its bounding sphere off the wall (or predicted to rise off it without
-/// touching, with `lookahead`).
+/// [`stop_check`] with the fragments' motions `v` ([`fragment_motions`]), and whether each
+/// fragment is done: a single particle off the wall, or a fragment rising with its bounding
+/// sphere off the wall (or predicted to rise off it without touching, with `lookahead`).
 pub fn stop_check_flags(
     w: &DemWorld,
     f: &Fragments,
+    v: &[FragmentMotion],
     wall_contacts: usize,
     contacts: usize,
     lookahead: Option<f64>,
 ) -> (StopCheck, Vec<bool>) {
-    let v = fragment_motions(w, f);
     let mut c = StopCheck {
         wall_contacts,
         contacts,
@@ -614,7 +622,9 @@ pub fn impact_with(
             // The rigid look-ahead costs a few steps' worth: run it every
             // `lookahead_every` steps only.
             let look = (w.step % ip.lookahead_every == 0).then_some(margin);
-            let (c, done) = stop_check_flags(&w, &frag, info.wall_contacts, info.contacts, look);
+            let m = fragment_motions(&w, &frag);
+            let (c, done) =
+                stop_check_flags(&w, &frag, &m, info.wall_contacts, info.contacts, look);
             if let Some(r) = c.reason() {
                 break r;
             }
@@ -630,7 +640,6 @@ pub fn impact_with(
             // `retire_load_ratio`).
             let quiet = last_break + ip.lookahead_every <= w.step;
             if ip.retire && quiet && look.is_some() && frag.count() > 1 {
-                let m = fragment_motions(&w, &frag);
                 let cl = contact_clusters(&w, &frag, retire_gap);
                 let mut cluster_done = vec![true; cl.count()];
                 for (i, &l) in frag.label.iter().enumerate() {
@@ -703,25 +712,16 @@ pub fn impact_with(
         }
     };
     // The whole body: the simulated world, and what was retired from it.
-    let mut e = w.energies();
-    let mut d = w.dissipated();
-    let (retirements, retired_particles, retired_encounters, retired_unwatched) = match ret.as_mut()
-    {
-        Some(r) => {
-            r.sync(&w);
-            r.energies.kinetic_translational += e.kinetic_translational;
-            r.energies.kinetic_rotational += e.kinetic_rotational;
-            r.energies.beam += e.beam;
-            r.energies.contact += e.contact;
-            r.energies.wall += e.wall;
-            e = r.energies;
-            d += r.dissipated;
-            let out = (r.retirements, r.particles, r.encounters(), r.unwatched());
-            w = r.full.clone();
-            out
-        }
-        None => (0, 0, 0, 0),
-    };
+    let (e, d, retirements, retired_particles, retired_encounters, retired_unwatched) =
+        match ret.take() {
+            Some(r) => {
+                let f = r.finish(&w);
+                w = f.full;
+                let c = (f.retirements, f.particles, f.encounters, f.unwatched);
+                (f.energies, f.dissipated, c.0, c.1, c.2, c.3)
+            }
+            None => (w.energies(), w.dissipated(), 0, 0, 0, 0),
+        };
     let frag = fragments_of(&w);
     let final_kinetic = e.kinetic_translational + e.kinetic_rotational;
     let elastic_left = e.beam + e.contact + e.wall;

@@ -33,7 +33,7 @@
 
 use super::bond::BondId;
 use super::fragments::Fragments;
-use super::impact::{fragment_motions, FragmentMotion};
+use super::impact::FragmentMotion;
 use super::world::{DemWorld, Dissipation, Energies};
 use crate::math::Vec3;
 
@@ -195,13 +195,41 @@ impl Retired {
         self.spheres.iter().filter(|s| s.blind).count()
     }
 
-    /// The fragments of the whole body (after [`Retired::sync`]).
-    pub fn fragments(&self) -> Fragments {
-        super::impact::fragments_of(&self.full)
+    /// Ends the run with `w` the world still simulated: the whole body's world brought up to
+    /// date, the energies of its final state (the simulated particles' now, the retired ones'
+    /// at retirement) and the dissipation of every world.
+    pub fn finish(mut self, w: &DemWorld) -> Finished {
+        self.sync(w);
+        add(&mut self.energies, &w.energies(), 1.0);
+        let mut dissipated = self.dissipated;
+        dissipated += w.dissipated();
+        Finished {
+            encounters: self.encounters(),
+            unwatched: self.unwatched(),
+            retirements: self.retirements,
+            particles: self.particles,
+            energies: self.energies,
+            dissipated,
+            full: self.full,
+        }
     }
+}
 
-    /// Motions of the whole body's fragments (after [`Retired::sync`]).
-    pub fn motions(&self, f: &Fragments) -> Vec<FragmentMotion> {
-        fragment_motions(&self.full, f)
-    }
+/// The whole body at the end of a run with retirement ([`Retired::finish`]).
+#[derive(Debug, Clone)]
+pub struct Finished {
+    /// The whole body's world.
+    pub full: DemWorld,
+    /// Energies of the final state \[J\].
+    pub energies: Energies,
+    /// Dissipation of every world \[J\].
+    pub dissipated: Dissipation,
+    /// Retirements done.
+    pub retirements: usize,
+    /// Particles retired.
+    pub particles: usize,
+    /// [`Retired::encounters`].
+    pub encounters: usize,
+    /// [`Retired::unwatched`].
+    pub unwatched: usize,
 }

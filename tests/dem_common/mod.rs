@@ -1,14 +1,26 @@
-//! Shared helpers of the DEM mechanics tests: lattice samples, random kicks, thread pools.
+//! Shared helpers of the DEM mechanics tests: packed and lattice samples, random kicks, thread pools.
 //! Include with `mod dem_common;`.
 #![allow(dead_code)]
 
 use attrition::dem::lattice::{lattice_sample, LatticeParams};
+use attrition::dem::pack::{make_sample, PackParams};
 use attrition::dem::params::DemParams;
 use attrition::dem::sample::Sample;
 use attrition::dem::world::DemWorld;
 use attrition::math::Vec3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+
+/// A random packing of `particles` spheres (`dem pack` defaults) from `seed`.
+pub fn packed(particles: usize, seed: u64) -> Sample {
+    make_sample(&PackParams {
+        particles,
+        seed,
+        ..PackParams::default()
+    })
+    .unwrap()
+    .0
+}
 
 /// A jittered simple-cubic block of `nx × ny × nz` particles of radius 0.25 mm.
 pub fn block(nx: usize, ny: usize, nz: usize, seed: u64) -> Sample {
