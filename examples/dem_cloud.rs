@@ -31,7 +31,7 @@ fn main() {
         retire_fraction,
         ..Default::default()
     };
-    let r = impact_with(&sample, &dem, &ip, orientation_seed(1, s), |w| {
+    let r = impact_with(&attrition::dem::specimen::Specimen::new(&sample, &dem).unwrap(), &ip, orientation_seed(1, s), |w| {
         if w.step % 1000 == 0 {
             eprintln!("step {} n {} builds {} timings {:?}", w.step, w.particles.len(), w.neighbors.builds(), w.timings);
         }

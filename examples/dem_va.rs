@@ -158,7 +158,12 @@ fn impact_loop(
     use attrition::dem::verlet::{half_kick, half_kick_drift};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let rot = uniform_rotation(&mut rng);
-    let mut w = impact_world(&c.sample, &c.dem, p, &rot).unwrap();
+    let mut w = impact_world(
+        &attrition::dem::specimen::Specimen::new(&c.sample, &c.dem).unwrap(),
+        p,
+        &rot,
+    )
+    .unwrap();
     let eth = c.dem.beam.strain_threshold;
     let tth = c.dem.beam.bending_threshold();
     let mean_r = w.particles.radius.iter().sum::<f64>() / w.particles.len() as f64;
@@ -311,8 +316,13 @@ fn run_one(c: &Ctx, s: usize, v0: f64) -> (ScanRow, Option<FirstBreak>) {
     let seed = orientation_seed(1, s);
     let r = match rule() {
         Rule::World => {
-            let r = impact_with(&c.sample, &c.dem, &p, seed, obs)
-                .unwrap_or_else(|e| panic!("impact s={s} v0={v0}: {e}"));
+            let r = impact_with(
+                &attrition::dem::specimen::Specimen::new(&c.sample, &c.dem).unwrap(),
+                &p,
+                seed,
+                obs,
+            )
+            .unwrap_or_else(|e| panic!("impact s={s} v0={v0}: {e}"));
             Outcome {
                 m_1st: r.m_1st,
                 m_2nd: r.m_2nd,
@@ -353,7 +363,12 @@ fn geometry(c: &Ctx, s: usize) -> (f64, u32, u32, u32, u32) {
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .unwrap();
     let tilt = m.min(1.0).acos().to_degrees();
-    let w = attrition::dem::impact::impact_world(&c.sample, &c.dem, &c.ip, &rot).unwrap();
+    let w = attrition::dem::impact::impact_world(
+        &attrition::dem::specimen::Specimen::new(&c.sample, &c.dem).unwrap(),
+        &c.ip,
+        &rot,
+    )
+    .unwrap();
     let pp = &w.particles;
     let bottoms: Vec<f64> = (0..pp.len())
         .map(|i| pp.position[i].z - pp.radius[i])

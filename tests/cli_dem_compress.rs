@@ -144,7 +144,7 @@ fn preset_gives_the_starting_values_the_file_overrides_and_params_toml_records_b
             "--strain-rate",
             "400",
             "--preset",
-            "calibrated",
+            "table1-beams",
             "--params",
             "p.toml",
         ],
@@ -153,20 +153,20 @@ fn preset_gives_the_starting_values_the_file_overrides_and_params_toml_records_b
     let text = std::fs::read_to_string(dir.path().join("o/params.toml")).unwrap();
     let v: toml::Table = toml::from_str(&text).unwrap();
     let dem = v["dem"].as_table().unwrap();
-    assert_eq!(dem["preset"].as_str(), Some("calibrated"), "{text}");
+    assert_eq!(dem["preset"].as_str(), Some("table1-beams"), "{text}");
     let beam = dem["beam"].as_table().unwrap();
-    assert_eq!(beam["radius_factor"].as_float(), Some(0.62), "{text}");
+    assert_eq!(beam["radius_factor"].as_float(), Some(1.0), "{text}");
     assert_eq!(beam["modulus"].as_float(), Some(7e9), "{text}");
     // The written [dem] table is a complete parameter file: it resolves to itself.
     let dem_text = toml::to_string(dem).unwrap();
     let back = attrition::dem::params::DemParams::from_toml_str(&dem_text).unwrap();
     assert_eq!(back.beam.modulus, 7e9);
-    assert_eq!(back.beam.radius_factor, 0.62);
+    assert_eq!(back.beam.radius_factor, 1.0);
     let s: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(dir.path().join("o/compress_summary.json")).unwrap(),
     )
     .unwrap();
-    assert_eq!(s["preset"], "calibrated");
+    assert_eq!(s["preset"], "table1-beams");
 }
 
 #[test]
@@ -180,20 +180,27 @@ fn unknown_or_conflicting_presets_and_shapes_are_refused_by_name() {
         &["--preset", "table2", "table1", "calibrated"],
         Some(&out),
     );
-    std::fs::write(dir.path().join("p.toml"), "preset = \"calibrated\"\n").unwrap();
+    std::fs::write(dir.path().join("p.toml"), "preset = \"paper\"\n").unwrap();
     assert_refused(
         dir.path(),
         &[
-            "dem", "compress", "--out", o, "--preset", "table1", "--params", "p.toml",
+            "dem",
+            "compress",
+            "--out",
+            o,
+            "--preset",
+            "table1-beams",
+            "--params",
+            "p.toml",
         ],
-        &["preset", "table1", "calibrated"],
+        &["preset", "table1-beams", "paper"],
         Some(&out),
     );
     std::fs::write(dir.path().join("q.toml"), "preset = \"stiff\"\n").unwrap();
     assert_refused(
         dir.path(),
         &["dem", "compress", "--out", o, "--params", "q.toml"],
-        &["preset", "stiff", "calibrated"],
+        &["preset", "stiff", "table1-beams"],
         Some(&out),
     );
     assert_refused(

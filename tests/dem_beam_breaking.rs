@@ -1,7 +1,8 @@
 //! The breaking rule `(ε/ε_th)² + max(Θ_i, Θ_j)/Θ_th ≥ 1`, evaluated after a step of the world
 //! on two held (driven, at rest) particles so that the configuration is exact: a beam at ratio
-//! `1 + 1e-6` breaks, at `1 − 1e-6` it does not — in tension, in compression (which counts,
-//! as the rule is written), in bending and combined. A broken beam never heals.
+//! `1 + 1e-6` breaks, at `1 − 1e-6` it does not — in tension, in bending and combined; in
+//! compression only with the literal rule (`beam.compression_breaks = true`): by default a
+//! shortened beam does not break by its strain. A broken beam never heals.
 
 mod dem_common;
 
@@ -15,9 +16,12 @@ const R: f64 = 2.5e-4;
 /// Two particles bonded at rest length `2R`, then `j` moved to strain `eps` and turned by
 /// `theta` about z (so `Θ_j = theta`, `Θ_i = 0`); returns whether the beam broke in one step.
 fn breaks(eps: f64, theta: f64) -> bool {
+    breaks_with(eps, theta, DemParams::default())
+}
+
+fn breaks_with(eps: f64, theta: f64, mut params: DemParams) -> bool {
     let mut s = spheres(&[[0.0, 0.0, 1e-3], [2.0 * R, 0.0, 1e-3]], &[R, R]);
     s.beams = vec![[0, 1]];
-    let mut params = DemParams::default();
     params.time.dt = Some(1e-9);
     let mut w = DemWorld::from_sample(&s, &params).unwrap();
     w.particles.driven = vec![true, true];
@@ -38,9 +42,14 @@ fn tension_breaks_at_the_strain_threshold() {
 }
 
 #[test]
-fn compression_counts_as_written() {
-    assert!(breaks(-0.02 * (1.0 + 1e-6), 0.0));
-    assert!(!breaks(-0.02 * (1.0 - 1e-6), 0.0));
+fn compression_counts_only_in_the_literal_rule() {
+    // Default: the axial term counts stretching only, so twice the threshold strain in
+    // compression leaves the beam intact.
+    assert!(!breaks(-0.02 * 2.0, 0.0));
+    let mut literal = DemParams::default();
+    literal.beam.compression_breaks = true;
+    assert!(breaks_with(-0.02 * (1.0 + 1e-6), 0.0, literal.clone()));
+    assert!(!breaks_with(-0.02 * (1.0 - 1e-6), 0.0, literal));
 }
 
 #[test]

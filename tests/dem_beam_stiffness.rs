@@ -21,7 +21,11 @@ const L: f64 = 5e-4;
 const RB: f64 = 2.5e-4;
 
 fn load(xj: Vec3, qi: Quat, qj: Quat) -> (BeamLoad, BeamMaterial) {
-    let params = BeamParams::default();
+    // E^b = 6 GPa (the law is linear in it); the section radius is the rest record's RB.
+    let params = BeamParams {
+        modulus: 6e9,
+        ..BeamParams::default()
+    };
     let mat = BeamMaterial::new(&params);
     let rest = BeamRest {
         length: L,

@@ -87,8 +87,10 @@ fn pull_apart(dt_fraction: f64) -> (f64, f64, f64, f64, u64) {
 #[test]
 fn a_breaking_pair_keeps_kinetic_plus_broken_energy_to_the_verlet_bound() {
     // Fractions of the critical step small enough that the stretch takes several steps
-    // (the critical step of a pair is set by its rotational modes, ~2.5× faster than axial).
-    for f in [0.1, 0.05, 0.025] {
+    // (the critical step of a pair is set by its rotational modes: ~2.5× faster than the
+    // axial one with beam section = particle section, ~4× with the default beam radius
+    // 0.62 r, since the rotational stiffness over the axial one goes as r_b²).
+    for f in [0.05, 0.025, 0.0125] {
         let (e0, k_final, u_b, c, steps) = pull_apart(f);
         assert!(steps > 5, "dt fraction {f}: broke after {steps} steps");
         // The beam held about the threshold energy (it broke just past ε_th).

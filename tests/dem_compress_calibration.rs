@@ -1,6 +1,6 @@
-//! The `calibrated` preset against Table 1 (E = 7.4 ± 0.5 GPa, ν = 0.2) in the compression
+//! The `paper` preset (calibrated beams, the default) against Table 1 (E = 7.4 ± 0.5 GPa, ν = 0.2) in the compression
 //! test on a small tall (1:1:2) random packing, and the stiffness law that separates it from
-//! `table1`. The full study (N = 2,000 and 12,000, strength, seeds) is
+//! `table1-beams`. The full study (N = 2,000 and 12,000, strength, seeds) is
 //! validation/dem/calibration/run.sh, RESULTS.md §7.
 
 use attrition::dem::compress::{
@@ -24,7 +24,7 @@ fn run(preset: Preset) -> (f64, f64) {
 
 #[test]
 fn calibrated_preset_gives_table_1_stiffness_and_table1_the_beam_law_ratio() {
-    let (e_cal, nu_cal) = run(Preset::Calibrated);
+    let (e_cal, nu_cal) = run(Preset::Paper);
     // Table 1's band, not a tolerance of ours: measured 7.72 GPa here (7.45 at N = 2,000,
     // 7.11 at N = 12,000: the small sample is a few % stiffer, the platen layers being a
     // larger share of it).
@@ -36,7 +36,7 @@ fn calibrated_preset_gives_table_1_stiffness_and_table1_the_beam_law_ratio() {
     // rf ∈ [0.5, 1]): table1 / calibrated = 6/10.8 · 2.44 / 0.737 = 1.840. Each end within
     // 1 % gives the ratio within 2 %, plus the sample (fitted on the squat N = 2,000 packing;
     // measured 1.849 on the tall N = 2,000 one, 1.828 here): 3 %.
-    let (e_t1, _) = run(Preset::Table1);
+    let (e_t1, _) = run(Preset::Table1Beams);
     let law = 6.0 / 10.8 * (1.59 + 0.85) / (1.59 * 0.62f64.powi(2) + 0.85 * 0.62f64.powi(4));
     let ratio = e_t1 / e_cal;
     assert!(

@@ -7,13 +7,18 @@
 //! * Energy without damping at the default step (`dt_fraction` = 0.5 of the critical step,
 //!   `ω_max dt = 1`): velocity Verlet conserves a shadow energy `H + O(dt²)`, so the total
 //!   energy fluctuates without drift. Random velocities (all modes excited) gave a largest
-//!   deviation of 4.8 % at the default step; the bound is 6 %, with no drift (mean of the last
-//!   100 steps within 0.5 % of the first 100). Halving the step divides the deviation by
-//!   4 ± 1 (second order).
+//!   deviation of 4.8 % at the default step with beam section = particle section
+//!   (`table1-beams`); the bound is 6 %, with no drift (mean of the last 100 steps within 0.5 %
+//!   of the first 100). The default beams (radius 0.62 r) gave 9.1 % at the same `ω_max dt`:
+//!   their rotational stiffness over the translational one goes as `r_b²`, so the rotational
+//!   modes, which top the spectrum with `table1-beams`, come down among the translational ones
+//!   and more of the kinetic energy sits near `ω_max`, where Verlet's shadow energy departs
+//!   most (∝ (ω dt)²). Bound 12 %. Halving the step divides the deviation by 4 ± 1 (second
+//!   order) with either beams.
 
 mod dem_common;
 
-use attrition::dem::params::DemParams;
+use attrition::dem::params::{DemParams, Preset};
 use attrition::dem::world::DemWorld;
 use dem_common::{block, kick, unbreakable, undamped};
 
@@ -48,9 +53,9 @@ fn momentum_is_conserved_to_round_off_with_damping_and_breaking() {
     assert!(dl < 1e-12, "angular momentum drift {dl:e}");
 }
 
-fn energy_deviation(fraction: f64, steps: usize) -> (f64, f64) {
+fn energy_deviation(base: DemParams, fraction: f64, steps: usize) -> (f64, f64) {
     let s = block(6, 5, 4, 3);
-    let mut params = unbreakable(undamped());
+    let mut params = unbreakable(base);
     params.wall.enabled = false;
     params.time.dt_fraction = fraction;
     let mut w = DemWorld::from_sample(&s, &params).unwrap();
@@ -74,15 +79,26 @@ fn energy_deviation(fraction: f64, steps: usize) -> (f64, f64) {
 #[test]
 fn energy_is_conserved_without_damping_at_the_default_step() {
     assert_eq!(DemParams::default().time.dt_fraction, 0.5);
-    let (dev, drift) = energy_deviation(0.5, 1000);
-    eprintln!("default step: max relative energy deviation {dev:e}, drift {drift:e}");
-    assert!(dev < 6e-2, "energy deviation {dev:e}");
-    assert!(drift.abs() < 5e-3, "energy drift {drift:e}");
-    let (dev2, drift2) = energy_deviation(0.25, 2000);
-    eprintln!("half step: max relative energy deviation {dev2:e}, drift {drift2:e}");
-    let order = dev / dev2;
-    assert!(
-        (3.0..5.0).contains(&order),
-        "deviation ratio {order} for a halved step"
-    );
+    let table1 = || {
+        let mut p = Preset::Table1Beams.params();
+        p.contact = undamped().contact;
+        p.beam.damping_ratio = 0.0;
+        p
+    };
+    for (name, base, bound) in [
+        ("default beams", undamped as fn() -> DemParams, 12e-2),
+        ("table1-beams", table1, 6e-2),
+    ] {
+        let (dev, drift) = energy_deviation(base(), 0.5, 1000);
+        eprintln!("{name}, default step: max relative energy deviation {dev:e}, drift {drift:e}");
+        assert!(dev < bound, "{name}: energy deviation {dev:e}");
+        assert!(drift.abs() < 5e-3, "{name}: energy drift {drift:e}");
+        let (dev2, drift2) = energy_deviation(base(), 0.25, 2000);
+        eprintln!("{name}, half step: max relative energy deviation {dev2:e}, drift {drift2:e}");
+        let order = dev / dev2;
+        assert!(
+            (3.0..5.0).contains(&order),
+            "{name}: deviation ratio {order} for a halved step"
+        );
+    }
 }

@@ -1,4 +1,4 @@
-//! Same input ⇒ identical bytes, whatever the thread count: a bonded block hits the wall (80 m/s) hard
+//! Same input ⇒ identical bytes, whatever the thread count: a bonded block hits the wall (160 m/s) hard
 //! enough to break beams and make contacts; final positions, velocities, orientations and the
 //! broken flags are bit-identical on 1 and 2 threads. The block (2,016 particles, ~14,000
 //! beams, ~5,000 candidate pairs) is larger than every parallel split size (1,024 items), so
@@ -18,7 +18,7 @@ fn run() -> (Vec<u64>, Vec<bool>, usize) {
     }
     let mut w = DemWorld::from_sample(&s, &DemParams::default()).unwrap();
     for v in w.particles.velocity.iter_mut() {
-        *v = Vec3::new(0.0, 0.0, -80.0);
+        *v = Vec3::new(0.0, 0.0, -160.0);
     }
     kick(&mut w, 0.5, 0.0, 9);
     w.run(300);

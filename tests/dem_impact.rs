@@ -67,7 +67,7 @@ fn far_above_fragmentation_the_body_shatters() {
 
 #[test]
 fn fragment_masses_sum_to_one_and_are_sorted() {
-    for (v0, seed) in [(20.0, 5), (60.0, 6), (150.0, 7)] {
+    for (v0, seed) in [(60.0, 5), (100.0, 6), (150.0, 7)] {
         let r = impact(sample(), &DemParams::default(), &ip(v0), seed).unwrap();
         let sum: f64 = r.fragments.iter().sum();
         assert!((sum - 1.0).abs() < 1e-12, "v0 {v0}: sum {sum}");
@@ -83,7 +83,13 @@ fn the_stop_criterion_never_stops_while_the_rebound_goes_on() {
     let dem = DemParams::default();
     for (v0, seed) in [(2.0, 11), (5.0, 12), (20.0, 13), (60.0, 14)] {
         let mut last: Option<DemWorld> = None;
-        let r = impact_with(sample(), &dem, &ip(v0), seed, |w| last = Some(w.clone())).unwrap();
+        let r = impact_with(
+            &attrition::dem::specimen::Specimen::new(sample(), &dem).unwrap(),
+            &ip(v0),
+            seed,
+            |w| last = Some(w.clone()),
+        )
+        .unwrap();
         let mut w = last.unwrap();
         assert_eq!(w.step, r.steps);
         let before = fragments_of(&w).mass_fractions;

@@ -112,9 +112,12 @@ fn balance_closes_below_damage() {
 
 #[test]
 fn balance_closes_with_damage_and_fragmentation() {
+    // Fractions 0.25 and 0.125 of the default beams' critical step are the absolute steps the
+    // bounds were measured at with `table1-beams` (critical step half as long; the error is
+    // Verlet's through the Hertz contacts, set by the absolute step: tests/dem_impact_energy.rs).
     for v0 in [40.0, 300.0] {
-        let a = run(v0, 3, 0.5);
-        let b = run(v0, 3, 0.25);
+        let a = run(v0, 3, 0.25);
+        let b = run(v0, 3, 0.125);
         assert!(a.broken_beams > 10, "v0 {v0}: {} broken", a.broken_beams);
         check_terms(&a);
         let (ea, eb) = (
@@ -123,5 +126,13 @@ fn balance_closes_with_damage_and_fragmentation() {
         );
         assert!(ea < 4e-3, "v0 {v0}: balance error {ea:e} of E0");
         assert!(ea / eb > 2.2, "v0 {v0}: halving dt: {ea:e} -> {eb:e}");
+        // The default step, twice `a`'s: second order allows 4× the bound.
+        let d = run(v0, 3, 0.5);
+        check_terms(&d);
+        let ed = d.energies.balance_error_relative.abs();
+        assert!(
+            ed < 4.0 * 4e-3,
+            "v0 {v0}: default step: balance error {ed:e} of E0"
+        );
     }
 }

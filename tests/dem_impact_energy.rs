@@ -16,6 +16,14 @@
 //!   O(dt²) error through the Hertz contacts (the Hertz energy a beam broken in compression
 //!   leaves behind is booked as `contact_at_break`). Bound: |residual| < 3e-3 E_0 at every
 //!   step (it was 3e-2), and the error falls more than 2.2× when dt halves (below).
+//!
+//! These bounds were measured with beam section = particle section (`table1-beams`), whose
+//! critical step is half the default one (9.7e-8 against 1.9e-7 s on the 12,000 sample): the
+//! error is Verlet's through the Hertz contacts, which the softer default beams leave as they
+//! were, so it is set by the absolute step. The default beams at dt fraction 0.25, 0.125, 0.0625
+//! run the same absolute steps and are held to the same bounds (measured 1.19e-3, 4.2e-4 of
+//! E_0 at the first two); at the default fraction 0.5 (twice the step) second order allows
+//! four times the bound, and 4.4e-3 of E_0 was measured.
 
 use attrition::dem::impact::{impact, ImpactParams, ImpactResult};
 mod dem_common;
@@ -78,7 +86,7 @@ fn energy_balance_closes_without_dissipation_or_breaking() {
 #[test]
 fn breaking_residual_is_small() {
     let s = sample();
-    let r: Vec<f64> = [0.5, 0.25, 0.125]
+    let r: Vec<f64> = [0.25, 0.125, 0.0625]
         .iter()
         .map(|&f| {
             let r = run(&s, &conservative(f), 40.0, 3);
@@ -87,12 +95,20 @@ fn breaking_residual_is_small() {
         })
         .collect();
     assert!(r.iter().all(|x| x.abs() < 3e-3), "{r:?}");
+    // The default step, twice the first: second order allows 4× the bound.
+    let d = run(&s, &conservative(0.5), 40.0, 3);
+    assert!(d.broken_beams > 0);
+    assert!(
+        residual(&d).abs() < 4.0 * 3e-3,
+        "default step: {:e}",
+        residual(&d)
+    );
 }
 
 #[test]
 fn breaking_balance_closes_and_converges() {
     let s = sample();
-    let r: Vec<f64> = [0.5, 0.25]
+    let r: Vec<f64> = [0.25, 0.125]
         .iter()
         .map(|&f| {
             let r = run(&s, &conservative(f), 40.0, 3);

@@ -42,7 +42,12 @@ fn ip(v0: f64, retire: bool) -> ImpactParams {
 fn a_subset_of_everything_steps_like_the_world() {
     let dem = DemParams::default();
     let rot = Quat::from_axis_angle(&Vec3::x_axis(), 0.3);
-    let mut w = impact_world(sample(), &dem, &ip(60.0, true), &rot).unwrap();
+    let mut w = impact_world(
+        &attrition::dem::specimen::Specimen::new(sample(), &dem).unwrap(),
+        &ip(60.0, true),
+        &rot,
+    )
+    .unwrap();
     w.run(300);
     assert!(
         w.bonds.broken_count() > 0,

@@ -6,6 +6,11 @@
 //!   the same estimate over bootstrap resamples of the samples at each velocity.
 //! * `v_a`, the onset of damage: the smallest `v0` at which a first beam breaks, found by
 //!   bisection per sample ([`bisect_threshold`]); mean and standard error over samples.
+//! * `v(1 %)`, a second onset definition: the speed at which one impact abrades 1 % of the
+//!   mass, `1 − m_1st = 0.01`, interpolated per orientation on the grid ([`loss_onset`]).
+//! * Pooling independent packings ([`pool`]): the packings' estimates as draws of one
+//!   random effect, so the error covers the spread between packings.
+//! * The fragment mass distribution ([`log_histogram`]).
 
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
@@ -154,6 +159,108 @@ pub fn ratio_with_error(a: Estimate, b: Estimate) -> Estimate {
     }
 }
 
+/// The onset of mass loss of one orientation: the smallest `v0` at which one impact removes
+/// the fraction `loss` of the body from its largest fragment, `1 − m_1st ≥ loss`, linearly
+/// interpolated in `(ln v0, 1 − m_1st)` between the last grid speed below and the first at or
+/// above it. `None` if the grid never reaches `loss` or starts above it.
+pub fn loss_onset_of(rows: &[ImpactRow], s: u32, loss: f64) -> Option<f64> {
+    let mut r: Vec<&ImpactRow> = rows.iter().filter(|r| r.sample == s).collect();
+    r.sort_by(|a, b| a.v0.total_cmp(&b.v0));
+    let k = r.iter().position(|r| 1.0 - r.m_1st >= loss)?;
+    if k == 0 {
+        return None;
+    }
+    let (a, b) = (r[k - 1], r[k]);
+    let (la, lb) = (1.0 - a.m_1st, 1.0 - b.m_1st);
+    let t = ((loss - la) / (lb - la)).clamp(0.0, 1.0);
+    Some((a.v0.ln() + t * (b.v0.ln() - a.v0.ln())).exp())
+}
+
+/// `v(loss)` over orientations: mean and standard error of [`loss_onset_of`] over the
+/// orientations whose grid brackets it, and the indices of those whose grid does not.
+pub fn loss_onset(rows: &[ImpactRow], loss: f64) -> (Option<Estimate>, Vec<u32>) {
+    let mut samples: Vec<u32> = rows.iter().map(|r| r.sample).collect();
+    samples.sort_unstable();
+    samples.dedup();
+    let mut v = Vec::new();
+    let mut missed = Vec::new();
+    for s in samples {
+        match loss_onset_of(rows, s, loss) {
+            Some(x) => v.push(x),
+            None => missed.push(s),
+        }
+    }
+    (mean_with_error(&v), missed)
+}
+
+/// An estimate pooled over independent packings of the same statistics.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Pooled {
+    /// Mean over the packings.
+    pub value: f64,
+    /// Its uncertainty: `√(max(s², ⟨σ_i²⟩)/P)`, the random-effects error of the mean of `P`
+    /// packing estimates with sample variance `s²` between them and stated errors `σ_i`
+    /// (the spread between packings estimates both sources together; with few packings it is
+    /// itself uncertain, so it is never taken below what the stated errors alone give).
+    pub err: f64,
+    /// `s/√P`, the error from the spread between packings alone.
+    pub err_between: f64,
+    /// `√(⟨σ_i²⟩/P)`, the error from the packings' stated errors alone.
+    pub err_within: f64,
+    /// `s`, the standard deviation between the packings' values.
+    pub spread: f64,
+    /// Number of packings `P`.
+    pub packings: usize,
+}
+
+/// Pools the estimates of independent packings ([`Pooled`]). `None` for an empty list.
+pub fn pool(e: &[Estimate]) -> Option<Pooled> {
+    if e.is_empty() {
+        return None;
+    }
+    let p = e.len() as f64;
+    let values: Vec<f64> = e.iter().map(|x| x.value).collect();
+    let s = std_dev(&values);
+    let within2 = e.iter().map(|x| x.err * x.err).sum::<f64>() / p;
+    Some(Pooled {
+        value: values.iter().sum::<f64>() / p,
+        err: ((s * s).max(within2) / p).sqrt(),
+        err_between: s / p.sqrt(),
+        err_within: (within2 / p).sqrt(),
+        spread: s,
+        packings: e.len(),
+    })
+}
+
+/// A histogram with logarithmic bins: `edges` (ascending, `counts.len() + 1` of them) and the
+/// number of values in `[edges[k], edges[k+1])` (the last bin closed).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LogHistogram {
+    /// Bin edges.
+    pub edges: Vec<f64>,
+    /// Values per bin.
+    pub counts: Vec<usize>,
+}
+
+/// Histogram of the positive `values` in `bins_per_decade` log bins from `lo` to `hi`
+/// (values outside are not counted).
+pub fn log_histogram(values: &[f64], lo: f64, hi: f64, bins_per_decade: usize) -> LogHistogram {
+    let decades = (hi / lo).log10();
+    let n = ((decades * bins_per_decade as f64).ceil() as usize).max(1);
+    let edges: Vec<f64> = (0..=n)
+        .map(|k| lo * 10f64.powf(decades * k as f64 / n as f64))
+        .collect();
+    let mut counts = vec![0; n];
+    for &v in values {
+        if !(v >= lo && v <= hi) {
+            continue;
+        }
+        let k = ((v / lo).log10() / decades * n as f64).floor() as usize;
+        counts[k.min(n - 1)] += 1;
+    }
+    LogHistogram { edges, counts }
+}
+
 /// Sample standard deviation (0 for fewer than two values).
 pub fn std_dev(v: &[f64]) -> f64 {
     if v.len() < 2 {
@@ -265,6 +372,49 @@ mod tests {
         );
         assert!((r.value - 0.75).abs() < 1e-15);
         assert!((r.err - 0.75 * 0.02f64.sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn loss_onset_interpolates_in_log_speed() {
+        let mk = |v0: f64, s: u32, loss: f64| ImpactRow {
+            m_1st: 1.0 - loss,
+            ..row(v0, s, 0.0)
+        };
+        let rows = vec![
+            mk(1.0, 0, 0.0),
+            mk(10.0, 0, 0.005),
+            mk(100.0, 0, 0.015),
+            mk(1.0, 1, 0.02),
+            mk(10.0, 1, 0.03),
+        ];
+        // Orientation 0: halfway from 0.005 to 0.015 is 0.01, at √(10·100) in log speed.
+        let v = loss_onset_of(&rows, 0, 0.01).unwrap();
+        assert!((v - 1000f64.sqrt()).abs() < 1e-9, "{v}");
+        let (e, missed) = loss_onset(&rows, 0.01);
+        assert_eq!(missed, vec![1]);
+        assert!((e.unwrap().value - v).abs() < 1e-12);
+    }
+
+    #[test]
+    fn pooling_covers_the_spread_between_packings() {
+        let e = |value, err| Estimate { value, err };
+        // Three packings that disagree by much more than their stated errors.
+        let p = pool(&[e(200.0, 5.0), e(290.0, 5.0), e(260.0, 5.0)]).unwrap();
+        assert!((p.value - 250.0).abs() < 1e-12);
+        let s = std_dev(&[200.0, 290.0, 260.0]);
+        assert!((p.err - s / 3f64.sqrt()).abs() < 1e-12 && p.err > 5.0);
+        // Three that agree: the stated errors remain.
+        let q = pool(&[e(1.0, 0.3), e(1.0, 0.3), e(1.0, 0.3)]).unwrap();
+        assert!((q.err - 0.3 / 3f64.sqrt()).abs() < 1e-12 && q.err_between == 0.0);
+    }
+
+    #[test]
+    fn log_histogram_counts_each_value_once() {
+        let h = log_histogram(&[1e-4, 2e-4, 1e-2, 0.5, 1.0, 2.0], 1e-4, 1.0, 2);
+        assert_eq!(h.counts.len(), 8);
+        assert_eq!(h.counts.iter().sum::<usize>(), 5);
+        assert_eq!(h.counts[0], 2);
+        assert_eq!(h.counts[7], 2);
     }
 
     #[test]

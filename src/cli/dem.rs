@@ -1,6 +1,7 @@
 //! `attrition dem …`: the bonded-particle DEM: `pack` (make a sample), `check`
 //! (read a sample file back, validate it and print its summary), `compress` (calibration),
-//! `impact` (one impact), `phases` (the single-impact phase diagram).
+//! `impact` (one impact), `phases` (the single-impact phase diagram), `pool` (phase diagrams
+//! of independent packings pooled).
 
 use anyhow::{Context, Result};
 use attrition::dem::pack::{beams::BeamStats, make_sample, PackInfo, PackParams};
@@ -41,6 +42,10 @@ pub enum DemCommand {
     /// Single impacts over a log-spaced v0 grid x orientations and the energy phase diagram
     /// (v_a, v_f); writes phases.csv, phases_summary.json, phases.png.
     Phases(super::dem_phases::PhasesArgs),
+    /// Pool the phase diagrams of independent packings (directories written by `dem
+    /// phases`): v_f, v_a, v_a/v_f and v(1 %) as means over the packings, with errors that
+    /// cover the spread between them; writes DIR/phases_pooled.json.
+    Pool(super::dem_phases::PoolArgs),
 }
 
 /// Options of `attrition dem pack`.
@@ -187,6 +192,7 @@ pub fn run(args: &DemArgs) -> Result<()> {
         DemCommand::Compress(a) => super::dem_compress::run(a),
         DemCommand::Impact(a) => super::dem_impact::run(a),
         DemCommand::Phases(a) => super::dem_phases::run(a),
+        DemCommand::Pool(a) => super::dem_phases::run_pool(a),
     }
 }
 

@@ -11,7 +11,7 @@
 //! `balance_error_relative`, all in J), the cost `particle_steps` and what retirement did
 //! (`retirements`, `retired_particles`, `retired_encounters`, `retired_unwatched`; see
 //! `attrition::dem::retire`), `DIR/params.toml` (the resolved parameters,
-//! seeds included) and with `--vtk` ParaView frames `DIR/vtk/particles_NNNNNN.vtk`,
+//! seeds included, and in `[step]` the step that ran and the critical step) and with `--vtk` ParaView frames `DIR/vtk/particles_NNNNNN.vtk`,
 //! `DIR/vtk/beams_NNNNNN.vtk` every `--vtk-every` steps
 //! (step 0, the set-up, included). Everything is
 //! validated before anything is written.
@@ -21,6 +21,7 @@ use attrition::dem::impact::{fragments_of, impact_with, ImpactParams, ImpactResu
 use attrition::dem::pack::{make_sample, PackParams};
 use attrition::dem::params::{DemParams, Preset};
 use attrition::dem::sample::Sample;
+use attrition::dem::specimen::{Specimen, TimeStep};
 use attrition::dem::world::DemWorld;
 use attrition::error::InputError;
 use attrition::io::vtk::{write_vtk_beams, write_vtk_particles, VtkBeams, VtkParticles};
@@ -49,15 +50,18 @@ pub struct SampleSource {
 /// Where the DEM parameters come from (shared by `dem impact`, `dem phases`, `dem compress`).
 #[derive(Debug, Args, Clone)]
 pub struct DemParamsSource {
-    /// Named starting parameters: table1 (Table 1 with beam section = particle section,
-    /// E^b = 6 GPa; DESIGN.md §4.3) or calibrated (beam.radius_factor = 0.62,
-    /// beam.modulus = 10.8e9, the rest Table 1: reproduces Table 1's E, ν, strength in the
-    /// compression test on a tall sample). Default table1 (or the file's preset = "…").
+    /// Named starting parameters: paper (the default: Table 1 with calibrated beams,
+    /// beam.radius_factor = 0.62, beam.modulus = 10.8e9, which reproduce Table 1's E, ν,
+    /// strength in the compression test; the paper does not give the beam section) or
+    /// table1-beams (beam section = particle section, E^b = 6 GPa: twice as stiff and strong).
+    /// Both break beams by stretching and bending only; the literal rule, in which a shortened
+    /// beam breaks too, is [beam] compression_breaks = true in a --params file. Earlier names:
+    /// calibrated = paper, table1 = table1-beams.
     #[arg(long, value_name = "NAME")]
     pub preset: Option<String>,
     /// DEM parameters (TOML with tables material, beam, contact, wall, time; SI units). The
     /// file overrides exactly the fields it names on top of the preset (--preset, else its
-    /// own top-level preset = "…", else table1); naming two different presets is refused.
+    /// own top-level preset = "…", else paper); naming two different presets is refused.
     /// DIR/params.toml records the resolved values and the preset name.
     #[arg(long)]
     pub params: Option<PathBuf>,
@@ -188,6 +192,8 @@ struct Resolved<'a> {
     sample: String,
     impact: &'a ImpactParams,
     dem: &'a DemParams,
+    /// The step that ran and the critical step.
+    step: TimeStep,
 }
 
 #[derive(Serialize)]
@@ -274,7 +280,8 @@ pub fn run(a: &ImpactArgs) -> Result<()> {
     let vtk_dir = a.out.join("vtk");
     let mut frame_err: Option<OutputError> = None;
     let every = a.vtk_every;
-    let r = impact_with(&sample, &dem, &ip, a.seed, |w| {
+    let spec = Specimen::new(&sample, &dem)?;
+    let r = impact_with(&spec, &ip, a.seed, |w| {
         if a.vtk && frame_err.is_none() && w.step % every == 0 {
             if let Err(e) = write_frame(&vtk_dir, w) {
                 frame_err = Some(e);
@@ -304,6 +311,7 @@ pub fn run(a: &ImpactArgs) -> Result<()> {
             sample: kind,
             impact: &ip,
             dem: &dem,
+            step: spec.time_step(),
         },
     )?;
     let e = &r.energies;

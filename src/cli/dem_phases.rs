@@ -9,20 +9,32 @@
 //!
 //! * `DIR/phases.csv` — one row per grid impact: `v0,sample,m_1st,m_2nd,n_fragments,broken_beams,steps`;
 //! * `DIR/phases_summary.json` — `v_a`, `v_f`, `va_over_vf` (each `{value, err}`), the paper's
-//!   ratio, per-orientation onsets, wall and CPU time, impacts per hour;
+//!   ratio, per-orientation onsets, `v_1pct` (the speed of 1 % mass loss per impact, a second
+//!   onset definition), `n_orientations`, `n_packings`, the step that ran, wall and CPU time,
+//!   impacts per hour;
+//! * `DIR/fragments.csv` — every fragment of every grid impact: `v0,sample,rank,mass`
+//!   (fractions of the body, rank 0 the largest);
+//! * `DIR/fragment_histogram.csv` — the fragment mass distribution above `v_f`, per speed, in
+//!   log bins: `v0,m_lo,m_hi,count,impacts,density` (`density` = count / (impacts · (m_hi −
+//!   m_lo)), fragments per impact per unit mass fraction), and `DIR/fragments.png`;
 //! * `DIR/phases.png` — `⟨m_1st⟩`, `⟨m_2nd⟩` against `v0/v_f` on a log axis, drawn from the
 //!   CSV and the summary alone (`--replot` redraws it without simulating);
-//! * `DIR/params.toml` — the resolved parameters; a rerun into a directory holding another
+//! * `DIR/params.toml` — the resolved parameters and, in `[step]`, the step that ran and the
+//!   critical step (estimated once for the sweep); a rerun into a directory holding another
 //!   sweep's parameters is refused.
 
 use super::dem_impact::{cpu_seconds, SampleSource};
 use anyhow::{bail, Context, Result};
 use attrition::analysis::phases::{
-    fragmentation_velocity, mean_curve, mean_with_error, ratio_with_error, Estimate, ImpactRow,
+    fragmentation_velocity, log_histogram, loss_onset, mean_curve, mean_with_error, pool,
+    ratio_with_error, Estimate, ImpactRow, Pooled,
 };
 use attrition::dem::impact::ImpactParams;
 use attrition::dem::params::DemParams;
-use attrition::dem::phases::{grid_bracket, impact_row, onset_bisection, OnsetRow, PhasesParams};
+use attrition::dem::phases::{
+    grid_bracket, impact_row, onset_bisection, GridImpact, OnsetRow, PhasesParams,
+};
+use attrition::dem::specimen::{Specimen, TimeStep};
 use attrition::io::plot::{Figure, Mark, Panel, Series};
 use attrition::io::{read_csv, write_csv, write_json, write_toml};
 use attrition::sweep::{self, task_path, Shard, Task};
@@ -81,7 +93,12 @@ struct Resolved {
     phases: PhasesParams,
     impact: ImpactParams,
     dem: DemParams,
+    /// The step that ran (estimated once for the sweep).
+    step: TimeStep,
 }
+
+/// The loss per impact that defines the second onset, `v(1 %)`.
+const ONSET_LOSS: f64 = 0.01;
 
 struct GridTask {
     v0: f64,
@@ -115,6 +132,16 @@ struct Summary {
     #[serde(default)]
     v_f_at_grid_edge: bool,
     va_over_vf: Option<Estimate>,
+    /// `v(1 %)`: the speed at which one impact abrades 1 % of the mass (`1 − m_1st = 0.01`),
+    /// interpolated in ln v0 on the grid per orientation; mean ± standard error.
+    #[serde(default)]
+    v_1pct: Option<Estimate>,
+    /// `v(1 %) / v_f`.
+    #[serde(default)]
+    v1pct_over_vf: Option<Estimate>,
+    /// Orientations whose grid does not bracket 1 % loss.
+    #[serde(default)]
+    v_1pct_unbracketed: Vec<u32>,
     paper_va_over_vf: f64,
     paper_va_over_vf_err: f64,
     /// Orientations whose onset was bracketed and bisected.
@@ -123,9 +150,18 @@ struct Summary {
     onset_unbracketed: Vec<u32>,
     impacts: usize,
     onset_impacts: usize,
+    /// Orientations per speed.
+    #[serde(default)]
+    n_orientations: usize,
+    /// Independent packings (one sample file per sweep).
+    #[serde(default)]
+    n_packings: usize,
     particles: usize,
     beams: usize,
     dt: f64,
+    /// The critical step of the sample \[s\].
+    #[serde(default)]
+    dt_critical: f64,
     mean_steps: f64,
     /// Wall time of the impacts run by this invocation (resumed ones excluded) \[s\].
     wall_seconds: f64,
@@ -198,12 +234,17 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         ),
         _ => unreachable!("checked"),
     };
+    super::configure_threads(a.threads)?;
+    let (sample, _) = a.source.load()?;
+    // The critical step once for the whole sweep (rotations do not change it).
+    let spec = Specimen::new(&sample, &dem)?;
     let resolved = Resolved {
         seed: a.seed,
         sample: sample_desc.clone(),
         phases: pp.clone(),
         impact: ip.clone(),
         dem: dem.clone(),
+        step: spec.time_step(),
     };
     let ppath = a.out.join("params.toml");
     if ppath.exists() {
@@ -219,8 +260,6 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
             );
         }
     }
-    super::configure_threads(a.threads)?;
-    let (sample, _) = a.source.load()?;
     write_toml(&ppath, &resolved)?;
 
     let grid = pp.grid();
@@ -244,13 +283,13 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
                 v0: t.v0,
                 ..ip.clone()
             };
-            impact_row(&sample, &dem, &p, a.seed, t.s)
+            impact_row(&spec, &p, a.seed, t.s)
         },
         |_| pb.inc(1),
     )?;
     pb.finish_and_clear();
     let grid_wall = t0.elapsed().as_secs_f64();
-    let rows: Vec<Option<ImpactRow>> = sweep::collect(&a.out, &tasks)?;
+    let rows: Vec<Option<GridImpact>> = sweep::collect(&a.out, &tasks)?;
     let missing = rows.iter().filter(|r| r.is_none()).count();
     eprintln!(
         "grid: {} impacts in this shard ({} resumed, {} run in {:.1} s); {} of {} missing overall",
@@ -265,7 +304,8 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         eprintln!("the grid is incomplete (other shards?): the onset bisection and the summary wait for it");
         return Ok(());
     }
-    let rows: Vec<ImpactRow> = rows.into_iter().flatten().collect();
+    let grid_impacts: Vec<GridImpact> = rows.into_iter().flatten().collect();
+    let rows: Vec<ImpactRow> = grid_impacts.iter().map(|g| g.row).collect();
 
     let mut onset_tasks = Vec::new();
     let mut unbracketed = Vec::new();
@@ -286,7 +326,7 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         a.seed,
         shard,
         |_, t, _| {
-            let r = onset_bisection(&sample, &dem, &ip, a.seed, t.s, t.bracket, pp.va_tolerance)?;
+            let r = onset_bisection(&spec, &ip, a.seed, t.s, t.bracket, pp.va_tolerance)?;
             bisection_impacts.fetch_add(r.impacts as usize, Ordering::Relaxed);
             Ok::<_, attrition::dem::impact::ImpactError>(r)
         },
@@ -314,21 +354,28 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
     }
     let v_a = mean_with_error(&onset.iter().map(OnsetRow::v_a).collect::<Vec<_>>());
     let va_over_vf = v_a.map(|va| ratio_with_error(va, v_f));
-    let w = attrition::dem::world::DemWorld::from_sample(&sample, &dem)?;
+    let (v_1pct, v_1pct_unbracketed) = loss_onset(&rows, ONSET_LOSS);
+    let step = spec.time_step();
     let summary = Summary {
         v_a,
         v_f,
         v_f_at_grid_edge,
         va_over_vf,
+        v_1pct,
+        v1pct_over_vf: v_1pct.map(|v| ratio_with_error(v, v_f)),
+        v_1pct_unbracketed,
         paper_va_over_vf: 0.124,
         paper_va_over_vf_err: 0.004,
         onset,
         onset_unbracketed: unbracketed,
         impacts: rows.len(),
         onset_impacts,
+        n_orientations: pp.samples,
+        n_packings: 1,
         particles: sample.len(),
         beams: sample.beams.len(),
-        dt: w.dt(),
+        dt: step.dt,
+        dt_critical: step.dt_critical,
         mean_steps: rows.iter().map(|r| r.steps as f64).sum::<f64>() / rows.len() as f64,
         wall_seconds,
         cpu_seconds: cpu,
@@ -339,6 +386,7 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         sample: sample_desc,
     };
     write_csv(&a.out.join("phases.csv"), &rows)?;
+    write_fragments(&a.out, &grid_impacts, v_f.value, sample.len())?;
     write_json(&a.out.join("phases_summary.json"), &summary)?;
     plot(&a.out)?;
     let fmt = |e: Option<Estimate>| {
@@ -346,12 +394,19 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
             .unwrap_or_else(|| "n/a (no bracket)".into())
     };
     println!(
-        "v_f = {:.3} ± {:.3} m/s, v_a = {} m/s, v_a/v_f = {} (paper 0.124 ± 0.004); {} impacts + {} \
-         in bisections; {:.1} s wall -> {}",
+        "v_f = {:.3} ± {:.3} m/s, v_a = {} m/s, v_a/v_f = {} (paper 0.124 ± 0.004), v(1 %) = {} \
+         m/s, v(1 %)/v_f = {}; {} orientations; dt = {:.3e} s ({:.2} of the critical {:.3e} s); \
+         {} impacts + {} in bisections; {:.1} s wall -> {}",
         v_f.value,
         v_f.err,
         fmt(v_a),
         fmt(va_over_vf),
+        fmt(v_1pct),
+        fmt(v_1pct.map(|v| ratio_with_error(v, v_f))),
+        pp.samples,
+        step.dt,
+        step.fraction_of_critical,
+        step.dt_critical,
         rows.len(),
         onset_impacts,
         wall_seconds,
@@ -360,8 +415,124 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
     Ok(())
 }
 
-/// Draws `DIR/phases.png` from `DIR/phases.csv` and `DIR/phases_summary.json` alone.
+/// A row of `fragments.csv`.
+#[derive(Debug, Serialize, Deserialize)]
+struct FragmentRow {
+    v0: f64,
+    sample: u32,
+    rank: u32,
+    mass: f64,
+}
+
+/// A row of `fragment_histogram.csv`.
+#[derive(Debug, Serialize, Deserialize)]
+struct HistogramRow {
+    v0: f64,
+    m_lo: f64,
+    m_hi: f64,
+    count: usize,
+    impacts: usize,
+    /// Fragments per impact per unit mass fraction.
+    density: f64,
+}
+
+/// Writes `fragments.csv` (every fragment) and `fragment_histogram.csv` (log bins, 4 per
+/// decade from below one particle's mass, per speed above `v_f`).
+fn write_fragments(dir: &Path, grid: &[GridImpact], v_f: f64, particles: usize) -> Result<()> {
+    let mut all = Vec::new();
+    for g in grid {
+        for (k, &m) in g.fragments.iter().enumerate() {
+            all.push(FragmentRow {
+                v0: g.row.v0,
+                sample: g.row.sample,
+                rank: k as u32,
+                mass: m,
+            });
+        }
+    }
+    all.sort_by(|a, b| {
+        a.v0.total_cmp(&b.v0)
+            .then(a.sample.cmp(&b.sample))
+            .then(a.rank.cmp(&b.rank))
+    });
+    write_csv(&dir.join("fragments.csv"), &all)?;
+    let lo = 10f64.powf((0.5 / particles.max(1) as f64).log10().floor());
+    let mut speeds: Vec<f64> = grid.iter().map(|g| g.row.v0).filter(|&v| v > v_f).collect();
+    speeds.sort_by(f64::total_cmp);
+    speeds.dedup();
+    let mut hist = Vec::new();
+    for v0 in speeds {
+        let at: Vec<&GridImpact> = grid.iter().filter(|g| g.row.v0 == v0).collect();
+        let masses: Vec<f64> = at
+            .iter()
+            .flat_map(|g| g.fragments.iter().copied())
+            .collect();
+        let h = log_histogram(&masses, lo, 1.0, 4);
+        for (k, &count) in h.counts.iter().enumerate() {
+            let (m_lo, m_hi) = (h.edges[k], h.edges[k + 1]);
+            hist.push(HistogramRow {
+                v0,
+                m_lo,
+                m_hi,
+                count,
+                impacts: at.len(),
+                density: count as f64 / (at.len() as f64 * (m_hi - m_lo)),
+            });
+        }
+    }
+    write_csv(&dir.join("fragment_histogram.csv"), &hist)?;
+    Ok(())
+}
+
+/// Draws `DIR/fragments.png` from `DIR/fragment_histogram.csv` alone: the fragment mass
+/// distribution per speed above `v_f`, log–log. Nothing is drawn when it is empty.
+fn plot_fragments(dir: &Path) -> Result<()> {
+    let path = dir.join("fragment_histogram.csv");
+    if !path.exists() {
+        return Ok(());
+    }
+    let rows: Vec<HistogramRow> = read_csv(&path)?;
+    let mut speeds: Vec<f64> = rows.iter().map(|r| r.v0).collect();
+    speeds.dedup();
+    if speeds.is_empty() {
+        return Ok(());
+    }
+    let series: Vec<Series> = speeds
+        .iter()
+        .enumerate()
+        .map(|(k, &v0)| {
+            let pts: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|r| r.v0 == v0 && r.count > 0)
+                .map(|r| ((r.m_lo * r.m_hi).sqrt(), r.density))
+                .collect();
+            Series::line(format!("v0 = {v0:.0} m/s"), pts, k).with_mark(Mark::LinePoints)
+        })
+        .collect();
+    let dens = rows.iter().filter(|r| r.count > 0).map(|r| r.density);
+    let (dmin, dmax) = dens.fold((f64::INFINITY, 0.0f64), |(a, b), d| (a.min(d), b.max(d)));
+    // Three empty decades on top for the legend (upper left), clear of the data.
+    let y_range = (dmax > 0.0).then(|| (dmin / 3.0, dmax * 1e3));
+    let x_lo = rows.iter().map(|r| r.m_lo).fold(f64::INFINITY, f64::min);
+    let panel = Panel {
+        title: "fragment mass distribution above v_f".into(),
+        x_range: Some((x_lo, 1.0)),
+        y_range,
+        x_label: "fragment mass m / M".into(),
+        y_label: "fragments per impact per unit m".into(),
+        series,
+        log_x: true,
+        log_y: true,
+        ..Panel::default()
+    };
+    Figure::new(vec![panel], 1).write_png(&dir.join("fragments.png"))?;
+    Ok(())
+}
+
+/// Draws `DIR/phases.png` from `DIR/phases.csv` and `DIR/phases_summary.json` alone (and
+/// `DIR/fragments.png` from `DIR/fragment_histogram.csv`).
 fn plot(dir: &Path) -> Result<()> {
+    plot_fragments(dir)?;
     let rows: Vec<ImpactRow> = read_csv(&dir.join("phases.csv"))?;
     let sp = dir.join("phases_summary.json");
     let text =
@@ -433,5 +604,133 @@ fn plot(dir: &Path) -> Result<()> {
         ..Panel::default()
     };
     Figure::new(vec![p1, p2], 1).write_png(&dir.join("phases.png"))?;
+    Ok(())
+}
+
+/// Options of `attrition dem pool`.
+#[derive(Debug, Args)]
+pub struct PoolArgs {
+    /// Phase-diagram directories of independent packings (written by `dem phases`), comma
+    /// separated; each must hold a complete phases_summary.json.
+    #[arg(long, value_delimiter = ',', required = true, num_args = 1..)]
+    pub runs: Vec<PathBuf>,
+    /// Output directory (created if missing): DIR/phases_pooled.json.
+    #[arg(long, default_value = "out/dem_pool")]
+    pub out: PathBuf,
+}
+
+/// One packing's estimates in `phases_pooled.json`.
+#[derive(Debug, Serialize)]
+struct PackingRow {
+    run: String,
+    particles: usize,
+    beams: usize,
+    n_orientations: usize,
+    v_f: Estimate,
+    v_a: Option<Estimate>,
+    va_over_vf: Option<Estimate>,
+    v_1pct: Option<Estimate>,
+    v1pct_over_vf: Option<Estimate>,
+}
+
+/// `phases_pooled.json`.
+#[derive(Debug, Serialize)]
+struct PooledSummary {
+    n_packings: usize,
+    /// Orientations per speed in each packing.
+    n_orientations: Vec<usize>,
+    v_f: Option<Pooled>,
+    v_a: Option<Pooled>,
+    va_over_vf: Option<Pooled>,
+    v_1pct: Option<Pooled>,
+    v1pct_over_vf: Option<Pooled>,
+    paper_va_over_vf: f64,
+    paper_va_over_vf_err: f64,
+    /// How `err` is formed (see `attrition::analysis::phases::Pooled`).
+    method: &'static str,
+    packings: Vec<PackingRow>,
+}
+
+/// Runs `attrition dem pool`.
+pub fn run_pool(a: &PoolArgs) -> Result<()> {
+    let mut rows = Vec::new();
+    for dir in &a.runs {
+        let sp = dir.join("phases_summary.json");
+        let text = std::fs::read_to_string(&sp).with_context(|| {
+            format!(
+                "invalid --runs {}: cannot read {} (run `dem phases` into it to completion first)",
+                dir.display(),
+                sp.display()
+            )
+        })?;
+        let s: Summary = serde_json::from_str(&text).with_context(|| {
+            format!(
+                "invalid --runs {}: {} is corrupt",
+                dir.display(),
+                sp.display()
+            )
+        })?;
+        rows.push(PackingRow {
+            run: dir.display().to_string(),
+            particles: s.particles,
+            beams: s.beams,
+            n_orientations: s.n_orientations,
+            v_f: s.v_f,
+            v_a: s.v_a,
+            va_over_vf: s.va_over_vf,
+            v_1pct: s.v_1pct,
+            v1pct_over_vf: s.v1pct_over_vf,
+        });
+    }
+    if let Some(r) = rows.iter().find(|r| r.particles != rows[0].particles) {
+        bail!(attrition::error::InputError::new(
+            "--runs",
+            &r.run,
+            format!(
+                "phase diagrams of samples of one size ({} has {} particles, {} has {})",
+                rows[0].run, rows[0].particles, r.run, r.particles
+            )
+        ));
+    }
+    let all = |f: fn(&PackingRow) -> Option<Estimate>| -> Option<Pooled> {
+        let v: Option<Vec<Estimate>> = rows.iter().map(f).collect();
+        v.and_then(|v| pool(&v))
+    };
+    let summary = PooledSummary {
+        n_packings: rows.len(),
+        n_orientations: rows.iter().map(|r| r.n_orientations).collect(),
+        v_f: all(|r| Some(r.v_f)),
+        v_a: all(|r| r.v_a),
+        va_over_vf: all(|r| r.va_over_vf),
+        v_1pct: all(|r| r.v_1pct),
+        v1pct_over_vf: all(|r| r.v1pct_over_vf),
+        paper_va_over_vf: 0.124,
+        paper_va_over_vf_err: 0.004,
+        method: "mean over packings; err = sqrt(max(s^2, <err_i^2>)/P), s the standard deviation between packings",
+        packings: rows,
+    };
+    std::fs::create_dir_all(&a.out)
+        .with_context(|| format!("cannot create --out {}", a.out.display()))?;
+    write_json(&a.out.join("phases_pooled.json"), &summary)?;
+    let f = |p: Option<Pooled>| {
+        p.map(|p| {
+            format!(
+                "{:.4} ± {:.4} (between packings ± {:.4}, within ± {:.4})",
+                p.value, p.err, p.err_between, p.err_within
+            )
+        })
+        .unwrap_or_else(|| "n/a (missing in some packing)".into())
+    };
+    println!(
+        "{} packings: v_f = {} m/s; v_a = {} m/s; v_a/v_f = {} (paper 0.124 ± 0.004); v(1 %) = {} \
+         m/s; v(1 %)/v_f = {} -> {}",
+        summary.n_packings,
+        f(summary.v_f),
+        f(summary.v_a),
+        f(summary.va_over_vf),
+        f(summary.v_1pct),
+        f(summary.v1pct_over_vf),
+        a.out.join("phases_pooled.json").display()
+    );
     Ok(())
 }

@@ -662,7 +662,11 @@ mod tests {
 
     #[test]
     fn axial_force_is_ea_over_l0_times_elongation() {
-        let mat = BeamMaterial::new(&BeamParams::default());
+        // E^b = 6 GPa (the table1-beams modulus); the beam radius is the rest record's.
+        let mat = BeamMaterial::new(&BeamParams {
+            modulus: 6e9,
+            ..BeamParams::default()
+        });
         let q = Quat::identity();
         let r = Matrix3::identity();
         let end = |x: Vec3| BeamEnd {

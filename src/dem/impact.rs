@@ -75,6 +75,7 @@ use super::hertz::hertz_energy;
 use super::params::DemParams;
 use super::retire::Retired;
 use super::sample::Sample;
+pub use super::specimen::Specimen;
 use super::world::{DemError, DemWorld};
 use crate::error::InputError;
 use crate::math::{Quat, Vec3};
@@ -368,13 +369,12 @@ pub fn uniform_rotation<R: RngExt + ?Sized>(rng: &mut R) -> Quat {
 /// Builds the world of an impact: sample rotated by `rot` about its centre of mass, lowest
 /// sphere `gap · v0 dt` above the wall, every particle at `−v0 ẑ`.
 pub fn impact_world(
-    sample: &Sample,
-    dem: &DemParams,
+    spec: &Specimen,
     ip: &ImpactParams,
     rot: &Quat,
 ) -> Result<DemWorld, ImpactError> {
     ip.validate()?;
-    let mut w = DemWorld::from_sample(sample, dem)?;
+    let mut w = spec.world()?;
     let com = w.particles.centre_of_mass();
     w.particles.rotate_about(com, rot);
     let p = &mut w.particles;
@@ -573,19 +573,19 @@ pub fn stop_check_flags(
     (c, done)
 }
 
-/// Runs one impact of `sample` at `ip.v0` with the orientation drawn from `seed`
+/// Runs one impact of the specimen at `ip.v0` with the orientation drawn from `seed`
 /// (ChaCha8). `observe(world)` is called after set-up and after every step (for VTK frames).
 pub fn impact_with(
-    sample: &Sample,
-    dem: &DemParams,
+    spec: &Specimen,
     ip: &ImpactParams,
     seed: u64,
     mut observe: impl FnMut(&DemWorld),
 ) -> Result<ImpactResult, ImpactError> {
     ip.validate()?;
+    let dem = spec.dem;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let rot = uniform_rotation(&mut rng);
-    let mut w = impact_world(sample, dem, ip, &rot)?;
+    let mut w = impact_world(spec, ip, &rot)?;
     let e0 = w.energies();
     let initial_kinetic = e0.kinetic_translational + e0.kinetic_rotational;
     let initial_total = e0.total();
@@ -776,13 +776,23 @@ pub fn impact_with(
 }
 
 /// [`impact_with`] without an observer.
+pub fn impact_specimen(
+    spec: &Specimen,
+    ip: &ImpactParams,
+    seed: u64,
+) -> Result<ImpactResult, ImpactError> {
+    impact_with(spec, ip, seed, |_| {})
+}
+
+/// One impact of `sample` (its critical step estimated for this impact alone; a sweep makes
+/// one [`Specimen`] and calls [`impact_specimen`]).
 pub fn impact(
     sample: &Sample,
     dem: &DemParams,
     ip: &ImpactParams,
     seed: u64,
 ) -> Result<ImpactResult, ImpactError> {
-    impact_with(sample, dem, ip, seed, |_| {})
+    impact_specimen(&Specimen::new(sample, dem)?, ip, seed)
 }
 
 #[cfg(test)]

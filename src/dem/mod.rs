@@ -29,6 +29,7 @@ pub mod particle;
 pub mod phases;
 pub mod retire;
 pub mod sample;
+pub mod specimen;
 pub mod timestep;
 pub mod verlet;
 pub mod world;

@@ -6,12 +6,16 @@
 //! never stored. [`DemParams::validate`] names the first offending field. A TOML file with
 //! an unknown key is refused by serde (`deny_unknown_fields`).
 //!
-//! **Presets** ([`Preset`]): named starting sets. `table1` is [`DemParams::default`], the
-//! mapping of DESIGN.md §4.3 (beam section = particle section, `E^b` = 6 GPa); `calibrated`
-//! changes only the beams (`radius_factor` 0.62, `E^b` = 10.8 GPa) so that the virtual
-//! compression test on a tall sample reproduces Table 1's E, ν and strength
-//! (validation/dem/RESULTS.md §7). A parameter file overrides the fields it names on top of
-//! the preset ([`DemParams::resolve`]); the resolved set records the preset it started from.
+//! **Defaults** (DESIGN.md §4.3): the `paper` preset, Table 1 with calibrated beams
+//! (`radius_factor` 0.62, `E^b` = 10.8 GPa: the virtual compression test on a tall sample
+//! reproduces Table 1's E, ν and strength, validation/dem/RESULTS.md §7; the paper does not
+//! give the beam section), and the breaking rule with the axial term in stretching only,
+//! `(max(ε,0)/ε_th)² + max(Θ_i,Θ_j)/Θ_th ≥ 1` (the paper: "the breaking condition takes into
+//! account the stretching and shearing of particle contacts"). **Presets** ([`Preset`]):
+//! `paper` ([`DemParams::default`]) and `table1-beams` (beam section = particle section,
+//! `E^b` = 6 GPa). The literal signed rule is `[beam] compression_breaks = true`. A parameter
+//! file overrides the fields it names on top of the preset ([`DemParams::resolve`]); the
+//! resolved set records the preset it started from.
 //!
 //! Effective Hertz modulus of two bodies (Johnson, *Contact Mechanics*, 1985, eq. 4.22):
 //! `1/E* = (1 − ν₁²)/E₁ + (1 − ν₂²)/E₂`.
@@ -21,53 +25,78 @@ use serde::{Deserialize, Serialize};
 
 /// A named starting set of DEM parameters (`--preset`, or `preset = "…"` in a parameter file).
 ///
+/// The presets differ only in the beams' section and modulus; the breaking rule is
+/// [`BeamParams::compression_breaks`] (default `false`, stretching only) in both.
 /// Measured with the compression test (`attrition dem compress`, strain rate 20 s⁻¹, beam
 /// damping 0.1, glued platens, seed 1 unless said; `validation/dem/calibration/run.sh presets
 /// presetsbig`, validation/dem/RESULTS.md §7.6) against
 /// Table 1's E = 7.4 ± 0.5 GPa, ν = 0.2, strength 110 MPa.
+///
+/// Earlier names, still read (old parameter files and `params.toml` records name them):
+/// `calibrated` is `paper`, `table1` is `table1-beams`. A resolved `params.toml` lists every
+/// field, the rule included, so an old record reproduces its run exactly.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
 pub enum Preset {
-    /// Table 1 with DESIGN.md §4.3's mapping: beam section = the particle section
-    /// (`radius_factor` 1), `E^b` = 6 GPa ([`DemParams::default`]). It gives a solid about
-    /// twice as stiff and strong as Table 1's: `attrition dem compress --preset table1
-    /// --particles 2000` (tall 1:1:2 sample) E = 13.8 GPa, ν = 0.091, strength 207 MPa
-    /// (N = 12,000: 13.3 GPa, 0.087, 206 MPa); on the squat impact sample
-    /// (`--sample-shape impact`) 14.7 GPa, 0.053, 228 MPa. Critical step ≈ 9.8e-8 s (below
-    /// the paper's 1e-7 s).
+    /// The default: Table 1 with calibrated beams, `beam.radius_factor` = 0.62,
+    /// `beam.modulus` = 10.8 GPa (the paper does not give the beam section; E ≈ E^b (1.59 rf²
+    /// + 0.85 rf⁴) fixes E, the transverse/axial stiffness ratio ∝ rf² fixes ν), so that the
+    /// model solid has Table 1's macroscopic properties. `attrition dem compress --preset
+    /// paper --particles 2000` (tall 1:1:2 sample) gave, with the literal rule,
+    /// E = 7.45 GPa, ν = 0.199, strength 104 MPa (`--seed 2`: 7.51, 0.199, 109);
+    /// `--particles 12000` 7.11 GPa, 0.192, 105 MPa; the stretching-only rule is in
+    /// validation/dem/RESULTS.md §7.7. Critical step ≈ 1.9e-7 s (the paper ran 1e-7 s).
     #[default]
-    Table1,
-    /// Table 1 except the beams: `beam.radius_factor` = 0.62, `beam.modulus` = 10.8 GPa
-    /// (E ≈ E^b (1.59 rf² + 0.85 rf⁴) fixes E, the transverse/axial stiffness ratio ∝ rf²
-    /// fixes ν). `attrition dem compress --preset calibrated --particles 2000` (tall 1:1:2
-    /// sample) gives E = 7.45 GPa, ν = 0.199, strength 104 MPa (`--seed 2`: 7.51, 0.199, 109);
-    /// `--particles 12000` 7.11 GPa, 0.192, 105 MPa. Critical step ≈ 1.9e-7 s.
-    Calibrated,
+    #[serde(rename = "paper", alias = "calibrated")]
+    Paper,
+    /// Table 1 with DESIGN.md's first mapping: beam section = the particle section
+    /// (`radius_factor` 1), `E^b` = 6 GPa. It gives a solid about twice as stiff and strong as
+    /// Table 1's: `attrition dem compress --preset table1-beams --particles 2000` (tall 1:1:2
+    /// sample, literal rule) E = 13.8 GPa, ν = 0.091, strength 207 MPa (N = 12,000: 13.3 GPa,
+    /// 0.087, 206 MPa); on the squat impact sample (`--sample-shape impact`) 14.7 GPa, 0.053,
+    /// 228 MPa. Critical step ≈ 9.8e-8 s (below the paper's 1e-7 s).
+    #[serde(rename = "table1-beams", alias = "table1")]
+    Table1Beams,
 }
 
 impl Preset {
     /// Every preset, in the order of the help text.
-    pub const ALL: [Preset; 2] = [Preset::Table1, Preset::Calibrated];
+    pub const ALL: [Preset; 2] = [Preset::Paper, Preset::Table1Beams];
 
     /// The name used on the command line and in parameter files.
     pub fn name(self) -> &'static str {
         match self {
-            Preset::Table1 => "table1",
-            Preset::Calibrated => "calibrated",
+            Preset::Paper => "paper",
+            Preset::Table1Beams => "table1-beams",
         }
     }
 
-    /// The preset called `name`; the error names `field`, the value and the allowed names.
+    /// Earlier names still accepted: (alias, preset).
+    const ALIASES: [(&'static str, Preset); 2] = [
+        ("calibrated", Preset::Paper),
+        ("table1", Preset::Table1Beams),
+    ];
+
+    /// The preset called `name` (or an earlier name of it); the error names `field`, the value
+    /// and the allowed names.
     pub fn from_name(field: &str, name: &str) -> Result<Self, InputError> {
         Self::ALL
             .into_iter()
             .find(|p| p.name() == name)
+            .or_else(|| {
+                Self::ALIASES
+                    .into_iter()
+                    .find(|(a, _)| *a == name)
+                    .map(|(_, p)| p)
+            })
             .ok_or_else(|| {
                 let names: Vec<&str> = Self::ALL.iter().map(|p| p.name()).collect();
                 InputError::new(
                     field,
                     name,
-                    format!("must be one of the presets {}", names.join(", ")),
+                    format!(
+                        "must be one of the presets {} (earlier names: calibrated = paper, table1 = table1-beams)",
+                        names.join(", ")
+                    ),
                 )
             })
     }
@@ -75,12 +104,12 @@ impl Preset {
     /// The parameters of the preset (valid by construction).
     pub fn params(self) -> DemParams {
         match self {
-            Preset::Table1 => DemParams::default(),
-            Preset::Calibrated => DemParams {
-                preset: Preset::Calibrated,
+            Preset::Paper => DemParams::default(),
+            Preset::Table1Beams => DemParams {
+                preset: Preset::Table1Beams,
                 beam: BeamParams {
-                    radius_factor: 0.62,
-                    modulus: 10.8e9,
+                    radius_factor: 1.0,
+                    modulus: 6.0e9,
                     ..BeamParams::default()
                 },
                 ..DemParams::default()
@@ -100,7 +129,7 @@ impl std::fmt::Display for Preset {
 #[serde(default, deny_unknown_fields)]
 pub struct DemParams {
     /// The preset the values started from (a record: the values below are what runs).
-    /// Default `table1`. In a parameter file read by [`DemParams::resolve`] it selects the
+    /// Default `paper`. In a parameter file read by [`DemParams::resolve`] it selects the
     /// starting values that the file's other fields override.
     pub preset: Preset,
     /// Particle material (Hertz contacts between particles).
@@ -138,11 +167,13 @@ impl Default for MaterialParams {
 }
 
 /// Euler–Bernoulli beams glueing bonded particles, and their breaking rule
-/// `(ε/ε_th)² + max(Θ_i, Θ_j)/Θ_th ≥ 1`.
+/// `(max(ε, 0)/ε_th)² + max(Θ_i, Θ_j)/Θ_th ≥ 1` (see [`BeamParams::compression_breaks`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct BeamParams {
-    /// Young's modulus of the beam material `E^b` \[Pa\]. Default 6e9 (Table 1). Range: > 0.
+    /// Young's modulus of the beam material `E^b` \[Pa\]. Default 10.8e9, calibrated with
+    /// `radius_factor` so that the solid has Table 1's E, ν, strength (the `paper` preset;
+    /// Table 1's own 6e9 with `radius_factor` 1 is the `table1-beams` preset). Range: > 0.
     pub modulus: f64,
     /// Poisson ratio of the beam material `ν^b`; gives the shear modulus
     /// `G = E^b / (2(1 + ν^b))` of the torsional stiffness `GJ/l0`. The paper is silent;
@@ -150,8 +181,9 @@ pub struct BeamParams {
     pub poisson: f64,
     /// Beam cross-section radius as a multiple of the pair's mean particle radius
     /// `r_b = radius_factor · (r_i + r_j)/2`; the section is the circle of radius `r_b`
-    /// (area `π r_b²`, second moment `π r_b⁴/4`, polar moment `π r_b⁴/2`). Default 1 (beam
-    /// section = particle section, DESIGN.md §4.3). Range: > 0.
+    /// (area `π r_b²`, second moment `π r_b⁴/4`, polar moment `π r_b⁴/2`). Default
+    /// 0.62 (the `paper` preset; 1, beam section = particle section, is `table1-beams`).
+    /// Range: > 0.
     pub radius_factor: f64,
     /// Breaking strain `ε_th` (dimensionless). Default 0.02 (Table 1). Range: > 0.
     pub strain_threshold: f64,
@@ -162,25 +194,26 @@ pub struct BeamParams {
     /// velocity along the chord only (so it conserves linear and angular momentum). The paper
     /// is silent; default 0 (no beam damping). Range: ≥ 0.
     pub damping_ratio: f64,
-    /// Whether compression counts in the breaking rule. `true` (default): the rule as the
-    /// paper writes it, `(ε/ε_th)² + max(Θ_i, Θ_j)/Θ_th ≥ 1` with the signed strain, so a beam
-    /// shortened by `ε_th` breaks (DESIGN.md §4.3). `false`: only elongation counts,
-    /// `(max(ε, 0)/ε_th)² + …`, as in the beam models of Kun and co-workers where compressed
-    /// beams fail only by bending. The paper's `v_a/v_f = 0.124` is much closer to `false`
-    /// (validation/dem/va/RESULTS.md: 0.096 ± 0.025 against 0.029 ± 0.005 at N = 2,000).
+    /// Whether compression counts in the breaking rule. `false` (default, DESIGN.md §4.3):
+    /// only elongation counts, `(max(ε, 0)/ε_th)² + max(Θ_i, Θ_j)/Θ_th ≥ 1`, as the paper
+    /// says ("the breaking condition takes into account the stretching and shearing of
+    /// particle contacts") and as in the beam models of Kun and co-workers, where a shortened
+    /// beam fails only by bending. `true`: the literal signed reading, `(ε/ε_th)² + …`, so a
+    /// beam shortened by `ε_th` breaks too (the earlier default; validation/dem/va/RESULTS.md:
+    /// it is what made `v_a/v_f` four times smaller than the paper's).
     pub compression_breaks: bool,
 }
 
 impl Default for BeamParams {
     fn default() -> Self {
         Self {
-            modulus: 6.0e9,
+            modulus: 10.8e9,
             poisson: 0.3,
-            radius_factor: 1.0,
+            radius_factor: 0.62,
             strain_threshold: 0.02,
             bending_threshold_deg: 3.0,
             damping_ratio: 0.0,
-            compression_breaks: true,
+            compression_breaks: false,
         }
     }
 }
@@ -336,14 +369,14 @@ fn merge(base: &mut toml::Table, over: toml::Table) {
 }
 
 impl DemParams {
-    /// The parameters of the preset called `name` (`table1`, `calibrated`); an unknown name
+    /// The parameters of the preset called `name` (`paper`, `table1-beams`); an unknown name
     /// is an error naming `preset`, the value and the allowed names.
     pub fn preset(name: &str) -> Result<Self, InputError> {
         Ok(Preset::from_name("preset", name)?.params())
     }
 
     /// Parses a TOML parameter file (unknown keys are refused) over the preset it names
-    /// (`preset = "…"`, default `table1`) and validates it. Same as
+    /// (`preset = "…"`, default `paper`) and validates it. Same as
     /// [`resolve`](Self::resolve)`(None, Some(text))`.
     pub fn from_toml_str(text: &str) -> Result<Self, InputError> {
         Self::resolve(None, Some(text))
@@ -351,7 +384,7 @@ impl DemParams {
 
     /// The run's parameters from a preset and a parameter file, both optional:
     /// the starting values are those of the preset (`preset`, else the file's
-    /// `preset = "…"`, else `table1`); the file then overrides exactly the fields it names
+    /// `preset = "…"`, else `paper`); the file then overrides exactly the fields it names
     /// (any depth: `[beam] modulus = 7e9` changes only `beam.modulus`). Naming two different
     /// presets (argument and file) is refused. The result records the preset and is
     /// validated.
@@ -369,7 +402,7 @@ impl DemParams {
                 return Err(InputError::new(
                     "preset",
                     v.to_string(),
-                    "must be a string naming a preset: table1, calibrated",
+                    "must be a string naming a preset: paper, table1-beams",
                 ))
             }
         };
@@ -450,10 +483,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn defaults_are_table_1_and_valid() {
+    fn defaults_are_the_paper_solid_stretching_rule_and_valid() {
         let p = DemParams::default();
         p.validate().unwrap();
-        assert_eq!(p.beam.modulus, 6e9);
+        assert_eq!(p.preset, Preset::Paper);
+        assert_eq!(p.beam.modulus, 10.8e9);
+        assert_eq!(p.beam.radius_factor, 0.62);
+        assert!(!p.beam.compression_breaks);
         assert_eq!(p.beam.strain_threshold, 0.02);
         assert_eq!(p.beam.bending_threshold_deg, 3.0);
         assert_eq!(p.material.modulus, 3e9);
@@ -465,20 +501,29 @@ mod tests {
 
     #[test]
     fn presets_differ_only_in_the_documented_beam_fields() {
-        assert_eq!(DemParams::preset("table1").unwrap(), DemParams::default());
-        let c = DemParams::preset("calibrated").unwrap();
-        c.validate().unwrap();
-        assert_eq!(c.beam.radius_factor, 0.62);
-        assert_eq!(c.beam.modulus, 10.8e9);
-        let mut back = c.clone();
-        back.preset = Preset::Table1;
-        back.beam.radius_factor = 1.0;
-        back.beam.modulus = 6e9;
+        assert_eq!(DemParams::preset("paper").unwrap(), DemParams::default());
+        let t = DemParams::preset("table1-beams").unwrap();
+        t.validate().unwrap();
+        assert_eq!(t.beam.radius_factor, 1.0);
+        assert_eq!(t.beam.modulus, 6e9);
+        assert!(!t.beam.compression_breaks);
+        let mut back = t.clone();
+        back.preset = Preset::Paper;
+        back.beam.radius_factor = 0.62;
+        back.beam.modulus = 10.8e9;
         assert_eq!(back, DemParams::default());
+        // The earlier names still read, as the presets they became.
+        assert_eq!(
+            DemParams::preset("calibrated").unwrap(),
+            DemParams::default()
+        );
+        assert_eq!(DemParams::preset("table1").unwrap(), t);
+        let old: DemParams = toml::from_str("preset = \"table1\"\n").unwrap();
+        assert_eq!(old.preset, Preset::Table1Beams);
         let e = DemParams::preset("table2").unwrap_err();
         let text = e.to_string();
         assert!(
-            text.contains("preset") && text.contains("table2") && text.contains("calibrated"),
+            text.contains("preset") && text.contains("table2") && text.contains("table1-beams"),
             "{text}"
         );
     }
@@ -486,15 +531,15 @@ mod tests {
     #[test]
     fn a_file_overrides_only_the_fields_it_names_over_the_preset() {
         let text = "[beam]\nmodulus = 7e9\n";
-        let p = DemParams::resolve(Some(Preset::Calibrated), Some(text)).unwrap();
-        assert_eq!(p.preset, Preset::Calibrated);
+        let p = DemParams::resolve(Some(Preset::Table1Beams), Some(text)).unwrap();
+        assert_eq!(p.preset, Preset::Table1Beams);
         assert_eq!(p.beam.modulus, 7e9);
-        assert_eq!(p.beam.radius_factor, 0.62);
-        let q = DemParams::from_toml_str("preset = \"calibrated\"\n").unwrap();
-        assert_eq!(q, Preset::Calibrated.params());
-        let e = DemParams::resolve(Some(Preset::Table1), Some("preset = \"calibrated\"\n"))
+        assert_eq!(p.beam.radius_factor, 1.0);
+        let q = DemParams::from_toml_str("preset = \"table1-beams\"\n").unwrap();
+        assert_eq!(q, Preset::Table1Beams.params());
+        let e = DemParams::resolve(Some(Preset::Paper), Some("preset = \"table1-beams\"\n"))
             .unwrap_err();
-        assert!(e.to_string().contains("table1"), "{e}");
+        assert!(e.to_string().contains("paper"), "{e}");
         // A resolved set written out reads back to itself whatever the preset argument.
         let written = toml::to_string(&p).unwrap();
         assert_eq!(DemParams::from_toml_str(&written).unwrap(), p);

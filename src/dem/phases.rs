@@ -12,9 +12,8 @@
 //!
 //! The analysis of the rows (`v_f`, `v_a`, their ratio) lives in [`crate::analysis::phases`].
 
-use super::impact::{impact, ImpactError, ImpactParams};
-use super::params::DemParams;
-use super::sample::Sample;
+use super::impact::{impact_specimen, ImpactError, ImpactParams};
+use super::specimen::Specimen;
 use crate::analysis::phases::ImpactRow;
 use crate::error::InputError;
 use serde::{Deserialize, Serialize};
@@ -113,23 +112,36 @@ pub fn orientation_seed(master: u64, s: usize) -> u64 {
     crate::sweep::task_seed(master, s as u64)
 }
 
-/// One impact of the grid as a `phases.csv` row.
+/// One grid impact: its `phases.csv` row and its fragment masses (fractions of the body,
+/// largest first), kept in the task file for the fragment mass distribution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GridImpact {
+    /// The `phases.csv` row.
+    #[serde(flatten)]
+    pub row: ImpactRow,
+    /// Every fragment's mass as a fraction of the body, largest first.
+    pub fragments: Vec<f64>,
+}
+
+/// One impact of the grid.
 pub fn impact_row(
-    sample: &Sample,
-    dem: &DemParams,
+    spec: &Specimen,
     ip: &ImpactParams,
     master: u64,
     s: usize,
-) -> Result<ImpactRow, ImpactError> {
-    let r = impact(sample, dem, ip, orientation_seed(master, s))?;
-    Ok(ImpactRow {
-        v0: ip.v0,
-        sample: s as u32,
-        m_1st: r.m_1st,
-        m_2nd: r.m_2nd,
-        n_fragments: r.n_fragments as u32,
-        broken_beams: r.broken_beams as u32,
-        steps: r.steps,
+) -> Result<GridImpact, ImpactError> {
+    let r = impact_specimen(spec, ip, orientation_seed(master, s))?;
+    Ok(GridImpact {
+        row: ImpactRow {
+            v0: ip.v0,
+            sample: s as u32,
+            m_1st: r.m_1st,
+            m_2nd: r.m_2nd,
+            n_fragments: r.n_fragments as u32,
+            broken_beams: r.broken_beams as u32,
+            steps: r.steps,
+        },
+        fragments: r.fragments,
     })
 }
 
@@ -156,8 +168,7 @@ impl OnsetRow {
 /// Bisection in `v0` for the first broken beam of orientation `s`, from a bracket known from
 /// the grid: `bracket = (lo, hi)`, `lo` breaks no beam, `hi` breaks at least one. Stops at `hi − lo ≤ tol · hi`.
 pub fn onset_bisection(
-    sample: &Sample,
-    dem: &DemParams,
+    spec: &Specimen,
     ip: &ImpactParams,
     master: u64,
     s: usize,
@@ -174,7 +185,7 @@ pub fn onset_bisection(
             ..ip.clone()
         };
         impacts += 1;
-        if impact(sample, dem, &p, seed)?.broken_beams > 0 {
+        if impact_specimen(spec, &p, seed)?.broken_beams > 0 {
             hi = mid;
         } else {
             lo = mid;

@@ -10,7 +10,9 @@
 //! iteration (Rayleigh quotient) or by Lanczos on the same products (default; far fewer
 //! products when the top of the spectrum is dense). Both estimates increase monotonically
 //! towards `λ_max` (so `dt_crit` is approached from above); the iteration stops when the
-//! estimate changes by less than `tolerance` over 10 iterations.
+//! estimate changes by less than `tolerance` over 10 iterations. An estimate that has not
+//! converged within `max_iterations` is an error ([`CriticalDtError::NotConverged`]), never
+//! used: it lies below `λ_max`, so its step would lie above the real limit.
 //! Hertz contacts are not included: their stiffness `2E*√(R*δ)` grows with the overlap and is
 //! covered by the safety fraction [`super::params::TimeParams::dt_fraction`].
 //!
@@ -81,6 +83,24 @@ pub enum CriticalDtError {
     /// No intact beam: the network has no stiffness (give `time.dt` explicitly).
     #[error("the sample has no intact beam, so its critical time step cannot be estimated; give time.dt explicitly")]
     NoBeams,
+    /// The iteration stopped at `max_iterations` before its tolerance was met. Its estimate
+    /// approaches `λ_max` from below (the step from above), so it is not a safe bound.
+    #[error(
+        "the critical time step estimate did not converge in {iterations} iterations (last \
+         estimate {dt_estimate:e} s, relative change {change:e} over 10 iterations, tolerance \
+         {tolerance:e}); the estimate lies above the true limit, so it is not used: give \
+         time.dt explicitly, well below {dt_estimate:e} s"
+    )]
+    NotConverged {
+        /// Iterations done.
+        iterations: usize,
+        /// `2/√λ` of the last estimate \[s\].
+        dt_estimate: f64,
+        /// Relative change of the estimate over its last 10 iterations.
+        change: f64,
+        /// The tolerance that was not met.
+        tolerance: f64,
+    },
 }
 
 /// Linearised beam network: `(K u)` for translations `u` and rotations `phi`, written into
@@ -322,6 +342,20 @@ pub fn critical_dt(
                 b_prev = b;
             }
         }
+    }
+    if !converged {
+        let k = history.len();
+        let change = if k > 10 {
+            (lambda - history[k - 11]).abs() / lambda
+        } else {
+            f64::INFINITY
+        };
+        return Err(CriticalDtError::NotConverged {
+            iterations: it,
+            dt_estimate: 2.0 / lambda.sqrt(),
+            change,
+            tolerance: params.tolerance,
+        });
     }
     Ok(CriticalDtInfo {
         dt_critical: 2.0 / lambda.sqrt(),

@@ -1,0 +1,78 @@
+//! A sample ready to be hit: the sample, its DEM parameters and its time step, resolved once.
+//!
+//! The critical step `2/√λ_max` of a sample ([`super::timestep`]) does not change when the
+//! body is rotated or translated, so a sweep over orientations and speeds estimates it once
+//! per sample ([`Specimen::new`]) and every impact reuses it
+//! ([`super::impact::impact_specimen`]) instead of running the Lanczos iteration again.
+//! [`TimeStep`] is the record of the step that runs, written into `params.toml`.
+
+use super::params::DemParams;
+use super::sample::Sample;
+use super::timestep::CriticalDtInfo;
+use super::world::{DemError, DemWorld};
+use serde::{Deserialize, Serialize};
+
+/// The step a run uses and where it came from (the `[step]` table of `params.toml`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeStep {
+    /// The step that ran \[s\].
+    pub dt: f64,
+    /// The critical step of the sample's beam network, `2/√λ_max` of `M⁻¹K` \[s\].
+    pub dt_critical: f64,
+    /// `dt / dt_critical`.
+    pub fraction_of_critical: f64,
+    /// Whether `dt` was given (`time.dt`) rather than `time.dt_fraction × dt_critical`.
+    pub given: bool,
+    /// Lanczos iterations of the estimate.
+    pub eigen_iterations: usize,
+}
+
+/// A sample with its parameters and its critical step (estimated once).
+#[derive(Debug, Clone)]
+pub struct Specimen<'a> {
+    /// The body.
+    pub sample: &'a Sample,
+    /// The parameters every impact of it runs with.
+    pub dem: &'a DemParams,
+    /// The critical-step estimate of the sample's intact beam network.
+    pub critical: CriticalDtInfo,
+}
+
+impl<'a> Specimen<'a> {
+    /// Validates `dem` and `sample`, estimates the critical step (an estimate that does not
+    /// converge is an error) and checks `time.dt` against it.
+    pub fn new(sample: &'a Sample, dem: &'a DemParams) -> Result<Self, DemError> {
+        let w = DemWorld::from_sample(sample, dem)?;
+        let critical = w.critical().ok_or(DemError::CriticalDt(
+            super::timestep::CriticalDtError::NoBeams,
+        ))?;
+        Ok(Self {
+            sample,
+            dem,
+            critical,
+        })
+    }
+
+    /// A world at rest in the sample's configuration, with the estimate reused.
+    pub fn world(&self) -> Result<DemWorld, DemError> {
+        DemWorld::from_sample_with_critical(self.sample, self.dem, self.critical)
+    }
+
+    /// The record of the step the impacts of this specimen run with.
+    pub fn time_step(&self) -> TimeStep {
+        let dt_critical = self.critical.dt_critical;
+        let dt = self
+            .dem
+            .time
+            .dt
+            .unwrap_or(self.dem.time.dt_fraction * dt_critical);
+        TimeStep {
+            dt,
+            dt_critical,
+            fraction_of_critical: dt / dt_critical,
+            given: self.dem.time.dt.is_some(),
+            eigen_iterations: self.critical.iterations,
+        }
+    }
+}
