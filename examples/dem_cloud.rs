@@ -7,7 +7,8 @@
 //!
 //! usage: dem_cloud SAMPLE V0 S [EVERY]   (env: RETIRE=0 keeps every fragment simulated,
 //! RF=x sets `retire_fraction`)
-use attrition::dem::impact::{fragment_motions, fragments_of, impact_with, ImpactParams};
+use attrition::dem::fragments::{fragment_motions, fragments_of};
+use attrition::dem::impact::{impact_with, ImpactParams};
 use attrition::dem::params::DemParams;
 use attrition::dem::phases::orientation_seed;
 use attrition::dem::sample::Sample;

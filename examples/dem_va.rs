@@ -154,7 +154,9 @@ fn impact_loop(
     rule: Rule,
     mut observe: impl FnMut(&DemWorld),
 ) -> Outcome {
-    use attrition::dem::impact::{fragments_of, impact_world, stop_check};
+    use attrition::dem::fragments::fragments_of;
+    use attrition::dem::impact::impact_world;
+    use attrition::dem::stop::stop_check;
     use attrition::dem::verlet::{half_kick, half_kick_drift};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let rot = uniform_rotation(&mut rng);
@@ -199,7 +201,12 @@ fn impact_loop(
             .collect();
         if ratios.iter().any(|&r| r >= 1.0) {
             let step = w.step;
-            w.bonds.process_broken(&ratios, step);
+            for (b, &r) in ratios.iter().enumerate() {
+                if r >= 1.0 {
+                    w.bonds
+                        .break_bond(attrition::dem::bond::BondId(b as u32), step);
+                }
+            }
         }
         observe(&w);
         if w.step % p.check_every == 0 {

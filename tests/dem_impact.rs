@@ -14,7 +14,8 @@
 
 mod dem_common;
 
-use attrition::dem::impact::{fragments_of, impact, impact_with, ImpactParams, StopReason};
+use attrition::dem::fragments::fragments_of;
+use attrition::dem::impact::{impact, impact_with, ImpactParams, StopReason};
 use attrition::dem::params::DemParams;
 use attrition::dem::sample::Sample;
 use attrition::dem::world::DemWorld;

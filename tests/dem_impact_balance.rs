@@ -136,3 +136,27 @@ fn balance_closes_with_damage_and_fragmentation() {
         );
     }
 }
+
+#[test]
+fn a_balance_outside_its_bound_is_an_error_not_a_result() {
+    // The same impact as above with a bound below its measured balance error: refused, with
+    // the measured error and the bound in the message.
+    let ok = run(40.0, 3, 0.5);
+    let err = ok.energies.balance_error_relative.abs();
+    let r = impact(
+        sample(),
+        &DemParams::default(),
+        &ImpactParams {
+            v0: 40.0,
+            max_balance_error: 0.5 * err,
+            ..ImpactParams::default()
+        },
+        3,
+    );
+    let e = r.expect_err("a balance error above its bound must fail");
+    let text = e.to_string();
+    assert!(
+        text.contains("unstable") && text.contains("max_balance_error"),
+        "{text}"
+    );
+}

@@ -17,7 +17,8 @@ mod dem_common;
 
 use attrition::dem::bond::BondId;
 use attrition::dem::flight::{contact_clusters, flight_horizon};
-use attrition::dem::impact::{fragment_motions, fragments_of, impact, impact_world, ImpactParams};
+use attrition::dem::fragments::{fragment_motions, fragments_of};
+use attrition::dem::impact::{impact, impact_world, ImpactParams};
 use attrition::dem::lattice::{lattice_sample, LatticeParams};
 use attrition::dem::params::DemParams;
 use attrition::dem::sample::Sample;

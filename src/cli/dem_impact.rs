@@ -17,7 +17,8 @@
 //! validated before anything is written.
 
 use anyhow::{Context, Result};
-use attrition::dem::impact::{fragments_of, impact_with, ImpactParams, ImpactResult};
+use attrition::dem::fragments::fragments_of;
+use attrition::dem::impact::{impact_with, ImpactParams, ImpactResult};
 use attrition::dem::pack::{make_sample, PackParams};
 use attrition::dem::params::{DemParams, Preset};
 use attrition::dem::sample::Sample;
@@ -257,6 +258,9 @@ fn write_frame(dir: &Path, w: &DemWorld) -> Result<(), OutputError> {
     )
 }
 
+/// Seconds of wall time between two progress lines of a long impact.
+const PROGRESS_SECONDS: f64 = 10.0;
+
 /// Runs `attrition dem impact`.
 pub fn run(a: &ImpactArgs) -> Result<()> {
     let ip = ImpactParams {
@@ -281,11 +285,26 @@ pub fn run(a: &ImpactArgs) -> Result<()> {
     let mut frame_err: Option<OutputError> = None;
     let every = a.vtk_every;
     let spec = Specimen::new(&sample, &dem)?;
+    // No run goes silent: a line on stderr every PROGRESS_SECONDS of wall time.
+    let mut last_report = std::time::Instant::now();
     let r = impact_with(&spec, &ip, a.seed, |w| {
         if a.vtk && frame_err.is_none() && w.step % every == 0 {
             if let Err(e) = write_frame(&vtk_dir, w) {
                 frame_err = Some(e);
             }
+        }
+        if w.step % 64 == 0 && last_report.elapsed().as_secs_f64() >= PROGRESS_SECONDS {
+            last_report = std::time::Instant::now();
+            eprintln!(
+                "dem impact: step {} of at most {}, t = {:.4e} s, {} beams broken, {} particles \
+                 simulated, {:.0} s wall",
+                w.step,
+                ip.max_steps,
+                w.time,
+                w.bonds.broken_count(),
+                w.particles.len(),
+                t0.elapsed().as_secs_f64()
+            );
         }
     })?;
     let wall_seconds = t0.elapsed().as_secs_f64();

@@ -12,8 +12,6 @@
 //!   ratio, per-orientation onsets, `v_1pct` (the speed of 1 % mass loss per impact, a second
 //!   onset definition), `n_orientations`, `n_packings`, the step that ran, wall and CPU time,
 //!   impacts per hour;
-//! * `DIR/fragments.csv` — every fragment of every grid impact: `v0,sample,rank,mass`
-//!   (fractions of the body, rank 0 the largest);
 //! * `DIR/fragment_histogram.csv` — the fragment mass distribution above `v_f`, per speed, in
 //!   log bins: `v0,m_lo,m_hi,count,impacts,density` (`density` = count / (impacts · (m_hi −
 //!   m_lo)), fragments per impact per unit mass fraction), and `DIR/fragments.png`;
@@ -415,15 +413,6 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
     Ok(())
 }
 
-/// A row of `fragments.csv`.
-#[derive(Debug, Serialize, Deserialize)]
-struct FragmentRow {
-    v0: f64,
-    sample: u32,
-    rank: u32,
-    mass: f64,
-}
-
 /// A row of `fragment_histogram.csv`.
 #[derive(Debug, Serialize, Deserialize)]
 struct HistogramRow {
@@ -436,26 +425,9 @@ struct HistogramRow {
     density: f64,
 }
 
-/// Writes `fragments.csv` (every fragment) and `fragment_histogram.csv` (log bins, 4 per
-/// decade from below one particle's mass, per speed above `v_f`).
+/// Writes `fragment_histogram.csv` (log bins, 4 per decade from below one particle's mass,
+/// per speed above `v_f`; every fragment of every impact stays in its task file).
 fn write_fragments(dir: &Path, grid: &[GridImpact], v_f: f64, particles: usize) -> Result<()> {
-    let mut all = Vec::new();
-    for g in grid {
-        for (k, &m) in g.fragments.iter().enumerate() {
-            all.push(FragmentRow {
-                v0: g.row.v0,
-                sample: g.row.sample,
-                rank: k as u32,
-                mass: m,
-            });
-        }
-    }
-    all.sort_by(|a, b| {
-        a.v0.total_cmp(&b.v0)
-            .then(a.sample.cmp(&b.sample))
-            .then(a.rank.cmp(&b.rank))
-    });
-    write_csv(&dir.join("fragments.csv"), &all)?;
     let lo = 10f64.powf((0.5 / particles.max(1) as f64).log10().floor());
     let mut speeds: Vec<f64> = grid.iter().map(|g| g.row.v0).filter(|&v| v > v_f).collect();
     speeds.sort_by(f64::total_cmp);

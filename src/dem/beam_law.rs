@@ -22,10 +22,10 @@
 //! the forces are its gradient to first order in the angles (co-rotational small-strain beam:
 //! a rigid motion leaves `ε`, `θ`, `τ` at exactly zero).
 //!
-//! Load ratio (the paper's breaking rule; compression counts, as written, unless
-//! `beam.compression_breaks = false`, which counts `max(ε, 0)`):
-//! `ρ = (ε/ε_th)² + max(Θ_i, Θ_j)/Θ_th`; the beam breaks when `ρ ≥ 1` (bookkeeping in
-//! [`super::bond::BondSet::process_broken`], after LAMMPS BPM's `elastic_forces` returning a
+//! Load ratio (the paper's breaking rule; by default the axial term counts stretching only,
+//! `max(ε, 0)`; `beam.compression_breaks = true` counts the signed strain, as literally written):
+//! `ρ = (max(ε, 0)/ε_th)² + max(Θ_i, Θ_j)/Θ_th`; the beam breaks when `ρ ≥ 1` (bookkeeping in
+//! [`super::bond::BondSet::break_bond`], after LAMMPS BPM's `elastic_forces` returning a
 //! ratio and `process_broken`; Wang, *Granular Matter* 11, 2009).
 
 use crate::math::{Quat, Vec3};

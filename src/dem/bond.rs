@@ -4,10 +4,10 @@
 //! chord `n0 = (x_j − x_i)/l0` in the body frame of **both** particles (`d_i = q_i⁻¹ n0`,
 //! `d_j = q_j⁻¹ n0`) and the initial relative orientation `q_i⁻¹ q_j`, from which the beam
 //! law ([`super::beam_law`]) measures bending and twist. The breaking bookkeeping lives here
-//! and only here ([`BondSet::process_broken`], [`BondSet::break_bond`], after LAMMPS BPM's
-//! `process_broken`): the law returns a load ratio, a beam whose ratio reached 1 is marked
-//! broken at the end of the step (the world then sums the forces again without it, see
-//! [`super::world`]) and never heals.
+//! here ([`BondSet::break_bond`], after LAMMPS BPM's `process_broken`): the law returns a load
+//! ratio, the world marks every intact beam whose ratio reached 1 broken at the end of the
+//! step through `break_bond` (and sums the forces again without it, see [`super::world`]); a
+//! broken beam never heals.
 
 use super::params::BeamParams;
 use super::particle::ParticleSet;
@@ -152,25 +152,9 @@ impl BondSet {
             .map(|k| BondId(l[k].bond))
     }
 
-    /// Breaking bookkeeping, called once after every step with the load ratios the beam law
-    /// returned (one per beam; broken beams' entries are ignored): every intact beam whose
-    /// ratio is ≥ 1 is marked broken at `step`. Returns the newly broken beams in index order.
-    pub fn process_broken(&mut self, ratios: &[f64], step: u64) -> Vec<BondId> {
-        debug_assert_eq!(ratios.len(), self.len());
-        let mut newly = Vec::new();
-        for (b, &r) in ratios.iter().enumerate() {
-            if !self.broken[b] && r >= 1.0 {
-                self.broken[b] = true;
-                self.broken_at[b] = step;
-                newly.push(BondId(b as u32));
-            }
-        }
-        self.n_broken += newly.len();
-        newly
-    }
-
-    /// Marks beam `b` broken by hand (e.g. to cut a residue out of a sample); no effect if it
-    /// already is.
+    /// Marks beam `b` broken at `step` (by the world when its load ratio reached 1, or by hand,
+    /// e.g. to cut a residue out of a sample); no effect if it already is: a broken beam never
+    /// heals and is counted once.
     pub fn break_bond(&mut self, b: BondId, step: u64) {
         let k = b.0 as usize;
         if !self.broken[k] {
@@ -234,20 +218,20 @@ mod tests {
     use super::*;
 
     #[test]
-    fn process_broken_marks_ratio_one_and_never_heals() {
+    fn break_bond_marks_once_and_never_heals() {
         let pos = [Vec3::zeros(), Vec3::x() * 1e-3, Vec3::y() * 1e-3];
         let p = ParticleSet::new(&pos, &[5e-4; 3], 3000.0);
         let mut b = BondSet::new(&[[0, 1], [0, 2], [1, 2]], &p, &BeamParams::default());
         assert_eq!(b.find(2, 0), Some(BondId(1)));
         assert_eq!(b.find(1, 1), None);
-        let newly = b.process_broken(&[0.999_999, 1.0, 2.0], 7);
-        assert_eq!(newly, vec![BondId(1), BondId(2)]);
+        b.break_bond(BondId(1), 7);
+        b.break_bond(BondId(2), 7);
         assert_eq!(b.broken_count(), 2);
         assert_eq!(b.broken_at[1], 7);
-        // A later small ratio does not heal it, and a repeated ratio ≥ 1 does not recount.
-        let newly = b.process_broken(&[0.0, 0.0, 5.0], 8);
-        assert!(newly.is_empty());
+        // Breaking it again neither recounts it nor moves its step.
+        b.break_bond(BondId(2), 8);
         assert!(b.broken[1] && b.broken[2] && !b.broken[0]);
         assert_eq!(b.broken_count(), 2);
+        assert_eq!(b.broken_at[2], 7);
     }
 }

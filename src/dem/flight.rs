@@ -14,8 +14,7 @@
 //! pairs ([`contact_clusters`]): spheres that touch or nearly touch move as one rigid body, as
 //! the unbonded contacts inside a fragment already do.
 
-use super::fragments::Fragments;
-use super::impact::FragmentMotion;
+use super::fragments::{fragment_motions, FragmentMotion, Fragments};
 use super::world::DemWorld;
 use crate::math::{Quat, Vec3};
 use nalgebra::Matrix3;
@@ -353,4 +352,29 @@ pub fn advance_rigidly(
     w.time += t;
     w.refresh();
     true
+}
+
+/// The fast-forward of an impact: when nothing touches the wall and there are at most
+/// [`MAX_CLUSTERS`] clusters of fragments (joined by contacts and pairs within `margin`),
+/// moves every cluster along its rigid flight to `lead` seconds before the first contact that
+/// can start ([`flight_horizon`]), if that is more than `2 lead` away. Returns the time
+/// skipped \[s\] and the change of the total energy it made \[J\], or `None` when it did not
+/// advance.
+pub fn fast_forward(
+    w: &mut DemWorld,
+    frag: &Fragments,
+    margin: f64,
+    lead: f64,
+) -> Option<(f64, f64)> {
+    let cl = contact_clusters(w, frag, margin);
+    if cl.count() > MAX_CLUSTERS {
+        return None;
+    }
+    let m = fragment_motions(w, &cl);
+    let t = flight_horizon(w, &cl, &m, margin)?;
+    if !(t.is_finite() && t > 2.0 * lead) {
+        return None;
+    }
+    let before = w.energies().total();
+    advance_rigidly(w, &cl, &m, margin, t - lead).then(|| (t - lead, w.energies().total() - before))
 }

@@ -1,5 +1,11 @@
 //! Fragments: the connected components of the graph of intact beams (union–find with path
-//! halving and union by size), and their masses as fractions of the body (DESIGN.md §4.6).
+//! halving and union by size), and their masses as fractions of the body (DESIGN.md §4.6);
+//! the fragments of a world and their rigid-body kinematics ([`fragment_motions`]: mass,
+//! centre, velocity, bounding sphere), which the stop criterion, the free flight and the
+//! retirement read.
+
+use super::world::DemWorld;
+use crate::math::Vec3;
 
 /// Disjoint-set forest over `n` elements.
 #[derive(Debug, Clone)]
@@ -105,6 +111,65 @@ impl Fragments {
             .filter(|&i| self.label[i as usize] == 0)
             .collect()
     }
+}
+
+/// The fragments of the world's current beam network.
+pub fn fragments_of(w: &DemWorld) -> Fragments {
+    let intact: Vec<bool> = w.bonds.broken.iter().map(|b| !b).collect();
+    Fragments::find(&w.particles.mass, &w.bonds.pairs, &intact)
+}
+
+/// Rigid-body summary of one fragment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FragmentMotion {
+    /// Mass \[kg\].
+    pub mass: f64,
+    /// Centre of mass \[m\].
+    pub centre: Vec3,
+    /// Centre-of-mass velocity \[m/s\].
+    pub velocity: Vec3,
+    /// Radius of the sphere about the centre of mass that holds every particle of the
+    /// fragment, `max |x_i − x_c| + r_i` \[m\].
+    pub bound: f64,
+    /// Number of particles.
+    pub particles: usize,
+}
+
+impl FragmentMotion {
+    /// Whether the bounding sphere is off the wall (`z_c > bound`): in no orientation can the
+    /// fragment touch the wall.
+    pub fn clear(&self) -> bool {
+        self.centre.z > self.bound
+    }
+}
+
+/// Mass, centre, velocity and bounding radius of every fragment (indexed by fragment label).
+pub fn fragment_motions(w: &DemWorld, f: &Fragments) -> Vec<FragmentMotion> {
+    let zero = FragmentMotion {
+        mass: 0.0,
+        centre: Vec3::zeros(),
+        velocity: Vec3::zeros(),
+        bound: 0.0,
+        particles: 0,
+    };
+    let mut out = vec![zero; f.count()];
+    let p = &w.particles;
+    for i in 0..p.len() {
+        let o = &mut out[f.label[i] as usize];
+        o.mass += p.mass[i];
+        o.centre += p.mass[i] * p.position[i];
+        o.velocity += p.mass[i] * p.velocity[i];
+        o.particles += 1;
+    }
+    for o in &mut out {
+        o.centre /= o.mass;
+        o.velocity /= o.mass;
+    }
+    for i in 0..p.len() {
+        let o = &mut out[f.label[i] as usize];
+        o.bound = o.bound.max((p.position[i] - o.centre).norm() + p.radius[i]);
+    }
+    out
 }
 
 #[cfg(test)]

@@ -13,7 +13,7 @@
 //! * (`Rebound`) every fragment's centre-of-mass velocity points away from the wall
 //!   (`v_z > 0`) and its bounding sphere (about its centre of mass, holding all its particles)
 //!   is off the wall — or a rigid free-flight look-ahead of the fragment
-//!   ([`clears_wall_rigidly`]: constant centre-of-mass velocity, torque-free rotation with its
+//!   ([`super::flight::clears_wall_rigidly`]: constant centre-of-mass velocity, torque-free rotation with its
 //!   angular momentum) shows it rising clear without any sphere coming back within a margin of
 //!   the wall, or
 //! * (`Separated`) there is no Hertz contact left at all (fragments out of contact range of
@@ -24,7 +24,7 @@
 //! nothing left to break, and waiting for a slow one to fly back to the wall (there is no
 //! gravity) could take millions of steps without changing the fragment masses.
 //!
-//! Fragments are the connected components of the intact beams ([`Fragments::find`]). The
+//! Fragments are the connected components of the intact beams ([`super::fragments::Fragments::find`]). The
 //! bounding-sphere clause matters: an oblique hit sets the body spinning (friction μ = 1), and a
 //! body whose centre of mass already rises can still swing a corner back onto the wall; once
 //! the sphere about the centre of mass that holds it is off the wall and rising, no rotation
@@ -68,14 +68,18 @@
 //! own as `fast_forward_change`; the rigid step is exact for the centre of mass, first order
 //! for the rotation). Tested in `tests/dem_impact_energy.rs` and `tests/dem_impact_balance.rs`.
 
-use super::flight::{advance_rigidly, contact_clusters, flight_horizon, MAX_CLUSTERS};
-pub use super::flight::{clears_wall_rigidly, rigid_flight, Flight};
-use super::fragments::Fragments;
+use super::flight::fast_forward;
+use super::fragments::{fragment_motions, fragments_of};
 use super::hertz::hertz_energy;
+use super::neighbor::NO_BOND;
 use super::params::DemParams;
+use super::retire::RetireRule;
 use super::retire::Retired;
 use super::sample::Sample;
 pub use super::specimen::Specimen;
+use super::stop::stop_check_flags;
+pub use super::stop::StopReason;
+use super::timestep::contact_critical_dt;
 use super::world::{DemError, DemWorld};
 use crate::error::InputError;
 use crate::math::{Quat, Vec3};
@@ -94,7 +98,8 @@ pub struct ImpactParams {
     pub gap: f64,
     /// Steps between two checks of the stop criterion. Default 10. Range: ≥ 1.
     pub check_every: u64,
-    /// Steps between two rigid look-aheads of the stop criterion ([`clears_wall_rigidly`]);
+    /// Steps between two rigid look-aheads of the stop criterion
+    /// ([`super::flight::clears_wall_rigidly`]);
     /// a multiple of `check_every` is best. Default 100. Range: ≥ 1.
     pub lookahead_every: u64,
     /// Safety margin of the rigid look-ahead, in mean particle radii (covers the fragments'
@@ -125,6 +130,13 @@ pub struct ImpactParams {
     /// break them), and only while every intact beam of theirs is below this load ratio.
     /// Default 0.5. Range: (0, 1].
     pub retire_load_ratio: f64,
+    /// Largest `|balance_error_relative|` accepted at the end of an impact; above it the run
+    /// is an error ([`ImpactError::Unstable`]), never a result. Measured on stable runs: at
+    /// most 4.8e-3 of `E_0` at the default step (tests/dem_impact_balance.rs), 1.3e-3 at
+    /// 12,000 particles. Default 0.05. During the run the kinetic energy may never exceed
+    /// twice the energy the impact holds (`E_0` plus the Hertz energy released by breaking):
+    /// that is an error at once. Range: (0, 1].
+    pub max_balance_error: f64,
 }
 
 impl Default for ImpactParams {
@@ -142,6 +154,7 @@ impl Default for ImpactParams {
             retire_fraction: 0.25,
             retire_gap: 0.5,
             retire_load_ratio: 0.5,
+            max_balance_error: 0.05,
         }
     }
 }
@@ -149,11 +162,15 @@ impl Default for ImpactParams {
 impl ImpactParams {
     /// Checks every field; the error names the field.
     pub fn validate(&self) -> Result<(), InputError> {
-        if !(self.v0.is_finite() && self.v0 > 0.0) {
+        if !(self.v0.is_finite() && self.v0 >= V0_MIN) {
             return Err(InputError::new(
                 "v0",
                 self.v0,
-                "the impact speed must be a finite number > 0 [m/s]",
+                format!(
+                    "the impact speed must be a finite number >= {V0_MIN} m/s (below it the \
+                     rebound takes millions of steps and nothing can break: the onset of \
+                     damage is near 10 m/s)"
+                ),
             ));
         }
         if !(self.gap.is_finite() && self.gap >= 0.0) {
@@ -196,6 +213,13 @@ impl ImpactParams {
                 "must be in (0, 1]",
             ));
         }
+        if !(self.max_balance_error > 0.0 && self.max_balance_error <= 1.0) {
+            return Err(InputError::new(
+                "max_balance_error",
+                self.max_balance_error,
+                "must be in (0, 1] (a fraction of the initial energy)",
+            ));
+        }
         if !(self.retire_gap.is_finite() && self.retire_gap >= 0.0) {
             return Err(InputError::new(
                 "retire_gap",
@@ -216,6 +240,54 @@ pub enum ImpactError {
     /// The world could not be built.
     #[error(transparent)]
     World(#[from] DemError),
+    /// A given `time.dt` is above the critical step of the Hertz contacts at this speed.
+    #[error(
+        "invalid time.dt = {requested:e} s for v0 = {v0} m/s: above the critical step \
+         {critical:e} s of the stiffest Hertz contact an impact at this speed can make (wall \
+         and sphere pairs, with contact.damping_normal); use time.dt <= {critical:e} s or leave \
+         it out"
+    )]
+    StepAboveContactCritical {
+        /// Impact speed \[m/s\].
+        v0: f64,
+        /// The given step \[s\].
+        requested: f64,
+        /// The contacts' critical step \[s\].
+        critical: f64,
+    },
+    /// The impact is so fast that a sphere crosses a sizeable part of its radius in one step.
+    #[error(
+        "invalid v0 = {v0} m/s: at the step dt = {dt:e} s a sphere would travel {travel:.3} of \
+         the smallest radius {r_min:e} m per step, more than the {max} that resolves a contact; \
+         use v0 <= {v_max:.1} m/s (or a smaller time.dt)",
+        travel = v0 * dt / r_min,
+        max = MAX_TRAVEL_PER_STEP
+    )]
+    TooFast {
+        /// Impact speed \[m/s\].
+        v0: f64,
+        /// The step \[s\].
+        dt: f64,
+        /// Smallest particle radius \[m\].
+        r_min: f64,
+        /// Largest speed allowed at this step \[m/s\].
+        v_max: f64,
+    },
+    /// The integration went unstable: the kinetic energy exceeded what the impact put in, or
+    /// the energy balance did not close within its bound. Nothing is written.
+    #[error(
+        "the impact at v0 = {v0} m/s went unstable at step {step}: {what}; the result is not \
+         written. Lower time.dt_fraction (or time.dt), or check the stiffness and damping \
+         parameters (beam.damping_ratio, material.modulus, wall.modulus)"
+    )]
+    Unstable {
+        /// Impact speed \[m/s\].
+        v0: f64,
+        /// Step at which it was seen.
+        step: u64,
+        /// What was seen.
+        what: String,
+    },
     /// The safety cap on steps was reached before the rebound was complete.
     #[error(
         "the impact at v0 = {v0} m/s did not complete its rebound within max_steps = {steps} \
@@ -234,16 +306,6 @@ pub enum ImpactError {
         /// Fragments at the end.
         fragments: usize,
     },
-}
-
-/// Which branch of the stop criterion ended the run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum StopReason {
-    /// No wall contact, every fragment moving away from the wall.
-    Rebound,
-    /// No contact at all, no fragment moving toward the wall.
-    Separated,
 }
 
 /// Energy account of an impact \[J\].
@@ -366,6 +428,71 @@ pub fn uniform_rotation<R: RngExt + ?Sized>(rng: &mut R) -> Quat {
     Quat::new_normalize(q)
 }
 
+/// Smallest impact speed accepted \[m/s\]: at 1e-3 m/s the Hertz overlap is ~1e-4 of a
+/// radius and the rebound already takes tens of thousands of steps; slower impacts break
+/// nothing (the onset of damage is near 10 m/s) and only cost time.
+pub const V0_MIN: f64 = 1e-3;
+
+/// Largest travel of a sphere in one step at the impact speed, in units of the smallest
+/// radius: `v0 dt ≤ 0.5 r_min`. Beyond it a sphere meets the wall or a neighbour half a radius
+/// deep within one step, where no step resolves the Hertz contact.
+pub const MAX_TRAVEL_PER_STEP: f64 = 0.5;
+
+/// Shortens the world's step to `time.dt_fraction` × the critical step of the stiffest Hertz
+/// contact an impact at `v0` can make ([`contact_critical_dt`]) when that is below the beam
+/// network's, refuses a given `time.dt` above it, and refuses an impact so fast that a sphere
+/// travels more than [`MAX_TRAVEL_PER_STEP`] of its radius in one step.
+fn limit_step_for_contacts(w: &mut DemWorld, dem: &DemParams, v0: f64) -> Result<(), ImpactError> {
+    let p = &w.particles;
+    // The largest overlap of unbonded neighbours at rest (the packing's).
+    let n = &w.neighbors;
+    let overlap0 = (0..n.pairs.len())
+        .filter(|&k| n.bond[k] == NO_BOND)
+        .map(|k| {
+            let [i, j] = n.pairs[k].map(|x| x as usize);
+            p.radius[i] + p.radius[j] - (p.position[j] - p.position[i]).norm()
+        })
+        .fold(0.0f64, f64::max);
+    let mut limit = f64::INFINITY;
+    for i in [p.smallest(), p.largest()] {
+        limit = limit.min(contact_critical_dt(
+            p.mass[i],
+            p.radius[i],
+            dem.wall_effective_modulus(),
+            dem.particle_effective_modulus(),
+            dem.contact.damping_normal,
+            v0,
+            overlap0,
+        ));
+    }
+    match dem.time.dt {
+        Some(dt) if dt > limit => {
+            return Err(ImpactError::StepAboveContactCritical {
+                v0,
+                requested: dt,
+                critical: limit,
+            })
+        }
+        Some(_) => {}
+        None => {
+            let dt = dem.time.dt_fraction * limit;
+            if dt < w.dt() {
+                w.set_dt_unchecked(dt);
+            }
+        }
+    }
+    let r_min = w.particles.radius[w.particles.smallest()];
+    if v0 * w.dt() > MAX_TRAVEL_PER_STEP * r_min {
+        return Err(ImpactError::TooFast {
+            v0,
+            dt: w.dt(),
+            r_min,
+            v_max: MAX_TRAVEL_PER_STEP * r_min / w.dt(),
+        });
+    }
+    Ok(())
+}
+
 /// Builds the world of an impact: sample rotated by `rot` about its centre of mass, lowest
 /// sphere `gap · v0 dt` above the wall, every particle at `−v0 ẑ`.
 pub fn impact_world(
@@ -375,6 +502,7 @@ pub fn impact_world(
 ) -> Result<DemWorld, ImpactError> {
     ip.validate()?;
     let mut w = spec.world()?;
+    limit_step_for_contacts(&mut w, spec.dem, ip.v0)?;
     let com = w.particles.centre_of_mass();
     w.particles.rotate_about(com, rot);
     let p = &mut w.particles;
@@ -408,171 +536,6 @@ fn contact_energy_of(w: &DemWorld, e_star: f64, b: usize) -> f64 {
     }
 }
 
-/// The fragments of the world's current beam network.
-pub fn fragments_of(w: &DemWorld) -> Fragments {
-    let intact: Vec<bool> = w.bonds.broken.iter().map(|b| !b).collect();
-    Fragments::find(&w.particles.mass, &w.bonds.pairs, &intact)
-}
-
-/// Rigid-body summary of one fragment.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FragmentMotion {
-    /// Mass \[kg\].
-    pub mass: f64,
-    /// Centre of mass \[m\].
-    pub centre: Vec3,
-    /// Centre-of-mass velocity \[m/s\].
-    pub velocity: Vec3,
-    /// Radius of the sphere about the centre of mass that holds every particle of the
-    /// fragment, `max |x_i − x_c| + r_i` \[m\].
-    pub bound: f64,
-    /// Number of particles.
-    pub particles: usize,
-}
-
-impl FragmentMotion {
-    /// Whether the bounding sphere is off the wall (`z_c > bound`): in no orientation can the
-    /// fragment touch the wall.
-    pub fn clear(&self) -> bool {
-        self.centre.z > self.bound
-    }
-}
-
-/// Mass, centre, velocity and bounding radius of every fragment (indexed by fragment label).
-pub fn fragment_motions(w: &DemWorld, f: &Fragments) -> Vec<FragmentMotion> {
-    let zero = FragmentMotion {
-        mass: 0.0,
-        centre: Vec3::zeros(),
-        velocity: Vec3::zeros(),
-        bound: 0.0,
-        particles: 0,
-    };
-    let mut out = vec![zero; f.count()];
-    let p = &w.particles;
-    for i in 0..p.len() {
-        let o = &mut out[f.label[i] as usize];
-        o.mass += p.mass[i];
-        o.centre += p.mass[i] * p.position[i];
-        o.velocity += p.mass[i] * p.velocity[i];
-        o.particles += 1;
-    }
-    for o in &mut out {
-        o.centre /= o.mass;
-        o.velocity /= o.mass;
-    }
-    for i in 0..p.len() {
-        let o = &mut out[f.label[i] as usize];
-        o.bound = o.bound.max((p.position[i] - o.centre).norm() + p.radius[i]);
-    }
-    out
-}
-
-/// What the stop criterion sees at one check.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StopCheck {
-    /// Particles touching the wall.
-    pub wall_contacts: usize,
-    /// Hertz contacts between particles.
-    pub contacts: usize,
-    /// Fragments not yet done for `Rebound`: centre-of-mass `v_z ≤ 0` or bounding sphere on
-    /// the wall.
-    pub not_receding: usize,
-    /// Fragments not yet done for `Separated`: `v_z < 0` or bounding sphere on the wall.
-    pub approaching: usize,
-    /// Fragments.
-    pub fragments: usize,
-}
-
-impl StopCheck {
-    /// The branch of the criterion that holds, if any.
-    pub fn reason(&self) -> Option<StopReason> {
-        if self.wall_contacts > 0 {
-            None
-        } else if self.not_receding == 0 {
-            Some(StopReason::Rebound)
-        } else if self.contacts == 0 && self.approaching == 0 {
-            Some(StopReason::Separated)
-        } else {
-            None
-        }
-    }
-}
-
-/// Evaluates the stop criterion on the world's state with fragments `f`. With `lookahead`
-/// (a margin \[m\]), a rising fragment whose bounding sphere still overlaps the wall counts as
-/// clear if [`clears_wall_rigidly`] says it rises off without touching.
-pub fn stop_check(
-    w: &DemWorld,
-    f: &Fragments,
-    wall_contacts: usize,
-    contacts: usize,
-    lookahead: Option<f64>,
-) -> StopCheck {
-    stop_check_flags(
-        w,
-        f,
-        &fragment_motions(w, f),
-        wall_contacts,
-        contacts,
-        lookahead,
-    )
-    .0
-}
-
-/// [`stop_check`] with the fragments' motions `v` ([`fragment_motions`]), and whether each
-/// fragment is done: a single particle off the wall, or a fragment rising with its bounding
-/// sphere off the wall (or predicted to rise off it without touching, with `lookahead`).
-pub fn stop_check_flags(
-    w: &DemWorld,
-    f: &Fragments,
-    v: &[FragmentMotion],
-    wall_contacts: usize,
-    contacts: usize,
-    lookahead: Option<f64>,
-) -> (StopCheck, Vec<bool>) {
-    let mut c = StopCheck {
-        wall_contacts,
-        contacts,
-        not_receding: 0,
-        approaching: 0,
-        fragments: f.count(),
-    };
-    let mut done = vec![false; v.len()];
-    let p = &w.particles;
-    if wall_contacts > 0 {
-        c.not_receding = v.iter().filter(|m| m.velocity.z <= 0.0).count();
-        c.approaching = v.iter().filter(|m| m.velocity.z < 0.0).count();
-    }
-    let mut single_off = vec![false; v.len()];
-    for i in 0..p.len() {
-        let k = f.label[i] as usize;
-        if v[k].particles == 1 {
-            single_off[k] = p.position[i].z > p.radius[i];
-        }
-    }
-    for (k, m) in v.iter().enumerate() {
-        if m.particles == 1 {
-            // A single particle off the wall has nothing left to break.
-            done[k] = single_off[k];
-            continue;
-        }
-        let clear = m.clear()
-            || (m.velocity.z > 0.0
-                && lookahead.is_some_and(|g| clears_wall_rigidly(w, f, m, k as u32, g)));
-        done[k] = m.velocity.z > 0.0 && clear;
-        if wall_contacts > 0 {
-            continue;
-        }
-        if m.velocity.z <= 0.0 || !clear {
-            c.not_receding += 1;
-        }
-        if m.velocity.z < 0.0 || !clear {
-            c.approaching += 1;
-        }
-    }
-    (c, done)
-}
-
 /// Runs one impact of the specimen at `ip.v0` with the orientation drawn from `seed`
 /// (ChaCha8). `observe(world)` is called after set-up and after every step (for VTK frames).
 pub fn impact_with(
@@ -602,9 +565,26 @@ pub fn impact_with(
     let mut ret: Option<Retired> = None;
     let mut particle_steps = 0u64;
     let mut last_break = 0u64;
-    let retire_gap = ip.retire_gap * mean_r;
+    let rule = RetireRule {
+        fraction: ip.retire_fraction,
+        gap: ip.retire_gap * mean_r,
+        load_ratio: ip.retire_load_ratio,
+    };
+    let mut last = (0usize, 0usize);
     let reason = loop {
+        if w.step >= ip.max_steps {
+            let m = fragment_motions(&w, &frag);
+            let (c, _) = stop_check_flags(&w, &frag, &m, last.0, last.1, None);
+            return Err(ImpactError::StepCap {
+                v0: ip.v0,
+                steps: w.step,
+                wall_contacts: c.wall_contacts,
+                approaching: c.not_receding,
+                fragments: c.fragments,
+            });
+        }
         let info = w.step();
+        last = (info.wall_contacts, info.contacts);
         particle_steps += w.particles.len() as u64;
         if !info.newly_broken.is_empty() {
             last_break = w.step;
@@ -615,6 +595,20 @@ pub fn impact_with(
         }
         observe(&w);
         if w.step % ip.check_every == 0 {
+            let (kt, kr) = w.particles.kinetic_energy();
+            let held = initial_total + contact_at_break;
+            let ke = kt + kr;
+            if ke.is_nan() || ke > 2.0 * held {
+                return Err(ImpactError::Unstable {
+                    v0: ip.v0,
+                    step: w.step,
+                    what: format!(
+                        "kinetic energy {:.3e} J exceeds twice the {:.3e} J the impact holds",
+                        kt + kr,
+                        held
+                    ),
+                });
+            }
             if info.broken_total != frag_broken {
                 frag = fragments_of(&w);
                 frag_broken = info.broken_total;
@@ -633,45 +627,11 @@ pub fn impact_with(
                     r.watch(&w);
                 }
             }
-            // Retire the fragments that have flown off (`retire`): whole clusters of
-            // fragments within `retire_gap` of each other, all of them done.
-            // Only once the body has stopped cracking: no beam broke since the last
-            // look-ahead (and, below, every beam of a retiring cluster below
-            // `retire_load_ratio`).
+            // Retire the fragments that have flown off, once the body has stopped cracking:
+            // no beam broke since the last look-ahead ([`super::retire::choose`]).
             let quiet = last_break + ip.lookahead_every <= w.step;
-            if ip.retire && quiet && look.is_some() && frag.count() > 1 {
-                let cl = contact_clusters(&w, &frag, retire_gap);
-                let mut cluster_done = vec![true; cl.count()];
-                for (i, &l) in frag.label.iter().enumerate() {
-                    if !done[l as usize] {
-                        cluster_done[cl.label[i] as usize] = false;
-                    }
-                }
-                let ratios = w.load_ratios();
-                for (b, &[i, _]) in w.bonds.pairs.iter().enumerate() {
-                    if !w.bonds.broken[b] && ratios[b] >= ip.retire_load_ratio {
-                        cluster_done[cl.label[i as usize] as usize] = false;
-                    }
-                }
-                // Singles retire only once rising (one falling back may hit a fragment).
-                for (i, &l) in frag.label.iter().enumerate() {
-                    if m[l as usize].particles == 1 && m[l as usize].velocity.z <= 0.0 {
-                        cluster_done[cl.label[i] as usize] = false;
-                    }
-                }
-                let mut go = vec![false; frag.count()];
-                for (i, &l) in frag.label.iter().enumerate() {
-                    go[l as usize] = cluster_done[cl.label[i] as usize];
-                }
-                let n_go: usize = (0..frag.count())
-                    .filter(|&k| go[k])
-                    .map(|k| m[k].particles)
-                    .sum();
-                let left = cluster_done.iter().filter(|&&g| !g).count();
-                if n_go > 0
-                    && left > 0
-                    && (n_go as f64 >= ip.retire_fraction * w.particles.len() as f64 || left == 1)
-                {
+            if ip.retire && quiet && look.is_some() {
+                if let Some(go) = super::retire::choose(&w, &frag, &m, &done, &rule) {
                     ret.get_or_insert_with(|| Retired::new(&w))
                         .retire(&mut w, &frag, &m, &go);
                     frag = fragments_of(&w);
@@ -680,34 +640,14 @@ pub fn impact_with(
                     continue;
                 }
             }
-            // Free flight toward a later contact: when nothing touches the wall, move every
-            // cluster (fragments and the fragments they touch) rigidly to `ff_lead` steps
-            // before the first contact that can start ([`flight_horizon`]).
+            // Free flight toward a later contact ([`fast_forward`]).
             if ip.fast_forward && look.is_some() && c.wall_contacts == 0 {
-                let cl = contact_clusters(&w, &frag, margin);
-                if cl.count() <= MAX_CLUSTERS {
-                    let m = fragment_motions(&w, &cl);
-                    let lead = ip.fast_forward_lead as f64 * w.dt();
-                    if let Some(t) = flight_horizon(&w, &cl, &m, margin) {
-                        if t.is_finite() && t > 2.0 * lead {
-                            let before = w.energies().total();
-                            if advance_rigidly(&mut w, &cl, &m, margin, t - lead) {
-                                skipped += t - lead;
-                                ff_change += w.energies().total() - before;
-                                observe(&w);
-                            }
-                        }
-                    }
+                let lead = ip.fast_forward_lead as f64 * w.dt();
+                if let Some((t, de)) = fast_forward(&mut w, &frag, margin, lead) {
+                    skipped += t;
+                    ff_change += de;
+                    observe(&w);
                 }
-            }
-            if w.step >= ip.max_steps {
-                return Err(ImpactError::StepCap {
-                    v0: ip.v0,
-                    steps: w.step,
-                    wall_contacts: c.wall_contacts,
-                    approaching: c.not_receding,
-                    fragments: c.fragments,
-                });
             }
         }
     };
@@ -735,6 +675,18 @@ pub fn impact_with(
     let q = rot.into_inner();
     let balance_error = initial_total + contact_at_break
         - (final_kinetic + elastic_left + broken_energy + d.total());
+    let relative = balance_error / initial_total;
+    if relative.is_nan() || relative.abs() > ip.max_balance_error {
+        return Err(ImpactError::Unstable {
+            v0: ip.v0,
+            step: w.step,
+            what: format!(
+                "the energy balance error is {relative:.3e} of the initial energy, above \
+                 max_balance_error = {}",
+                ip.max_balance_error
+            ),
+        });
+    }
     Ok(ImpactResult {
         v0: ip.v0,
         m_1st: frag.m_1st(),
@@ -757,7 +709,7 @@ pub fn impact_with(
             dissipated_beam_damping: d.beam_damping,
             fast_forward_change: ff_change,
             balance_error,
-            balance_error_relative: balance_error / initial_total,
+            balance_error_relative: relative,
         },
         restitution: vz_com / ip.v0,
         steps: w.step,
@@ -816,29 +768,5 @@ mod tests {
         let (m1, m2) = (m1 / n as f64, m2 / n as f64);
         assert!(m1.abs() < 0.01, "{m1}");
         assert!((m2 - 1.0 / 3.0).abs() < 0.01, "{m2}");
-    }
-
-    #[test]
-    fn stop_reasons() {
-        let c = StopCheck {
-            wall_contacts: 1,
-            contacts: 0,
-            not_receding: 0,
-            approaching: 0,
-            fragments: 1,
-        };
-        assert_eq!(c.reason(), None);
-        let c = StopCheck {
-            wall_contacts: 0,
-            ..c
-        };
-        assert_eq!(c.reason(), Some(StopReason::Rebound));
-        let c = StopCheck {
-            not_receding: 1,
-            ..c
-        };
-        assert_eq!(c.reason(), Some(StopReason::Separated));
-        let c = StopCheck { contacts: 3, ..c };
-        assert_eq!(c.reason(), None);
     }
 }

@@ -3,18 +3,26 @@
 //!
 //! SI units throughout (m, kg, s, Pa, J).
 //!
-//! * [`sample`]: the packed and bonded body (input contract);
-//! * [`params`]: `DemParams` (material, beam, contact, wall, time), validation, TOML;
-//! * [`particle`], [`bond`]: the owning sets (structure of arrays), breaking bookkeeping;
-//! * [`beam_law`], [`hertz`]: the pair laws (pure functions);
-//! * [`neighbor`]: cell list with skin; [`verlet`]: the two integration halves;
-//! * [`world`]: `DemWorld::step()`; [`timestep`]: the critical step estimate;
-//! * [`compress`]: the virtual uniaxial compression test (calibration);
-//! * [`lattice`]: a deterministic lattice sample for tests, benches and calibration until
-//!   the random packing is available.
+//! The modules by layer (each imports only from its own layer or those below it):
+//!
+//! * **solid** — [`sample`]: the packed and bonded body (input contract, validation);
+//!   [`pack`]: random packing; [`delaunay`]: the beam network; [`lattice`]: deterministic
+//!   lattice samples for tests and benches; [`params`]: `DemParams` (material, beam, contact,
+//!   wall, time, presets), validation, TOML;
+//! * **dynamics** — [`particle`], [`bond`]: the owning sets (structure of arrays), breaking
+//!   bookkeeping; [`cells`]: the cell list; [`beam_law`], [`hertz`]: the pair laws (pure functions); [`neighbor`]: cell
+//!   list with skin; [`verlet`]: the two integration halves; [`world`]: `DemWorld::step()`,
+//!   energies and the measured dissipation; [`timestep`]: the critical step estimate;
+//! * **one impact** — [`specimen`]: a sample with its critical step, estimated once;
+//!   [`fragments`]: connected components and their rigid-body kinematics; [`stop`]: the stop
+//!   criterion; [`flight`]: rigid free flight (look-ahead, fast-forward); [`retire`]: retiring
+//!   the fragments that have flown off; [`impact`]: the impact itself;
+//! * **studies** — [`phases`]: the single-impact phase diagram; [`compress`]: the virtual
+//!   uniaxial compression test (calibration).
 
 pub mod beam_law;
 pub mod bond;
+pub mod cells;
 pub mod compress;
 pub mod delaunay;
 pub mod flight;
@@ -30,6 +38,7 @@ pub mod phases;
 pub mod retire;
 pub mod sample;
 pub mod specimen;
+pub mod stop;
 pub mod timestep;
 pub mod verlet;
 pub mod world;

@@ -9,6 +9,7 @@
 //! number of threads.
 
 use super::bond::BondSet;
+use super::cells::CellList;
 use crate::math::Vec3;
 use rayon::prelude::*;
 
@@ -102,91 +103,23 @@ impl NeighborList {
             return;
         }
         let r_max = r.iter().cloned().fold(0.0, f64::max);
-        // Bounds over the finite centres only (a blown-up run must not panic here; its
-        // non-finite particles land in cell 0 and find no partner).
-        let mut lo = Vec3::repeat(f64::INFINITY);
-        let mut hi = Vec3::repeat(f64::NEG_INFINITY);
-        for p in x.iter().filter(|p| p.iter().all(|v| v.is_finite())) {
-            lo = lo.inf(p);
-            hi = hi.sup(p);
-        }
-        if !(lo.iter().all(|v| v.is_finite()) && hi.iter().all(|v| v.is_finite())) {
-            lo = Vec3::zeros();
-            hi = Vec3::zeros();
-        }
-        let ext = hi - lo;
-        let mut h = 2.0 * r_max + self.skin;
-        // Keep the grid at most ~2 cells per particle (fragments flying apart).
-        let cells_for = |h: f64| -> [usize; 3] {
-            [
-                (ext.x / h).floor() as usize + 1,
-                (ext.y / h).floor() as usize + 1,
-                (ext.z / h).floor() as usize + 1,
-            ]
-        };
-        let mut dims = cells_for(h);
-        while (dims[0] * dims[1] * dims[2]) > 2 * n + 64 {
-            h *= 1.26;
-            dims = cells_for(h);
-        }
-        let cell_of = |p: &Vec3| -> [usize; 3] {
-            [
-                (((p.x - lo.x) / h) as usize).min(dims[0] - 1),
-                (((p.y - lo.y) / h) as usize).min(dims[1] - 1),
-                (((p.z - lo.z) / h) as usize).min(dims[2] - 1),
-            ]
-        };
-        let flat = |c: [usize; 3]| (c[2] * dims[1] + c[1]) * dims[0] + c[0];
-        let nc = dims[0] * dims[1] * dims[2];
-        let cell: Vec<usize> = x.iter().map(|p| flat(cell_of(p))).collect();
-        let mut start = vec![0u32; nc + 1];
-        for &c in &cell {
-            start[c + 1] += 1;
-        }
-        for k in 0..nc {
-            start[k + 1] += start[k];
-        }
-        let mut fill = start.clone();
-        let mut members = vec![0u32; n];
-        for (i, &c) in cell.iter().enumerate() {
-            members[fill[c] as usize] = i as u32;
-            fill[c] += 1;
-        }
+        // Over the finite centres only (a blown-up run must not panic here: its non-finite
+        // particles land in cell 0 and find no partner); at most ~2 cells per particle.
+        let cells = CellList::build_around(x, 2.0 * r_max + self.skin, 2 * n + 64);
         let skin = self.skin;
         let per: Vec<Vec<u32>> = (0..n)
             .into_par_iter()
             .with_min_len(256)
             .map(|i| {
-                let c = cell_of(&x[i]);
                 let mut js = Vec::new();
-                for dz in -1i64..=1 {
-                    let z = c[2] as i64 + dz;
-                    if z < 0 || z >= dims[2] as i64 {
-                        continue;
-                    }
-                    for dy in -1i64..=1 {
-                        let y = c[1] as i64 + dy;
-                        if y < 0 || y >= dims[1] as i64 {
-                            continue;
-                        }
-                        for dx in -1i64..=1 {
-                            let xx = c[0] as i64 + dx;
-                            if xx < 0 || xx >= dims[0] as i64 {
-                                continue;
-                            }
-                            let k = flat([xx as usize, y as usize, z as usize]);
-                            for &j in &members[start[k] as usize..start[k + 1] as usize] {
-                                if (j as usize) <= i {
-                                    continue;
-                                }
-                                let cut = r[i] + r[j as usize] + skin;
-                                if (x[j as usize] - x[i]).norm_squared() < cut * cut {
-                                    js.push(j);
-                                }
-                            }
+                cells.for_each_near(&x[i], |j| {
+                    if j > i {
+                        let cut = r[i] + r[j] + skin;
+                        if (x[j] - x[i]).norm_squared() < cut * cut {
+                            js.push(j as u32);
                         }
                     }
-                }
+                });
                 js.sort_unstable();
                 js
             })

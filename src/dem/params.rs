@@ -38,8 +38,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum Preset {
     /// The default: Table 1 with calibrated beams, `beam.radius_factor` = 0.62,
-    /// `beam.modulus` = 10.8 GPa (the paper does not give the beam section; E ≈ E^b (1.59 rf²
-    /// + 0.85 rf⁴) fixes E, the transverse/axial stiffness ratio ∝ rf² fixes ν), so that the
+    /// `beam.modulus` = 10.8 GPa (the paper does not give the beam section;
+    /// `E ≈ E^b (1.59 rf² + 0.85 rf⁴)` fixes E, the transverse/axial stiffness ratio ∝ rf² fixes
+    /// ν), so that the
     /// model solid has Table 1's macroscopic properties. `attrition dem compress --preset
     /// paper --particles 2000` (tall 1:1:2 sample) gave, with the literal rule,
     /// E = 7.45 GPa, ν = 0.199, strength 104 MPa (`--seed 2`: 7.51, 0.199, 109);

@@ -9,10 +9,6 @@
 use crate::math::{Quat, Vec3};
 use nalgebra::Matrix3;
 
-/// Index of a particle in a [`ParticleSet`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct ParticleId(pub u32);
-
 /// Packed copy of one particle's centre and orientation quaternion
 /// (`x, y, z, w, q_x, q_y, q_z, 0`), 64 bytes on one cache line, refreshed after every drift:
 /// what the beam law reads for each beam end (it rotates the body-frame beam directions by the
@@ -92,6 +88,20 @@ impl ParticleSet {
     /// Whether the set is empty.
     pub fn is_empty(&self) -> bool {
         self.position.is_empty()
+    }
+
+    /// Index of the smallest particle (the first of the smallest radius; 0 if empty).
+    pub fn smallest(&self) -> usize {
+        (0..self.len())
+            .min_by(|&a, &b| self.radius[a].total_cmp(&self.radius[b]))
+            .unwrap_or(0)
+    }
+
+    /// Index of the largest particle (the first of the largest radius; 0 if empty).
+    pub fn largest(&self) -> usize {
+        (0..self.len())
+            .max_by(|&a, &b| self.radius[a].total_cmp(&self.radius[b]).then(b.cmp(&a)))
+            .unwrap_or(0)
     }
 
     /// Moment of inertia `(2/5) m r²` of particle `i` \[kg m²\].

@@ -7,7 +7,7 @@
 //! few chipped spheres beside it. Simulating the 2,000 or 12,000 spheres for that tail cost
 //! 25,000–100,000 full steps. Instead, a fragment that is *done* — a single sphere off the
 //! wall, or a fragment rising with its bounding sphere off the wall or predicted by the rigid
-//! look-ahead to rise off it ([`super::impact::stop_check_flags`]) — is **retired** together
+//! look-ahead to rise off it ([`super::stop::stop_check_flags`]) — is **retired** together
 //! with every fragment within `retire_gap` mean radii of it (its cluster,
 //! [`super::flight::contact_clusters`]), if they are all done: the run goes on in a
 //! world of the particles left ([`DemWorld::subset`]) and the retired ones keep the state they
@@ -32,8 +32,9 @@
 //! fragment).
 
 use super::bond::BondId;
+use super::flight::contact_clusters;
+use super::fragments::FragmentMotion;
 use super::fragments::Fragments;
-use super::impact::FragmentMotion;
 use super::world::{DemWorld, Dissipation, Energies};
 use crate::math::Vec3;
 
@@ -232,4 +233,64 @@ pub struct Finished {
     pub encounters: usize,
     /// [`Retired::unwatched`].
     pub unwatched: usize,
+}
+
+/// When fragments retire (the `retire_*` settings of [`super::impact::ImpactParams`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RetireRule {
+    /// Retire when the fragments that may go hold at least this fraction of the particles
+    /// still simulated (or the rest would be a single cluster).
+    pub fraction: f64,
+    /// Fragments within this gap of each other retire together or not at all \[m\].
+    pub gap: f64,
+    /// Every intact beam of a retiring cluster must be below this load ratio.
+    pub load_ratio: f64,
+}
+
+/// The fragments of `w` to retire now (indexed by fragment label), or `None`: whole clusters
+/// of fragments within `rule.gap` of each other ([`contact_clusters`]), every fragment of them
+/// done (`done`, from the stop criterion), every intact beam in them below
+/// `rule.load_ratio`, single particles rising; and only if they hold at least `rule.fraction`
+/// of the simulated particles or what is left is one cluster, and something is left. The
+/// caller checks that no beam broke since the last look-ahead.
+pub fn choose(
+    w: &DemWorld,
+    frag: &Fragments,
+    m: &[FragmentMotion],
+    done: &[bool],
+    rule: &RetireRule,
+) -> Option<Vec<bool>> {
+    if frag.count() <= 1 {
+        return None;
+    }
+    let cl = contact_clusters(w, frag, rule.gap);
+    let mut cluster_done = vec![true; cl.count()];
+    for (i, &l) in frag.label.iter().enumerate() {
+        if !done[l as usize] {
+            cluster_done[cl.label[i] as usize] = false;
+        }
+    }
+    let ratios = w.load_ratios();
+    for (b, &[i, _]) in w.bonds.pairs.iter().enumerate() {
+        if !w.bonds.broken[b] && ratios[b] >= rule.load_ratio {
+            cluster_done[cl.label[i as usize] as usize] = false;
+        }
+    }
+    // Singles retire only once rising (one falling back may hit a fragment).
+    for (i, &l) in frag.label.iter().enumerate() {
+        if m[l as usize].particles == 1 && m[l as usize].velocity.z <= 0.0 {
+            cluster_done[cl.label[i] as usize] = false;
+        }
+    }
+    let mut go = vec![false; frag.count()];
+    for (i, &l) in frag.label.iter().enumerate() {
+        go[l as usize] = cluster_done[cl.label[i] as usize];
+    }
+    let n_go: usize = (0..frag.count())
+        .filter(|&k| go[k])
+        .map(|k| m[k].particles)
+        .sum();
+    let left = cluster_done.iter().filter(|&&g| !g).count();
+    let enough = n_go as f64 >= rule.fraction * w.particles.len() as f64 || left == 1;
+    (n_go > 0 && left > 0 && enough).then_some(go)
 }

@@ -22,6 +22,8 @@
 //! box, beams `i < j < N`, sorted and without repeats ([`SampleError::Invalid`], naming the
 //! field with its index).
 
+use super::cells::CellList;
+use crate::error::InputError;
 use crate::math::Vec3;
 use serde::{Deserialize, Serialize};
 
@@ -119,24 +121,15 @@ pub enum SampleError {
     Serialize(String),
 }
 
-/// A field-level inconsistency found by [`Sample::validate`].
-#[derive(Debug, Clone, PartialEq)]
-pub struct InvalidField {
-    /// The field (with the element index).
-    pub field: String,
-    /// The offending value.
-    pub value: String,
-    /// What is allowed.
-    pub allowed: String,
+fn invalid(field: impl Into<String>, value: impl std::fmt::Debug, allowed: &str) -> InputError {
+    InputError::new(field, format!("{value:?}"), allowed)
 }
 
-fn invalid(field: impl Into<String>, value: impl std::fmt::Debug, allowed: &str) -> InvalidField {
-    InvalidField {
-        field: field.into(),
-        value: format!("{value:?}"),
-        allowed: allowed.into(),
-    }
-}
+/// Largest overlap two spheres of a sample may have, as a fraction of the sum of their radii.
+/// The packer leaves at most 3.6 % ([`super::pack`]); Hertz's law holds for small overlaps
+/// only, and two (nearly) coincident spheres would store more energy than the impact brings
+/// or stall the contact search. Bonded pairs are held to it too.
+pub const MAX_OVERLAP: f64 = 0.25;
 
 /// What `sample_summary.json` reports about a sample (computed from the sample alone).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -181,7 +174,7 @@ pub struct SampleSummary {
 impl Sample {
     /// Checks that the fields are consistent: lengths, finite positive sizes, centres inside the
     /// box, beam indices in range with `i < j`, sorted without repeats.
-    pub fn validate(&self) -> Result<(), InvalidField> {
+    pub fn validate(&self) -> Result<(), InputError> {
         if self.format_version != SAMPLE_FORMAT_VERSION {
             return Err(invalid(
                 "format_version",
@@ -198,17 +191,32 @@ impl Sample {
                 ));
             }
         }
-        if !(self.density.is_finite() && self.density > 0.0) {
-            return Err(invalid(
-                "density",
-                self.density,
-                "must be finite and > 0 [kg/m³]",
-            ));
-        }
         let n = self.positions.len();
         if n == 0 || n > u32::MAX as usize {
             return Err(invalid("positions", n, "must hold 1 to 2^32 - 1 particles"));
         }
+        for (i, p) in self.positions.iter().enumerate().take(self.radii.len()) {
+            for k in 0..3 {
+                if !(p[k].is_finite() && p[k] >= 0.0 && p[k] <= self.box_sides[k]) {
+                    return Err(invalid(
+                        format!("positions[{i}]"),
+                        p,
+                        "every centre must be finite and inside the box [0, box_sides]",
+                    ));
+                }
+            }
+        }
+        self.validate_bodies()
+    }
+
+    /// The checks every use of a sample needs, in files or in memory (a rotated body, a
+    /// residue, a test's hand-made spheres; [`Sample::validate`] adds the file contract on top):
+    /// one radius per particle, finite centres, radii and density `> 0`, beams `i < j < N`
+    /// sorted, without repeats and between distinct centres, and no two spheres overlapping
+    /// by more than [`MAX_OVERLAP`] of the sum of their radii (the error names the pair and
+    /// its distance).
+    pub fn validate_bodies(&self) -> Result<(), InputError> {
+        let n = self.positions.len();
         if self.radii.len() != n {
             return Err(invalid(
                 "radii",
@@ -223,15 +231,20 @@ impl Sample {
                 &format!("must have one entry per particle ({n} positions)"),
             ));
         }
+        if !(self.density.is_finite() && self.density > 0.0) {
+            return Err(invalid(
+                "density",
+                self.density,
+                "must be finite and > 0 [kg/m³]",
+            ));
+        }
         for (i, p) in self.positions.iter().enumerate() {
-            for k in 0..3 {
-                if !(p[k].is_finite() && p[k] >= 0.0 && p[k] <= self.box_sides[k]) {
-                    return Err(invalid(
-                        format!("positions[{i}]"),
-                        p,
-                        "every centre must be finite and inside the box [0, box_sides]",
-                    ));
-                }
+            if !p.iter().all(|v| v.is_finite()) {
+                return Err(invalid(
+                    format!("positions[{i}]"),
+                    p,
+                    "every coordinate must be finite [m]",
+                ));
             }
         }
         for (i, r) in self.radii.iter().enumerate() {
@@ -262,6 +275,50 @@ impl Sample {
                 }
             }
             prev = Some(*e);
+        }
+        self.check_overlaps()?;
+        for (b, &[i, j]) in self.beams.iter().enumerate() {
+            let d = (self.position(j as usize) - self.position(i as usize)).norm();
+            if d.is_nan() || d <= 0.0 {
+                return Err(invalid(
+                    format!("beams[{b}]"),
+                    [i, j],
+                    &format!("a beam must join distinct centres (length {d})"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// No two spheres overlap by more than [`MAX_OVERLAP`] of the sum of their radii.
+    fn check_overlaps(&self) -> Result<(), InputError> {
+        let x: Vec<Vec3> = (0..self.len()).map(|i| self.position(i)).collect();
+        let r_max = self.radii.iter().cloned().fold(0.0, f64::max);
+        let cells = CellList::build_around(&x, 2.0 * r_max, 2 * x.len() + 64);
+        for i in 0..x.len() {
+            let mut bad: Option<(usize, f64)> = None;
+            cells.for_each_near(&x[i], |j| {
+                if j > i && bad.is_none() {
+                    let d = (x[j] - x[i]).norm();
+                    if d < (1.0 - MAX_OVERLAP) * (self.radii[i] + self.radii[j]) {
+                        bad = Some((j, d));
+                    }
+                }
+            });
+            if let Some((j, d)) = bad {
+                return Err(InputError::new(
+                    format!("positions[{i}], positions[{j}]"),
+                    format!(
+                        "centres {d:e} m apart (radii {:e}, {:e} m)",
+                        self.radii[i], self.radii[j]
+                    ),
+                    format!(
+                        "two spheres may overlap by at most {MAX_OVERLAP} of the sum of their \
+                         radii (coincident or nearly coincident particles: remove one, or \
+                         re-pack with `attrition dem pack`)"
+                    ),
+                ));
+            }
         }
         Ok(())
     }

@@ -18,7 +18,10 @@ use serde::{Deserialize, Serialize};
 pub struct TimeStep {
     /// The step that ran \[s\].
     pub dt: f64,
-    /// The critical step of the sample's beam network, `2/√λ_max` of `M⁻¹K` \[s\].
+    /// The critical step of the sample's beam network, `2/√λ_max` of `M⁻¹K` \[s\] (the
+    /// step is `dt_fraction` × this, shortened by beam damping if any; an impact fast enough
+    /// for its Hertz contacts to be stiffer shortens it further and records it in its own
+    /// `dt`).
     pub dt_critical: f64,
     /// `dt / dt_critical`.
     pub fraction_of_critical: f64,
@@ -37,6 +40,9 @@ pub struct Specimen<'a> {
     pub dem: &'a DemParams,
     /// The critical-step estimate of the sample's intact beam network.
     pub critical: CriticalDtInfo,
+    /// The step its worlds run with (before an impact's contact limit,
+    /// [`super::impact::impact_world`]) \[s\].
+    pub dt: f64,
 }
 
 impl<'a> Specimen<'a> {
@@ -51,6 +57,7 @@ impl<'a> Specimen<'a> {
             sample,
             dem,
             critical,
+            dt: w.dt(),
         })
     }
 
@@ -62,11 +69,7 @@ impl<'a> Specimen<'a> {
     /// The record of the step the impacts of this specimen run with.
     pub fn time_step(&self) -> TimeStep {
         let dt_critical = self.critical.dt_critical;
-        let dt = self
-            .dem
-            .time
-            .dt
-            .unwrap_or(self.dem.time.dt_fraction * dt_critical);
+        let dt = self.dt;
         TimeStep {
             dt,
             dt_critical,

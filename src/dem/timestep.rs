@@ -13,8 +13,14 @@
 //! estimate changes by less than `tolerance` over 10 iterations. An estimate that has not
 //! converged within `max_iterations` is an error ([`CriticalDtError::NotConverged`]), never
 //! used: it lies below `λ_max`, so its step would lie above the real limit.
-//! Hertz contacts are not included: their stiffness `2E*√(R*δ)` grows with the overlap and is
-//! covered by the safety fraction [`super::params::TimeParams::dt_fraction`].
+//! Two more limits cover every stiffness that can act ([`damped_limit`],
+//! [`contact_critical_dt`]): viscous damping shortens the stable step of an oscillator of
+//! damping ratio `ζ` to `(2/ω)(√(1+ζ²) − ζ)` (central differences with damping: Belytschko,
+//! Liu, Moran 2000, §6.3.2), applied to the beam network with the axial beam damping ratio;
+//! and a Hertz contact, whose stiffness `2E*√(R δ)` grows with the overlap, is bounded at the
+//! largest overlap an impact at `v0` can make (the sphere's whole kinetic energy stored in
+//! one contact), with its damping ratio `γ_n`. The step of an impact is `dt_fraction` × the
+//! smallest of the three (a given `time.dt` above any of them is refused).
 //!
 //! Params / Info / Error triple after faer's `conjugate_gradient`.
 
@@ -101,6 +107,40 @@ pub enum CriticalDtError {
         /// The tolerance that was not met.
         tolerance: f64,
     },
+}
+
+/// The stable step of an oscillator of critical step `dt` with viscous damping ratio `zeta`:
+/// `dt (√(1 + ζ²) − ζ)` (1 without damping, 0.41 at critical damping, 0.099 at ζ = 5).
+pub fn damped_limit(dt: f64, zeta: f64) -> f64 {
+    dt * ((1.0 + zeta * zeta).sqrt() - zeta)
+}
+
+/// The critical step of the stiffest Hertz contact an impact at `v0` can make, for spheres of
+/// mass `mass` and radius `radius`: against the wall (effective modulus `e_wall`, approach speed
+/// `v0`, mass `m`, `R = r`) and between two of them (`e_pair`, approach speed `2 v0`, reduced
+/// mass `m/2`, `R* = r/2`). The largest overlap is the one that stores the whole approach
+/// energy, `½ m v² = (8/15) E* √R δ^{5/2}` (capped at `R`), where the tangent stiffness
+/// `k = 2E*√(R δ)` gives `ω = √(k/m)`; on top of the largest overlap `overlap0` the body
+/// already holds (unbonded neighbours of the packing) \[m\]; with the contact damping ratio
+/// `gamma` ([`damped_limit`]). \[s\]
+pub fn contact_critical_dt(
+    mass: f64,
+    radius: f64,
+    e_wall: f64,
+    e_pair: f64,
+    gamma: f64,
+    v0: f64,
+    overlap0: f64,
+) -> f64 {
+    let crit = |m: f64, r: f64, e: f64, v: f64| {
+        let reach = ((15.0 * m * v * v) / (16.0 * e * r.sqrt())).powf(0.4);
+        let delta = (reach + overlap0).min(r);
+        let k = 2.0 * e * (r * delta).sqrt();
+        2.0 / (k / m).sqrt()
+    };
+    let wall = crit(mass, radius, e_wall, v0);
+    let pair = crit(0.5 * mass, 0.5 * radius, e_pair, 2.0 * v0);
+    damped_limit(wall.min(pair), gamma)
 }
 
 /// Linearised beam network: `(K u)` for translations `u` and rotations `phi`, written into
@@ -368,6 +408,41 @@ pub fn critical_dt(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn damping_shortens_the_stable_step_of_an_oscillator() {
+        // Central differences on x'' + 2ζω x' + ω² x = 0 with the damping force taken at the
+        // half-step velocity is stable up to dt = (2/ω)(√(1+ζ²) − ζ): check a hair below and
+        // above it by running the recurrence.
+        let w: f64 = 1.0;
+        for zeta in [0.0, 0.3, 1.0, 5.0] {
+            let dt_c = damped_limit(2.0 / w, zeta);
+            let grows = |dt: f64| {
+                // The DEM's scheme: the force of step n+1 is evaluated at x_{n+1} with the
+                // half-step velocity and acts in both half-kicks around t_{n+1}.
+                let (mut x, mut v) = (1.0f64, 0.0f64);
+                let mut a = -w * w * x;
+                for _ in 0..20_000 {
+                    let vh = v + 0.5 * dt * a;
+                    x += dt * vh;
+                    a = -w * w * x - 2.0 * zeta * w * vh;
+                    v = vh + 0.5 * dt * a;
+                }
+                x.is_nan() || x.abs() >= 1e3
+            };
+            assert!(!grows(0.98 * dt_c), "zeta {zeta}: unstable below the limit");
+            assert!(grows(1.05 * dt_c), "zeta {zeta}: stable above the limit");
+        }
+    }
+
+    #[test]
+    fn the_contact_step_falls_with_speed_as_v_to_the_minus_one_fifth() {
+        // ω ∝ δ^{1/4} ∝ v^{1/5}: a ten times faster impact shortens the step by 10^{-1/5}.
+        let (m, r, e) = (1.96e-7, 2.5e-4, 3.07e9);
+        let a = contact_critical_dt(m, r, e, 1.6e9, 0.0, 1.0, 0.0);
+        let b = contact_critical_dt(m, r, e, 1.6e9, 0.0, 10.0, 0.0);
+        assert!((b / a - 10f64.powf(-0.2)).abs() < 1e-12, "{}", b / a);
+    }
 
     #[test]
     fn sturm_bisection_finds_the_top_eigenvalue() {

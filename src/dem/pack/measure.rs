@@ -18,7 +18,7 @@
 //! same union volume by counting grid points, as an independent check and to measure the
 //! *core* solid fraction away from the walls, where a wall cannot thin the packing.
 
-use super::cells::CellList;
+use crate::dem::cells::CellList;
 use crate::math::Vec3;
 use serde::Serialize;
 use std::f64::consts::PI;

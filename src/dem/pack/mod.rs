@@ -247,7 +247,7 @@ pub fn pack(params: &PackParams) -> Result<Packing, PackError> {
     // Spatial (Morton) order before relaxing: neighbours close in memory, far fewer cache
     // misses in the force loop. Only the numbering changes.
     {
-        let cells = cells::CellList::build(&x, box_sides, 1.0);
+        let cells = crate::dem::cells::CellList::build(&x, box_sides, 1.0);
         let keys: Vec<u32> = x.iter().map(|p| morton(cells.coords(p))).collect();
         let mut order: Vec<usize> = (0..n).collect();
         order.sort_by_key(|&i| (keys[i], i));
@@ -294,7 +294,7 @@ pub fn pack(params: &PackParams) -> Result<Packing, PackError> {
     info.converged &= fi.converged;
 
     // Morton order of the final cells (cells of one mean diameter).
-    let cells = cells::CellList::build(&x, box_sides, 1.0);
+    let cells = crate::dem::cells::CellList::build(&x, box_sides, 1.0);
     let mut order: Vec<usize> = (0..n).collect();
     let keys: Vec<u32> = x.iter().map(|p| morton(cells.coords(p))).collect();
     order.sort_by_key(|&i| (keys[i], i));

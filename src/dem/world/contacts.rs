@@ -1,0 +1,220 @@
+//! Hertz contacts of the world: the candidate pairs that can interact (no intact beam), their
+//! forces in one slot per pair, the wall, and the per-particle gather of beam and pair forces
+//! in a fixed order (the same bytes on any number of threads).
+
+use super::*;
+
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct PairOut {
+    pub(super) force: Vec3,
+    pub(super) torque_i: Vec3,
+    pub(super) torque_j: Vec3,
+    /// Dissipative parts of `force`: normal damping and friction (torques: all friction).
+    pub(super) damping: Vec3,
+    pub(super) friction: Vec3,
+}
+
+/// Dissipative force of one wall contact (see [`PairOut`]).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct WallOut {
+    pub(super) particle: u32,
+    pub(super) damping: Vec3,
+    pub(super) friction: Vec3,
+    pub(super) torque: Vec3,
+}
+
+impl DemWorld {
+    /// Refreshes the list of candidate pairs without an intact beam (after a neighbour
+    /// rebuild or a break); pairs held by an intact beam are skipped by the Hertz loop.
+    pub(super) fn refresh_active(&mut self) {
+        let key = (self.neighbors.builds(), self.bonds.broken_count());
+        if key == self.active_key {
+            return;
+        }
+        self.active_key = key;
+        let nl = &self.neighbors;
+        let bonds = &self.bonds;
+        self.active.clear();
+        for (k, &b) in nl.bond.iter().enumerate() {
+            if b == NO_BOND || bonds.broken[b as usize] {
+                self.active.push(k as u32);
+            }
+        }
+        let n = self.particles.len();
+        let mut count = vec![0u32; n + 1];
+        for &k in &self.active {
+            let [i, j] = nl.pairs[k as usize];
+            count[i as usize + 1] += 1;
+            count[j as usize + 1] += 1;
+        }
+        for q in 0..n {
+            count[q + 1] += count[q];
+        }
+        let mut fill = count.clone();
+        let mut links = vec![(0u32, false); 2 * self.active.len()];
+        for (slot, &k) in self.active.iter().enumerate() {
+            let [i, j] = nl.pairs[k as usize];
+            links[fill[i as usize] as usize] = (slot as u32, false);
+            fill[i as usize] += 1;
+            links[fill[j as usize] as usize] = (slot as u32, true);
+            fill[j as usize] += 1;
+        }
+        self.active_offsets = count;
+        self.active_links = links;
+        self.active_out
+            .resize(self.active.len(), PairOut::default());
+    }
+
+    /// Hertz pairs, wall, and the per-particle sums of beam records and pair forces.
+    pub(super) fn contacts_and_sums(&mut self) {
+        self.refresh_active();
+        let tb2 = Instant::now();
+        let Self {
+            particles: p,
+            bonds,
+            neighbors,
+            pp,
+            pw,
+            active,
+            active_out,
+            active_offsets,
+            active_links,
+            params,
+            records,
+            beam_sum,
+            sum_offsets,
+            sum_links,
+            rank,
+            ..
+        } = self;
+        let p_ro: &ParticleSet = p;
+        let bonds_ro: &BondSet = bonds;
+        let pp = *pp;
+        let nl: &NeighborList = neighbors;
+        let active: &[u32] = active;
+        let contacts: usize = active_out
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .map(|(slot, out)| {
+                let k = active[slot] as usize;
+                let [i, j] = nl.pairs[k];
+                let (i, j) = (i as usize, j as usize);
+                let c = Self::reach(bonds_ro, p_ro, i, j, nl.bond[k]).and_then(|reach| {
+                    hertz_sphere_sphere(&Self::body(p_ro, i), &Self::body(p_ro, j), reach, &pp)
+                });
+                match c {
+                    Some(ContactForce {
+                        force,
+                        torque_i,
+                        torque_j,
+                        damping_force,
+                        friction_force,
+                        ..
+                    }) => {
+                        *out = PairOut {
+                            force,
+                            torque_i,
+                            torque_j,
+                            damping: damping_force,
+                            friction: friction_force,
+                        };
+                        1
+                    }
+                    None => {
+                        *out = PairOut::default();
+                        0
+                    }
+                }
+            })
+            .sum();
+        let tc = Instant::now();
+        let wall = params.wall.enabled;
+        let pw = *pw;
+        // Beam sums in rank order: the records a particle reads are near each other.
+        let records: &[[f64; 9]] = records;
+        let (sum_offsets, sum_links): (&[u32], &[u32]) = (sum_offsets, sum_links);
+        beam_sum
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(r, out)| {
+                let mut sf = Vec3::zeros();
+                let mut st = Vec3::zeros();
+                let links = &sum_links[sum_offsets[r] as usize..sum_offsets[r + 1] as usize];
+                for &e in links {
+                    let o = &records[(e >> 1) as usize];
+                    if e & 1 == 0 {
+                        sf -= Vec3::new(o[0], o[1], o[2]);
+                        st += Vec3::new(o[3], o[4], o[5]);
+                    } else {
+                        sf += Vec3::new(o[0], o[1], o[2]);
+                        st += Vec3::new(o[6], o[7], o[8]);
+                    }
+                }
+                *out = [sf.x, sf.y, sf.z, st.x, st.y, st.z];
+            });
+        let beam_sum: &[[f64; 6]] = beam_sum;
+        let rank: &[u32] = rank;
+        let active_out: &[PairOut] = active_out;
+        let active_offsets: &[u32] = active_offsets;
+        let active_links: &[(u32, bool)] = active_links;
+        let ParticleSet {
+            position,
+            velocity,
+            omega,
+            radius,
+            mass,
+            force,
+            torque,
+            ..
+        } = p;
+        let wall_contacts: usize = force
+            .par_iter_mut()
+            .zip(torque.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .map(|(i, (f, t))| {
+                let s = &beam_sum[rank[i] as usize];
+                let mut sf = Vec3::new(s[0], s[1], s[2]);
+                let mut st = Vec3::new(s[3], s[4], s[5]);
+                let links =
+                    &active_links[active_offsets[i] as usize..active_offsets[i + 1] as usize];
+                for &(slot, is_j) in links {
+                    let o = &active_out[slot as usize];
+                    if is_j {
+                        sf += o.force;
+                        st += o.torque_j;
+                    } else {
+                        sf -= o.force;
+                        st += o.torque_i;
+                    }
+                }
+                let mut touching = 0;
+                if wall && position[i].z < radius[i] {
+                    let b = Body {
+                        position: position[i],
+                        velocity: velocity[i],
+                        omega: omega[i],
+                        radius: radius[i],
+                        mass: mass[i],
+                    };
+                    if let Some(c) = hertz_sphere_wall(&b, &pw) {
+                        sf += c.force;
+                        st += c.torque_i;
+                        touching = 1;
+                    }
+                }
+                *f = sf;
+                *t = st;
+                touching
+            })
+            .sum();
+        let td = Instant::now();
+        self.store_dissipative(wall_contacts > 0);
+        self.contacts = contacts;
+        self.wall_contacts = wall_contacts;
+        self.timings.pairs += (tc - tb2).as_secs_f64();
+        self.timings.gather += (td - tc).as_secs_f64();
+    }
+}
