@@ -55,7 +55,7 @@ pub struct PackArgs {
     #[arg(long, default_value_t = 12_000, allow_hyphen_values = true)]
     pub particles: i64,
     /// Seed of the packing (diameters and initial positions; ChaCha8).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Relative box sides A,B,C along x,y,z with A >= B >= C > 0 (the box is scaled to the
     /// solid fraction).

@@ -48,7 +48,7 @@ pub struct CompressArgs {
     #[arg(long, default_value = "tall", value_name = "SHAPE")]
     pub sample_shape: String,
     /// Seed of the packing (or of the lattice jitter and radii).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Axial strain rate ε̇ [1/s]; the top platen moves at ε̇H after a 20 µs ramp. The default
     /// 20 is quasi-static: a 2,000-particle tall sample (H ≈ 9 mm, wave transit H/c ≈ 5 µs)

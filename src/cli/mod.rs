@@ -9,6 +9,7 @@ mod dem_phases;
 mod gcf;
 
 use anyhow::{Context, Result};
+use attrition::error::InputError;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -51,9 +52,51 @@ struct RunArgs {
     out: PathBuf,
 }
 
-/// Sets the number of worker threads (0 = one per core). Results never depend on it.
+/// How many worker threads `--threads` may ask for: 4 × the cores available to this process
+/// (`std::thread::available_parallelism`, which follows CPU affinity and cgroup quotas), at
+/// least 4. More threads than cores never makes a run faster (results never depend on the
+/// count), and an unbounded count (`--threads 100000`) stalls the whole machine.
+pub fn max_threads() -> usize {
+    4 * available_cores()
+}
+
+fn available_cores() -> usize {
+    std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+}
+
+/// Checks a thread count against [`max_threads`]; `what` names where it came from
+/// (`--threads` or `RAYON_NUM_THREADS`).
+fn check_threads(what: &str, threads: usize) -> Result<(), InputError> {
+    let max = max_threads();
+    if threads > max {
+        return Err(InputError::new(
+            what,
+            threads,
+            format!(
+                "must be at most {max} (4 x the {} cores available; 0 = one thread per core): \
+                 more threads than cores only slow the run down and load the machine",
+                available_cores()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Sets the number of worker threads (0 = one per core, or `RAYON_NUM_THREADS`). Results never
+/// depend on it. Refuses more than [`max_threads`], from the flag or from `RAYON_NUM_THREADS`.
 #[allow(dead_code)] // used by the parallel subcommands as they arrive
 pub fn configure_threads(threads: usize) -> Result<()> {
+    check_threads("--threads", threads)?;
+    if threads == 0 {
+        if let Some(n) = std::env::var("RAYON_NUM_THREADS")
+            .ok()
+            .and_then(|v| v.trim().parse::<usize>().ok())
+        {
+            check_threads("RAYON_NUM_THREADS", n)?;
+        }
+    }
     if threads > 0 {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -61,6 +104,48 @@ pub fn configure_threads(threads: usize) -> Result<()> {
             .context("cannot configure the thread pool (--threads)")?;
     }
     Ok(())
+}
+
+/// Value parser of every `--seed` (and `--pack-seed`): an integer from 0 to 2^64 − 1. Use it
+/// with `allow_hyphen_values = true`, so that `--seed -1` reaches it and is refused by name
+/// instead of clap's "unexpected argument '-1'":
+/// `#[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = parse_seed)]`.
+pub fn parse_seed(text: &str) -> Result<u64, String> {
+    text.trim().parse::<u64>().map_err(|_| {
+        let negative = text.trim().parse::<i128>().is_ok_and(|v| v < 0);
+        format!(
+            "must be an integer from 0 to {}{}",
+            u64::MAX,
+            if negative {
+                " (a seed is never negative)"
+            } else {
+                ""
+            }
+        )
+    })
+}
+
+/// The message of an error and of its causes, each said once: "outer: cause: root cause".
+///
+/// `anyhow`'s `{:#}` joins every error of the chain, but many error types already end their
+/// own message with their cause's (a `thiserror` variant `"cannot write {path}: {source}"`
+/// whose `source` is also its `#[source]`, as `std::io::Error` in `OutputError::Io`, or
+/// `SweepError::Task`), so the cause came out twice ("File exists (os error 17): File exists
+/// (os error 17)", a whole impact error repeated). A cause whose text the message so far
+/// already holds is left out.
+pub fn error_chain(e: &anyhow::Error) -> String {
+    let mut msg = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if text.is_empty() || msg.contains(&text) {
+            continue;
+        }
+        if !msg.is_empty() {
+            msg.push_str(": ");
+        }
+        msg.push_str(&text);
+    }
+    msg
 }
 
 /// Parses the command line and runs the chosen subcommand.
@@ -74,5 +159,41 @@ pub fn run() -> Result<()> {
         Command::Csf(a) => csf::run(&a),
         Command::Gcf(a) => gcf::run(&a),
         Command::Dem(a) => dem::run(&a),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Debug, thiserror::Error)]
+    #[error("cannot write x: {source}")]
+    struct Outer {
+        source: std::io::Error,
+    }
+
+    #[test]
+    fn each_cause_is_said_once() {
+        let io = std::io::Error::new(std::io::ErrorKind::AlreadyExists, "File exists");
+        let e = anyhow::Error::new(Outer { source: io }).context("in run");
+        assert_eq!(error_chain(&e), "in run: cannot write x: File exists");
+        let plain = anyhow::anyhow!("root").context("middle").context("top");
+        assert_eq!(error_chain(&plain), "top: middle: root");
+    }
+
+    #[test]
+    fn seeds_are_parsed_and_negative_ones_named() {
+        assert_eq!(parse_seed("7"), Ok(7));
+        assert_eq!(parse_seed(&u64::MAX.to_string()), Ok(u64::MAX));
+        assert!(parse_seed("-1").unwrap_err().contains("never negative"));
+        assert!(parse_seed("1.5").unwrap_err().contains("integer from 0"));
+    }
+
+    #[test]
+    fn thread_counts_above_the_bound_are_refused() {
+        assert!(check_threads("--threads", max_threads()).is_ok());
+        let e = check_threads("--threads", 100_000).unwrap_err();
+        assert_eq!(e.field, "--threads");
+        assert!(e.allowed.contains(&max_threads().to_string()), "{e}");
     }
 }
