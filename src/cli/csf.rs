@@ -357,6 +357,7 @@ fn figure(run: &csf::CsfRun, scheme: &str) -> Figure {
 /// Runs `attrition csf`.
 pub fn run(args: &CsfArgs) -> Result<()> {
     let (shape, params) = plan(args)?;
+    let _lock = attrition::io::OutLock::acquire(&args.out)?;
     let result =
         csf::run(&shape, &params, csf::RunOptions::default()).map_err(|e| run_error(e, args))?;
     let out = &args.out;

@@ -8,7 +8,7 @@ use attrition::dem::pack::{beams::BeamStats, make_sample, PackInfo, PackParams};
 use attrition::dem::sample::{Sample, SampleSummary};
 use attrition::error::InputError;
 use attrition::io::vtk::{write_vtk_beams, write_vtk_particles, VtkBeams, VtkParticles};
-use attrition::io::{write_atomic, write_json, write_toml};
+use attrition::io::{write_atomic, write_json, write_toml, OutLock};
 use clap::{Args, Subcommand};
 use serde::Serialize;
 use std::path::PathBuf;
@@ -199,6 +199,7 @@ pub fn run(args: &DemArgs) -> Result<()> {
 fn run_pack(a: &PackArgs) -> Result<()> {
     let params = a.params()?;
     super::configure_threads(a.threads)?;
+    let _lock = OutLock::acquire(&a.out)?;
     let (sample, report) = make_sample(&params).context("cannot make the sample")?;
     let t_write = std::time::Instant::now();
     let bytes = sample.to_json()?;
@@ -266,6 +267,11 @@ fn run_pack(a: &PackArgs) -> Result<()> {
 }
 
 fn run_check(a: &CheckArgs) -> Result<()> {
+    let _lock = a
+        .figures
+        .as_deref()
+        .map(|dir| OutLock::acquire_for("--figures", dir))
+        .transpose()?;
     let t0 = std::time::Instant::now();
     let sample = Sample::read(&a.sample)?;
     eprintln!(

@@ -15,7 +15,7 @@ use attrition::dem::params::DemParams;
 use attrition::dem::sample::Sample;
 use attrition::error::InputError;
 use attrition::io::plot::{Figure, Mark, Panel, Series};
-use attrition::io::{write_csv, write_json, write_toml};
+use attrition::io::{write_csv, write_json, write_toml, OutLock};
 use clap::Args;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -151,6 +151,7 @@ pub fn run(args: &CompressArgs) -> Result<()> {
     })?;
     let src = source(args)?;
     super::configure_threads(args.threads)?;
+    let _lock = OutLock::acquire(&args.out)?;
     let (sample, kind): (Sample, String) = match src {
         Source::File(p) => (Sample::read(&p)?, format!("file {}", p.display())),
         Source::Lattice(l) => (

@@ -211,6 +211,7 @@ pub fn run_default(out: &Path) -> Result<()> {
 /// Runs `attrition gcf`.
 pub fn run(args: &GcfArgs) -> Result<()> {
     let p = params(args)?;
+    let _lock = attrition::io::OutLock::acquire(&args.out)?;
     let out = &args.out;
     // Refuse an unusable --out before a run of many seconds, not after it.
     std::fs::create_dir_all(out).with_context(|| {

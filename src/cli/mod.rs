@@ -153,6 +153,7 @@ pub fn run() -> Result<()> {
     let cli = Cli::parse();
     match cli.command {
         Command::Run(a) => {
+            let _lock = attrition::io::OutLock::acquire(&a.out)?;
             csf::run_default(&a.out.join("csf"))?;
             gcf::run_default(&a.out.join("gcf"))
         }

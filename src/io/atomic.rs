@@ -24,9 +24,15 @@ pub fn temp_path(path: &Path) -> PathBuf {
 pub fn ensure_parent(path: &Path) -> Result<(), OutputError> {
     if let Some(parent) = path.parent() {
         if !parent.as_os_str().is_empty() {
-            fs::create_dir_all(parent).map_err(|source| OutputError::Io {
-                path: parent.to_path_buf(),
-                source,
+            fs::create_dir_all(parent).map_err(|source| match super::file_in_the_way(parent) {
+                Some(file) => OutputError::NotADirectory {
+                    path: path.to_path_buf(),
+                    file,
+                },
+                None => OutputError::Io {
+                    path: parent.to_path_buf(),
+                    source,
+                },
             })?;
         }
     }
@@ -76,5 +82,19 @@ mod tests {
         assert_eq!(fs::read_to_string(&p).unwrap(), "a,b\n1,2\n");
         let n = fs::read_dir(p.parent().unwrap()).unwrap().count();
         assert_eq!(n, 1);
+    }
+
+    #[test]
+    fn a_file_in_place_of_the_directory_is_named() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("f");
+        fs::write(&f, b"x").unwrap();
+        let e = write_atomic(&f.join("sub").join("x.csv"), b"1\n").unwrap_err();
+        let t = e.to_string();
+        assert!(
+            t.ends_with(&format!("{} is a file, not a directory", f.display())),
+            "{t}"
+        );
+        assert!(!t.contains("os error"), "{t}");
     }
 }

@@ -48,15 +48,14 @@ fn check_finite(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 }
 
 /// Reads a CSV written by [`write_csv`] back into rows (used by plot commands, which draw from
-/// CSV alone).
+/// CSV alone). A missing file is [`OutputError::Missing`] (which names the command that writes
+/// it), a bad row [`OutputError::Read`] with its line.
 pub fn read_csv<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>, OutputError> {
-    let mut r = csv::Reader::from_path(path).map_err(|e| OutputError::Serialize {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
+    let file = std::fs::File::open(path).map_err(|e| super::read_error(path, &e))?;
+    let mut r = csv::Reader::from_reader(std::io::BufReader::new(file));
     r.deserialize()
         .map(|x| {
-            x.map_err(|e| OutputError::Serialize {
+            x.map_err(|e| OutputError::Read {
                 path: path.to_path_buf(),
                 message: e.to_string(),
             })
@@ -102,5 +101,18 @@ mod tests {
         }];
         assert!(write_csv(&q, &inf).is_err());
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn a_missing_csv_is_named_missing() {
+        let dir = tempfile::tempdir().unwrap();
+        let e = read_csv::<Row>(&dir.path().join("phases.csv")).unwrap_err();
+        assert!(matches!(e, OutputError::Missing { .. }), "{e}");
+        let t = e.to_string();
+        assert!(
+            t.contains("no such file") && t.contains("dem phases"),
+            "{t}"
+        );
+        assert!(!t.contains("serialise"), "{t}");
     }
 }
