@@ -134,6 +134,21 @@ fn source(args: &CompressArgs) -> Result<Source> {
     Ok(Source::Packed(shape, args.particles as usize))
 }
 
+/// The library's names of the settings that are flags here (`compress.beam_damping` →
+/// `--beam-damping`), so that a message names what the user can change; the other
+/// `compress.*` settings have no flag and keep their names.
+fn flag_names(message: &str) -> String {
+    [
+        ("compress.strain_rate", "--strain-rate"),
+        ("compress.max_strain", "--max-strain"),
+        ("compress.beam_damping", "--beam-damping"),
+    ]
+    .iter()
+    .fold(message.to_string(), |m, (field, flag)| {
+        m.replace(field, flag)
+    })
+}
+
 /// Runs `attrition dem compress`.
 pub fn run(args: &CompressArgs) -> Result<()> {
     let dem = args.dem.dem_params()?;
@@ -143,12 +158,8 @@ pub fn run(args: &CompressArgs) -> Result<()> {
         beam_damping: args.beam_damping,
         ..CompressParams::default()
     };
-    cp.validate().map_err(|e| {
-        anyhow::anyhow!(
-            "{}",
-            e.to_string().replace("compress.", "--").replace('_', "-")
-        )
-    })?;
+    cp.validate()
+        .map_err(|e| anyhow::anyhow!("{}", flag_names(&e.to_string())))?;
     let src = source(args)?;
     super::configure_threads(args.threads)?;
     let _lock = OutLock::acquire(&args.out)?;
@@ -173,7 +184,8 @@ pub fn run(args: &CompressArgs) -> Result<()> {
             )
         }
     };
-    let r = compress(&sample, &dem, &cp)?;
+    let r = compress(&sample, &dem, &cp)
+        .map_err(|e| anyhow::anyhow!("{}", flag_names(&e.to_string())))?;
     let summary = Summary {
         youngs_modulus_gpa: r.youngs_modulus / 1e9,
         paper_youngs_modulus_gpa: 7.4,

@@ -253,6 +253,64 @@ fn slope(points: &[(f64, f64)]) -> f64 {
     sxy / sxx
 }
 
+/// Why no modulus could be fitted, naming the setting to change. If the stress peaked while
+/// the top platen was still speeding up (or never rose), the test broke down at its start —
+/// the explicit steps blow up under a strong beam damping (all beams broken within a few
+/// steps), or the load is dynamic at a high strain rate — and the points of the fit range
+/// are not the problem; else too few points were recorded below the peak.
+fn fit_failure(
+    params: &CompressParams,
+    series: &[CompressSample],
+    peak: f64,
+    strain_at_peak: f64,
+    fit_points: usize,
+    beams: usize,
+) -> InputError {
+    let peak_time = series
+        .iter()
+        .find(|s| s.stress_pa == peak)
+        .map_or(0.0, |s| s.time_s);
+    if peak <= 0.0 || peak_time <= params.ramp_time {
+        let d = CompressParams::default();
+        let broken = series.iter().map(|s| s.broken_beams).max().unwrap_or(0);
+        let (field, value) = if params.beam_damping > d.beam_damping {
+            ("compress.beam_damping", params.beam_damping)
+        } else {
+            ("compress.strain_rate", params.strain_rate)
+        };
+        InputError::new(
+            field,
+            value,
+            format!(
+                "the test broke down at its start: {}, and {broken} of {beams} beams broke, so no \
+                 modulus can be fitted; the explicit steps are unstable with this much beam \
+                 damping, or the loading is dynamic at this strain rate: lower \
+                 compress.beam_damping (default {}) or compress.strain_rate (default {})",
+                if peak > 0.0 {
+                    format!(
+                        "the stress peaked at {peak:.3e} Pa (strain {strain_at_peak:.2e}) while \
+                         the platen was still speeding up"
+                    )
+                } else {
+                    "the stress never rose above 0".to_string()
+                },
+                d.beam_damping,
+                d.strain_rate
+            ),
+        )
+    } else {
+        InputError::new(
+            "compress.record_every",
+            params.record_every,
+            format!(
+                "only {fit_points} recorded points lie between fit_lo and fit_hi of the peak \
+                 stress before the peak (at strain {strain_at_peak:.2e}); record more often or \
+                 load more slowly (lower compress.strain_rate)"
+            ),
+        )
+    }
+}
+
 /// Runs the test on `sample` with the mechanics `dem` (the wall is switched off).
 pub fn compress(
     sample: &Sample,
@@ -368,10 +426,13 @@ pub fn compress(
         (f64::NAN, f64::NAN)
     };
     if !e.is_finite() {
-        return Err(InputError::new(
-            "compress.record_every",
-            params.record_every,
-            "too few points in the fit range; record more often or load more slowly",
+        return Err(fit_failure(
+            params,
+            &series,
+            peak,
+            strain_at_peak,
+            fit.len(),
+            w.bonds.len(),
         )
         .into());
     }

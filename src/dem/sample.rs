@@ -17,7 +17,8 @@
 //! 190 bytes per particle (9.4 MB at N = 50,000, written in 0.04 s). Reading checks, in
 //! this order: that the file is JSON with a `format_version` equal to
 //! [`SAMPLE_FORMAT_VERSION`] (else [`SampleError::Version`]), that every field is present
-//! with the right type ([`SampleError::Parse`], naming the field or the line and column),
+//! with the right type ([`SampleError::Parse`], naming the line and column and the field
+//! there, e.g. `positions[5][1]` for a NaN, which JSON does not have),
 //! then [`Sample::validate`]: lengths consistent, finite positive sizes, centres inside the
 //! box, beams `i < j < N`, sorted and without repeats ([`SampleError::Invalid`], naming the
 //! field with its index).
@@ -286,7 +287,7 @@ impl Sample {
         }
         let parse = |e: serde_json::Error| SampleError::Parse {
             path: path.to_path_buf(),
-            message: e.to_string(),
+            message: json_error_message(bytes, &e),
         };
         let probe: Probe = serde_json::from_slice(bytes).map_err(parse)?;
         match probe.format_version {
@@ -404,5 +405,143 @@ impl Sample {
             outer_layer_particles: self.outer.iter().filter(|&&o| o).count(),
             mass_kg: self.total_mass(),
         }
+    }
+}
+
+/// serde_json's message with the field it is in (`positions[5][1]`) and, for a syntax error,
+/// the text found there: serde_json names only the line and column, which in a one-line
+/// sample file of megabytes does not say where to look, and it reports a NaN (which JSON
+/// does not have) as "expected value".
+fn json_error_message(bytes: &[u8], e: &serde_json::Error) -> String {
+    let mut msg = e.to_string();
+    if e.line() == 0 {
+        return msg;
+    }
+    // serde_json counts lines and columns (bytes) from 1; the column is the offending byte.
+    let line_start = if e.line() == 1 {
+        0
+    } else {
+        bytes
+            .iter()
+            .enumerate()
+            .filter(|(_, &b)| b == b'\n')
+            .nth(e.line() - 2)
+            .map_or(bytes.len(), |(i, _)| i + 1)
+    };
+    let offset = (line_start + e.column().saturating_sub(1)).min(bytes.len());
+    let field = json_path_at(bytes, offset);
+    if !field.is_empty() {
+        msg.push_str(&format!(", in {field}"));
+    }
+    match e.classify() {
+        serde_json::error::Category::Syntax => {
+            let token: String = String::from_utf8_lossy(&bytes[offset..])
+                .chars()
+                .take_while(|c| !matches!(c, ',' | ']' | '}' | ':') && !c.is_whitespace())
+                .take(24)
+                .collect();
+            if !token.is_empty() {
+                let bare = token.trim_start_matches(['+', '-']).to_ascii_lowercase();
+                if matches!(bare.as_str(), "nan" | "inf" | "infinity") {
+                    msg.push_str(&format!(
+                        " (found `{token}`: JSON has no NaN or Infinity; every number must be finite)"
+                    ));
+                } else {
+                    msg.push_str(&format!(" (found `{token}`)"));
+                }
+            }
+        }
+        serde_json::error::Category::Eof => {
+            msg.push_str(" (the file ends there: is it truncated?)")
+        }
+        _ => {}
+    }
+    msg
+}
+
+/// The field of the JSON document `bytes` that byte `offset` lies in, as a path such as
+/// `positions[5][1]` (empty at the top level). Scans the text before `offset` for brackets,
+/// commas and object keys; the document need not be valid after `offset`.
+fn json_path_at(bytes: &[u8], offset: usize) -> String {
+    enum Frame {
+        Object { key: Option<String>, want_key: bool },
+        Array(usize),
+    }
+    let end = offset.min(bytes.len());
+    let mut stack: Vec<Frame> = Vec::new();
+    let mut i = 0;
+    while i < end {
+        match bytes[i] {
+            b'"' => {
+                let start = i + 1;
+                i += 1;
+                while i < end && bytes[i] != b'"' {
+                    i += if bytes[i] == b'\\' { 2 } else { 1 };
+                }
+                if i >= end {
+                    break;
+                }
+                if let Some(Frame::Object { key, want_key }) = stack.last_mut() {
+                    if *want_key {
+                        *key = Some(String::from_utf8_lossy(&bytes[start..i]).into_owned());
+                        *want_key = false;
+                    }
+                }
+            }
+            b'{' => stack.push(Frame::Object {
+                key: None,
+                want_key: true,
+            }),
+            b'[' => stack.push(Frame::Array(0)),
+            b'}' | b']' => {
+                stack.pop();
+            }
+            b',' => match stack.last_mut() {
+                Some(Frame::Array(n)) => *n += 1,
+                Some(Frame::Object { want_key, .. }) => *want_key = true,
+                None => {}
+            },
+            _ => {}
+        }
+        i += 1;
+    }
+    let mut path = String::new();
+    for f in &stack {
+        match f {
+            Frame::Object { key: Some(k), .. } => {
+                if !path.is_empty() {
+                    path.push('.');
+                }
+                path.push_str(k);
+            }
+            Frame::Object { key: None, .. } => {}
+            Frame::Array(n) => path.push_str(&format!("[{n}]")),
+        }
+    }
+    path
+}
+
+#[cfg(test)]
+mod parse_tests {
+    use super::*;
+
+    #[test]
+    fn the_field_of_a_json_error_is_named() {
+        let text = br#"{"a":1,"positions":[[0,1,2],[3,NaN,5]],"b":{"c":[7,8]}}"#;
+        let at = |pat: &[u8]| text.windows(pat.len()).position(|w| w == pat).unwrap();
+        assert_eq!(json_path_at(text, at(b"NaN")), "positions[1][1]");
+        assert_eq!(json_path_at(text, at(b"8]")), "b.c[1]");
+        assert_eq!(json_path_at(text, at(b"1,\"pos")), "a");
+        assert_eq!(json_path_at(text, 0), "");
+        let e = serde_json::from_slice::<serde_json::Value>(text).unwrap_err();
+        let m = json_error_message(text, &e);
+        assert!(m.contains("line 1 column"), "{m}");
+        assert!(
+            m.contains("in positions[1][1] (found `NaN`: JSON has no NaN"),
+            "{m}"
+        );
+        let cut = &text[..at(b"NaN") + 1];
+        let e = serde_json::from_slice::<serde_json::Value>(cut).unwrap_err();
+        assert!(json_error_message(cut, &e).contains("positions[1][1]"));
     }
 }
