@@ -146,9 +146,10 @@ impl OutLock {
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
                     check_holder(flag, dir, &lock.path)?;
                 }
+                // Named by the directory: the lock file means nothing to the user.
                 Err(source) => {
                     return Err(OutputError::Io {
-                        path: lock.path.clone(),
+                        path: dir.to_path_buf(),
                         source,
                     })
                 }

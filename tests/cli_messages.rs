@@ -1,0 +1,239 @@
+//! The messages of refused runs say what is wrong once and in the user's terms (issue 11,
+//! item 9; reliability report `bad-input.md`, "Weak messages"): an `--out` that is a file, an
+//! OS error or a chained error printed once, the field of a NaN in a sample file, a missing
+//! file read back by `--replot` with the command that makes it, the flag behind a compression
+//! test that broke down, and `--seed -1`, `--threads 100000` refused by name. Every refusal
+//! leaves no `--out` behind.
+
+mod util;
+
+use std::fs;
+use std::path::Path;
+use util::{assert_refused, run_in, stderr};
+
+/// `attrition dem pack --particles 300 --out s` in `dir`; returns the sample file's text.
+fn pack_300(dir: &Path) -> String {
+    let o = run_in(dir, &["dem", "pack", "--particles", "300", "--out", "s"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    fs::read_to_string(dir.join("s/sample.json")).unwrap()
+}
+
+#[test]
+fn an_out_that_is_a_file_is_named_so_once() {
+    let dir = tempfile::tempdir().unwrap();
+    fs::write(dir.path().join("f"), "keep").unwrap();
+    for args in [
+        &["csf", "--out", "f"][..],
+        &["gcf", "--out", "f"],
+        &["run", "--out", "f"],
+        &["dem", "pack", "--particles", "300", "--out", "f"],
+        &["dem", "compress", "--lattice", "5,5,10", "--out", "f"],
+    ] {
+        let o = run_in(dir.path(), args);
+        let err = stderr(&o);
+        assert!(!o.status.success(), "{args:?}: {err}");
+        assert!(
+            err.contains("--out f is a file, not a directory"),
+            "{args:?}: {err}"
+        );
+        assert!(!err.contains("os error"), "{args:?}: {err}");
+    }
+    // Below a file: the file is named.
+    assert_refused(
+        dir.path(),
+        &["run", "--out", "f/x"],
+        &["--out f/x: f is a file, not a directory"],
+        None,
+    );
+    pack_300(dir.path());
+    assert_refused(
+        dir.path(),
+        &[
+            "dem",
+            "check",
+            "--sample",
+            "s/sample.json",
+            "--figures",
+            "f",
+        ],
+        &["--figures f is a file, not a directory"],
+        None,
+    );
+    assert_eq!(fs::read_to_string(dir.path().join("f")).unwrap(), "keep");
+}
+
+#[test]
+fn an_os_error_and_a_chained_error_are_printed_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = run_in(dir.path(), &["dem", "check", "--sample", "missing.json"]);
+    let err = stderr(&o);
+    assert!(!o.status.success());
+    assert!(err.contains("missing.json"), "{err}");
+    assert_eq!(err.matches("os error 2").count(), 1, "{err}");
+    // A task of a sweep failing: "task … failed: <its error>" and not its error again.
+    let o = run_in(
+        dir.path(),
+        &[
+            "dem",
+            "phases",
+            "--particles",
+            "300",
+            "--v0-min",
+            "10",
+            "--v0-max",
+            "1000",
+            "--velocities",
+            "4",
+            "--samples",
+            "1",
+            "--max-steps",
+            "1",
+            "--threads",
+            "1",
+            "--out",
+            "ph",
+        ],
+    );
+    let err = stderr(&o);
+    assert!(!o.status.success(), "{err}");
+    assert!(err.contains("max_steps"), "{err}");
+    assert_eq!(
+        err.matches("did not complete its rebound").count(),
+        1,
+        "{err}"
+    );
+}
+
+#[test]
+fn a_nan_in_a_sample_file_names_its_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = pack_300(dir.path());
+    // positions[5][1] := NaN (JSON has no NaN; a hand-edited or foreign file may).
+    let mut at = text.find("\"positions\":[[").unwrap() + "\"positions\":[[".len();
+    for _ in 0..5 {
+        at = text[at..].find("],[").unwrap() + at + 3;
+    }
+    let y0 = text[at..].find(',').unwrap() + at + 1;
+    let y1 = text[y0..].find(',').unwrap() + y0;
+    let bad = format!("{}NaN{}", &text[..y0], &text[y1..]);
+    fs::write(dir.path().join("nan.json"), bad).unwrap();
+    let column = format!("line 1 column {}", y0 + 1);
+    let needles = [
+        "nan.json",
+        column.as_str(),
+        "positions[5][1]",
+        "`NaN`",
+        "JSON has no NaN",
+    ];
+    assert_refused(
+        dir.path(),
+        &["dem", "check", "--sample", "nan.json"],
+        &needles,
+        None,
+    );
+    let out = dir.path().join("imp");
+    assert_refused(
+        dir.path(),
+        &[
+            "dem", "impact", "--sample", "nan.json", "--v0", "10", "--out", "imp",
+        ],
+        &needles,
+        Some(&out),
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn replot_of_an_empty_directory_says_what_is_missing_and_how_to_make_it() {
+    let dir = tempfile::tempdir().unwrap();
+    fs::create_dir(dir.path().join("e")).unwrap();
+    let o = run_in(dir.path(), &["dem", "phases", "--replot", "--out", "e"]);
+    let err = stderr(&o);
+    assert!(!o.status.success());
+    assert!(
+        err.contains("cannot read e/phases.csv: no such file"),
+        "{err}"
+    );
+    assert!(err.contains("`attrition dem phases --out e`"), "{err}");
+    assert!(!err.contains("serialise"), "{err}");
+}
+
+#[test]
+fn a_compression_test_broken_down_by_its_beam_damping_names_the_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("c");
+    let o = run_in(
+        dir.path(),
+        &[
+            "dem",
+            "compress",
+            "--lattice",
+            "5,5,10",
+            "--beam-damping",
+            "5",
+            "--threads",
+            "1",
+            "--out",
+            "c",
+        ],
+    );
+    let err = stderr(&o);
+    assert!(!o.status.success(), "{err}");
+    assert!(err.contains("invalid --beam-damping = 5:"), "{err}");
+    assert!(err.contains("broke down at its start"), "{err}");
+    assert!(!err.contains("record_every"), "{err}");
+    assert!(!out.exists(), "a failed test left {out:?}");
+}
+
+#[test]
+fn a_negative_seed_and_too_many_threads_are_refused_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    for args in [
+        &["dem", "pack", "--seed", "-1", "--out", "o"][..],
+        &["dem", "compress", "--seed", "-1", "--out", "o"],
+    ] {
+        assert_refused(
+            dir.path(),
+            args,
+            &["'-1'", "--seed", "never negative"],
+            Some(&out),
+        );
+    }
+    assert_refused(
+        dir.path(),
+        &["dem", "pack", "--seed", "x", "--out", "o"],
+        &["'x'", "--seed", "integer from 0"],
+        Some(&out),
+    );
+    for args in [
+        &[
+            "dem",
+            "pack",
+            "--particles",
+            "300",
+            "--threads",
+            "100000",
+            "--out",
+            "o",
+        ][..],
+        &[
+            "dem",
+            "compress",
+            "--lattice",
+            "5,5,10",
+            "--threads",
+            "100000",
+            "--out",
+            "o",
+        ],
+    ] {
+        assert_refused(
+            dir.path(),
+            args,
+            &["--threads = 100000", "at most", "cores available"],
+            Some(&out),
+        );
+    }
+    assert!(!out.exists());
+}
