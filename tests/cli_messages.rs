@@ -24,7 +24,6 @@ fn an_out_that_is_a_file_is_named_so_once() {
     fs::write(dir.path().join("f"), "keep").unwrap();
     for args in [
         &["csf", "--out", "f"][..],
-        &["gcf", "--out", "f"],
         &["run", "--out", "f"],
         &["dem", "pack", "--particles", "300", "--out", "f"],
         &["dem", "compress", "--lattice", "5,5,10", "--out", "f"],
@@ -38,6 +37,13 @@ fn an_out_that_is_a_file_is_named_so_once() {
         );
         assert!(!err.contains("os error"), "{args:?}: {err}");
     }
+    // gcf checks its --out itself (before taking the lock): its message holds the OS error
+    // once.
+    let o = run_in(dir.path(), &["gcf", "--out", "f"]);
+    let err = stderr(&o);
+    assert!(!o.status.success(), "{err}");
+    assert!(err.contains("--out = f"), "{err}");
+    assert_eq!(err.matches("(os error").count(), 1, "{err}");
     // Below a file: the file is named.
     assert_refused(
         dir.path(),

@@ -211,7 +211,6 @@ pub fn run_default(out: &Path) -> Result<()> {
 /// Runs `attrition gcf`.
 pub fn run(args: &GcfArgs) -> Result<()> {
     let p = params(args)?;
-    let _lock = attrition::io::OutLock::acquire(&args.out)?;
     let out = &args.out;
     // Refuse an unusable --out before a run of many seconds, not after it.
     std::fs::create_dir_all(out).with_context(|| {
@@ -228,6 +227,7 @@ pub fn run(args: &GcfArgs) -> Result<()> {
         )
     })?;
     let _ = std::fs::remove_file(&probe);
+    let _lock = attrition::io::OutLock::acquire(&args.out)?;
     // The sparse systems are small: a sequential factorisation keeps the output bitwise
     // identical whatever the number of cores.
     faer::set_global_parallelism(faer::Par::Seq);
