@@ -80,13 +80,15 @@ pub struct PackArgs {
     /// evens the overlaps out.
     #[arg(long, default_value_t = 4.0, allow_hyphen_values = true)]
     pub overlap_exponent: f64,
-    /// Worker threads (0 = one per core, or RAYON_NUM_THREADS). The sample does not depend on it.
+    /// Worker threads (0 = one per core, or RAYON_NUM_THREADS), at most 4 x the cores. The
+    /// sample does not depend on it.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
     /// Also write ParaView files (legacy VTK): DIR/particles.vtk and DIR/beams.vtk.
     #[arg(long)]
     pub vtk: bool,
-    /// Output directory (created if missing).
+    /// Output directory (created if missing; locked against a second run while this one
+    /// writes it, by DIR/.attrition.lock).
     #[arg(long, default_value = "out/dem")]
     pub out: PathBuf,
 }

@@ -26,7 +26,8 @@ use std::path::PathBuf;
 /// --particles spheres (`dem pack` defaults, seed --seed) of shape --sample-shape.
 #[derive(Debug, Args)]
 pub struct CompressArgs {
-    /// Output directory (created if missing).
+    /// Output directory (created if missing; locked against a second run while this one
+    /// writes it, by DIR/.attrition.lock).
     #[arg(long, default_value = "out/dem_compress")]
     pub out: PathBuf,
     #[command(flatten)]
@@ -63,7 +64,7 @@ pub struct CompressArgs {
     /// replaces beam.damping_ratio; E, ν and strength do not depend on it).
     #[arg(long, default_value_t = CompressParams::default().beam_damping, allow_hyphen_values = true)]
     pub beam_damping: f64,
-    /// Worker threads (0 = one per core). Results do not depend on it.
+    /// Worker threads (0 = one per core), at most 4 x the cores. Results do not depend on it.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
 }

@@ -47,7 +47,8 @@ enum Command {
 /// Options of `attrition run`.
 #[derive(Debug, Args)]
 struct RunArgs {
-    /// Output directory (created if missing).
+    /// Output directory (created if missing; locked against a second run while this one
+    /// writes it, by DIR/.attrition.lock).
     #[arg(long, default_value = "out")]
     out: PathBuf,
 }
