@@ -8,7 +8,7 @@ use attrition::dem::pack::{beams::BeamStats, make_sample, PackInfo, PackParams};
 use attrition::dem::sample::{Sample, SampleSummary};
 use attrition::error::InputError;
 use attrition::io::vtk::{write_vtk_beams, write_vtk_particles, VtkBeams, VtkParticles};
-use attrition::io::{write_atomic, write_json, write_toml};
+use attrition::io::{write_atomic, write_json, write_toml, OutLock};
 use clap::{Args, Subcommand};
 use serde::Serialize;
 use std::path::PathBuf;
@@ -55,7 +55,7 @@ pub struct PackArgs {
     #[arg(long, default_value_t = 12_000, allow_hyphen_values = true)]
     pub particles: i64,
     /// Seed of the packing (diameters and initial positions; ChaCha8).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Relative box sides A,B,C along x,y,z with A >= B >= C > 0 (the box is scaled to the
     /// solid fraction).
@@ -80,13 +80,15 @@ pub struct PackArgs {
     /// evens the overlaps out.
     #[arg(long, default_value_t = 4.0, allow_hyphen_values = true)]
     pub overlap_exponent: f64,
-    /// Worker threads (0 = one per core, or RAYON_NUM_THREADS). The sample does not depend on it.
+    /// Worker threads (0 = one per core, or RAYON_NUM_THREADS), at most 4 x the cores. The
+    /// sample does not depend on it.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
     /// Also write ParaView files (legacy VTK): DIR/particles.vtk and DIR/beams.vtk.
     #[arg(long)]
     pub vtk: bool,
-    /// Output directory (created if missing).
+    /// Output directory (created if missing; locked against a second run while this one
+    /// writes it, by DIR/.attrition.lock).
     #[arg(long, default_value = "out/dem")]
     pub out: PathBuf,
 }
@@ -199,6 +201,7 @@ pub fn run(args: &DemArgs) -> Result<()> {
 fn run_pack(a: &PackArgs) -> Result<()> {
     let params = a.params()?;
     super::configure_threads(a.threads)?;
+    let _lock = OutLock::acquire(&a.out)?;
     let (sample, report) = make_sample(&params).context("cannot make the sample")?;
     let t_write = std::time::Instant::now();
     let bytes = sample.to_json()?;
@@ -266,6 +269,11 @@ fn run_pack(a: &PackArgs) -> Result<()> {
 }
 
 fn run_check(a: &CheckArgs) -> Result<()> {
+    let _lock = a
+        .figures
+        .as_deref()
+        .map(|dir| OutLock::acquire_for("--figures", dir))
+        .transpose()?;
     let t0 = std::time::Instant::now();
     let sample = Sample::read(&a.sample)?;
     eprintln!(

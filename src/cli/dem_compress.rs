@@ -15,7 +15,7 @@ use attrition::dem::params::DemParams;
 use attrition::dem::sample::Sample;
 use attrition::error::InputError;
 use attrition::io::plot::{Figure, Mark, Panel, Series};
-use attrition::io::{write_csv, write_json, write_toml};
+use attrition::io::{write_csv, write_json, write_toml, OutLock};
 use clap::Args;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -26,7 +26,8 @@ use std::path::PathBuf;
 /// --particles spheres (`dem pack` defaults, seed --seed) of shape --sample-shape.
 #[derive(Debug, Args)]
 pub struct CompressArgs {
-    /// Output directory (created if missing).
+    /// Output directory (created if missing; locked against a second run while this one
+    /// writes it, by DIR/.attrition.lock).
     #[arg(long, default_value = "out/dem_compress")]
     pub out: PathBuf,
     #[command(flatten)]
@@ -48,7 +49,7 @@ pub struct CompressArgs {
     #[arg(long, default_value = "tall", value_name = "SHAPE")]
     pub sample_shape: String,
     /// Seed of the packing (or of the lattice jitter and radii).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Axial strain rate ε̇ [1/s]; the top platen moves at ε̇H after a 20 µs ramp. The default
     /// 20 is quasi-static: a 2,000-particle tall sample (H ≈ 9 mm, wave transit H/c ≈ 5 µs)
@@ -63,7 +64,7 @@ pub struct CompressArgs {
     /// replaces beam.damping_ratio; E, ν and strength do not depend on it).
     #[arg(long, default_value_t = CompressParams::default().beam_damping, allow_hyphen_values = true)]
     pub beam_damping: f64,
-    /// Worker threads (0 = one per core). Results do not depend on it.
+    /// Worker threads (0 = one per core), at most 4 x the cores. Results do not depend on it.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
 }
@@ -134,6 +135,21 @@ fn source(args: &CompressArgs) -> Result<Source> {
     Ok(Source::Packed(shape, args.particles as usize))
 }
 
+/// The library's names of the settings that are flags here (`compress.beam_damping` →
+/// `--beam-damping`), so that a message names what the user can change; the other
+/// `compress.*` settings have no flag and keep their names.
+fn flag_names(message: &str) -> String {
+    [
+        ("compress.strain_rate", "--strain-rate"),
+        ("compress.max_strain", "--max-strain"),
+        ("compress.beam_damping", "--beam-damping"),
+    ]
+    .iter()
+    .fold(message.to_string(), |m, (field, flag)| {
+        m.replace(field, flag)
+    })
+}
+
 /// Runs `attrition dem compress`.
 pub fn run(args: &CompressArgs) -> Result<()> {
     let dem = args.dem.dem_params()?;
@@ -143,14 +159,11 @@ pub fn run(args: &CompressArgs) -> Result<()> {
         beam_damping: args.beam_damping,
         ..CompressParams::default()
     };
-    cp.validate().map_err(|e| {
-        anyhow::anyhow!(
-            "{}",
-            e.to_string().replace("compress.", "--").replace('_', "-")
-        )
-    })?;
+    cp.validate()
+        .map_err(|e| anyhow::anyhow!("{}", flag_names(&e.to_string())))?;
     let src = source(args)?;
     super::configure_threads(args.threads)?;
+    let _lock = OutLock::acquire(&args.out)?;
     let (sample, kind): (Sample, String) = match src {
         Source::File(p) => (Sample::read(&p)?, format!("file {}", p.display())),
         Source::Lattice(l) => (
@@ -172,7 +185,8 @@ pub fn run(args: &CompressArgs) -> Result<()> {
             )
         }
     };
-    let r = compress(&sample, &dem, &cp)?;
+    let r = compress(&sample, &dem, &cp)
+        .map_err(|e| anyhow::anyhow!("{}", flag_names(&e.to_string())))?;
     let summary = Summary {
         youngs_modulus_gpa: r.youngs_modulus / 1e9,
         paper_youngs_modulus_gpa: 7.4,

@@ -227,6 +227,7 @@ pub fn run(args: &GcfArgs) -> Result<()> {
         )
     })?;
     let _ = std::fs::remove_file(&probe);
+    let _lock = attrition::io::OutLock::acquire(&args.out)?;
     // The sparse systems are small: a sequential factorisation keeps the output bitwise
     // identical whatever the number of cores.
     faer::set_global_parallelism(faer::Par::Seq);
