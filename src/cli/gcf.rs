@@ -44,26 +44,24 @@ pub struct GcfArgs {
     #[arg(long, default_value = "out/gcf")]
     pub out: PathBuf,
     /// Sides of the initial cuboid along x, y, z (dimensionless lengths, each finite > 0; the
-    /// time unit follows: V = K with unit constant, lifetime V0/(4π)).
-    #[arg(
-        long,
-        default_value = "1.4,1.2,1.0",
-        value_name = "A,B,C",
-        allow_hyphen_values = true
-    )]
-    pub cuboid: String,
+    /// time unit follows: V = K with unit constant, lifetime V0/(4π)). Default 1.4,1.2,1.0
+    /// when --polytope is not given; refused together with --polytope (one initial body).
+    #[arg(long, value_name = "A,B,C", allow_hyphen_values = true)]
+    pub cuboid: Option<String>,
     /// Polytope scheme: start from the convex polytope whose vertices are in this CSV file
-    /// (rows x,y,z; an optional header; dimensionless, |coordinate| ≤ 1e50) instead of the
-    /// cuboid.
+    /// (rows x,y,z; an optional header; dimensionless, |coordinate| ≤ 1e50, extent ≥ 1e-50,
+    /// no repeated vertex) instead of the cuboid. Refused together with --cuboid.
     #[arg(long, value_name = "FILE")]
     pub polytope: Option<PathBuf>,
     /// Discretisation.
     #[arg(long, value_enum, default_value = "polytope")]
     pub scheme: SchemeArg,
     /// Polytope: Fibonacci normals added to the six axis normals, in [26, 1000000]; with the
-    /// default caps this is the coarse base set outside them (500: 3717 normals in all).
-    #[arg(long, default_value_t = 500)]
-    pub normals: usize,
+    /// default caps this is the coarse base set outside them (default 500: 3717 normals in
+    /// all). Refused with --scheme mesh, which has no normal set (its resolution is
+    /// --mesh-subdivisions).
+    #[arg(long)]
+    pub normals: Option<usize>,
     /// Polytope: Gauss-image share of the six face normals.
     #[arg(long, value_enum, default_value = "zero")]
     pub face_share: FaceShareArg,
@@ -144,20 +142,44 @@ fn read_vertices(path: &Path) -> Result<Vec<[f64; 3]>> {
     Ok(v)
 }
 
+/// Refuses flag combinations where one flag would be silently ignored: `--cuboid` with
+/// `--polytope` (two initial bodies), `--normals` with `--scheme mesh` (no normal set).
+fn refuse_ignored_flags(a: &GcfArgs) -> Result<()> {
+    if let (Some(c), Some(path)) = (&a.cuboid, &a.polytope) {
+        anyhow::bail!(
+            "invalid --cuboid = {c}: cannot be combined with --polytope {}; give one initial \
+             body, either --cuboid A,B,C or --polytope FILE",
+            path.display()
+        );
+    }
+    if let (SchemeArg::Mesh, Some(n)) = (a.scheme, a.normals) {
+        anyhow::bail!(
+            "invalid --normals = {n}: the mesh scheme has no normal set (its resolution is \
+             --mesh-subdivisions); --normals is allowed with --scheme polytope only"
+        );
+    }
+    Ok(())
+}
+
 /// The validated parameters of the command line.
 pub fn params(a: &GcfArgs) -> Result<GcfParams> {
+    refuse_ignored_flags(a)?;
     let polytope = match &a.polytope {
         Some(path) => Some(read_vertices(path)?),
         None => None,
     };
+    let defaults = GcfParams::default();
     let p = GcfParams {
         polytope,
-        cuboid: parse_cuboid(&a.cuboid)?,
+        cuboid: match &a.cuboid {
+            Some(c) => parse_cuboid(c)?,
+            None => defaults.cuboid,
+        },
         scheme: match a.scheme {
             SchemeArg::Polytope => Scheme::Polytope,
             SchemeArg::Mesh => Scheme::Mesh,
         },
-        normals: a.normals,
+        normals: a.normals.unwrap_or(defaults.normals),
         face_share: match a.face_share {
             FaceShareArg::Zero => FaceShare::Zero,
             FaceShareArg::Voronoi => FaceShare::Voronoi,
