@@ -27,7 +27,13 @@ fn cuboid_together_with_polytope_is_refused() {
             "--out",
             "o",
         ],
-        &["--cuboid", "1,1,1", "--polytope", "tet.csv", "one initial body"],
+        &[
+            "--cuboid",
+            "1,1,1",
+            "--polytope",
+            "tet.csv",
+            "one initial body",
+        ],
         Some(&out),
     );
     assert!(!out.exists());
@@ -39,9 +45,7 @@ fn normals_with_the_mesh_scheme_is_refused() {
     let out = dir.path().join("o");
     assert_refused(
         dir.path(),
-        &[
-            "gcf", "--scheme", "mesh", "--normals", "100", "--out", "o",
-        ],
+        &["gcf", "--scheme", "mesh", "--normals", "100", "--out", "o"],
         &["--normals", "100", "mesh", "--scheme polytope"],
         Some(&out),
     );

@@ -19,7 +19,8 @@
 //! Intact surface: the area of triangles whose three vertices still lie on one of the six
 //! initial face planes (within `1e-9` of the size) — flat faces have `δ = 0` and do not move.
 
-use super::run::{initial_axes, make_sample, Body, GcfRun};
+use super::sample::{initial_axes, Body};
+use super::scheme::{drive, GcfRun, GcfScheme};
 use super::stepper::StepStats;
 use super::{GcfError, GcfParams};
 use crate::math::Vec3;
@@ -201,108 +202,161 @@ pub fn run_mesh(p: &GcfParams) -> Result<GcfRun, GcfError> {
 /// writes a failed run).
 pub fn run_mesh_partial(p: &GcfParams) -> Result<(GcfRun, Option<GcfError>), GcfError> {
     p.validate()?;
-    let mut mesh = TriMesh::cuboid(p.cuboid, p.mesh_subdivisions);
-    let axes0 = initial_axes(p.cuboid);
-    let v0 = mesh.volume();
-    let s0 = mesh.area();
-    let lmax = p.cuboid.iter().copied().fold(0.0, f64::max);
-    let plane_tol = 1e-9 * lmax;
-    let min_area = 1e-6 * s0 / mesh.tris.len() as f64;
-    let mut t = 0.0;
-    let mut stats = StepStats::default();
-    let sample = |mesh: &TriMesh, t: f64| {
+    let mut scheme = MeshScheme::new(p);
+    Ok(drive(&mut scheme, p.mu_max, initial_axes(p.cuboid)))
+}
+
+/// Most steps of one mesh run before it is declared a failure.
+pub const MAX_STEPS: usize = 2_000_000;
+
+/// The vertex-mesh scheme behind [`GcfScheme`]: the mesh, its time and the curvature of the
+/// current state (which sets the next step).
+#[derive(Debug, Clone)]
+pub struct MeshScheme {
+    /// The mesh.
+    pub mesh: TriMesh,
+    /// Curvature of the current state.
+    curvature: VertexCurvature,
+    /// Time.
+    pub t: f64,
+    stats: StepStats,
+    cuboid: [f64; 3],
+    cfl: f64,
+    fixed_dt: Option<f64>,
+    v0: f64,
+    plane_tol: f64,
+    min_area: f64,
+}
+
+impl MeshScheme {
+    /// The citation of the scheme.
+    pub const CITATION: &'static str = "vertex mesh, angle-defect Gauss curvature: Meyer, \
+         Desbrun, Schroeder & Barr (2003); explicit Euler";
+
+    /// The triangulated cuboid of `p` (`mesh_subdivisions`) with the step of `mesh_cfl` (or
+    /// `fixed_dt`).
+    pub fn new(p: &GcfParams) -> Self {
+        let mesh = TriMesh::cuboid(p.cuboid, p.mesh_subdivisions);
+        let lmax = p.cuboid.iter().copied().fold(0.0, f64::max);
+        let (v0, s0) = (mesh.volume(), mesh.area());
+        let min_area = 1e-6 * s0 / mesh.tris.len() as f64;
+        Self {
+            curvature: mesh.curvature(),
+            mesh,
+            t: 0.0,
+            stats: StepStats::default(),
+            cuboid: p.cuboid,
+            cfl: p.mesh_cfl,
+            fixed_dt: p.fixed_dt,
+            v0,
+            plane_tol: 1e-9 * lmax,
+            min_area,
+        }
+    }
+
+    /// Area of the triangles whose three vertices still lie on each initial face plane.
+    fn face_areas(&self) -> [f64; 6] {
+        let mesh = &self.mesh;
         let mut fa = [0.0; 6];
         for (ti, tri) in mesh.tris.iter().enumerate() {
             for (i, f) in fa.iter_mut().enumerate() {
                 let (k, sign) = (i / 2, if i % 2 == 0 { 1.0 } else { -1.0 });
-                let h = 0.5 * p.cuboid[k];
+                let h = 0.5 * self.cuboid[k];
                 if tri
                     .iter()
-                    .all(|&v| (sign * mesh.x[v as usize][k] - h).abs() <= plane_tol)
+                    .all(|&v| (sign * mesh.x[v as usize][k] - h).abs() <= self.plane_tol)
                 {
                     *f += mesh.area_vector(ti).norm();
                 }
             }
         }
-        make_sample(
-            Body {
-                t,
-                vertices: &mesh.x,
-                volume: mesh.volume(),
-                area: mesh.area(),
-                face_areas: fa,
-            },
-            v0,
-            s0,
-            axes0,
-        )
-    };
-    let mut samples = vec![sample(&mesh, 0.0)];
-    let mut rates = Vec::new();
-    let max_steps = 2_000_000usize;
-    let mut failure = None;
-    while samples.last().unwrap().mu < p.mu_max {
-        let c = mesh.curvature();
+        fa
+    }
+
+    /// `Δt = cfl · min_v ℓ_v / |K_v|` (or the fixed step).
+    fn next_dt(&self) -> f64 {
+        if let Some(fixed) = self.fixed_dt {
+            return fixed;
+        }
+        let c = &self.curvature;
         let mut dt = f64::INFINITY;
-        let mut rate = 0.0;
-        for v in 0..mesh.x.len() {
-            let g = c.grad[v].norm();
-            let k = c.defect[v] / g;
-            rate -= c.defect[v];
+        for v in 0..self.mesh.x.len() {
+            let k = c.defect[v] / c.grad[v].norm();
             if k.abs() > 1e-12 {
-                dt = dt.min(p.mesh_cfl * c.shortest[v] / k.abs());
+                dt = dt.min(self.cfl * c.shortest[v] / k.abs());
             }
         }
-        rates.push(rate);
-        if let Some(fixed) = p.fixed_dt {
-            dt = fixed;
-        }
-        let mu = samples.last().unwrap().mu;
-        for v in 0..mesh.x.len() {
-            let g2 = c.grad[v].norm_squared();
-            if g2 > 0.0 {
-                mesh.x[v] -= dt * c.defect[v] / g2 * c.grad[v];
-            }
-        }
-        t += dt;
-        stats.accepted += 1;
-        if let Err(reason) = mesh.check(min_area) {
-            failure = Some(GcfError::MeshFailure { t, mu, reason });
-            break;
-        }
-        let s = sample(&mesh, t);
-        if s.volume <= 0.0 || !s.volume.is_finite() {
-            failure = Some(GcfError::MeshFailure {
-                t,
-                mu,
-                reason: format!("volume became {}", s.volume),
-            });
-            break;
-        }
-        samples.push(s);
-        if stats.accepted > max_steps {
-            failure = Some(GcfError::MeshFailure {
-                t,
-                mu,
-                reason: format!("more than {max_steps} steps"),
-            });
-            break;
+        dt
+    }
+}
+
+impl GcfScheme for MeshScheme {
+    fn name(&self) -> &'static str {
+        "mesh"
+    }
+
+    fn citation(&self) -> &'static str {
+        Self::CITATION
+    }
+
+    fn body(&self) -> Body<'_> {
+        Body {
+            t: self.t,
+            vertices: &self.mesh.x,
+            volume: self.mesh.volume(),
+            area: self.mesh.area(),
+            face_areas: self.face_areas(),
         }
     }
-    let c = mesh.curvature();
-    rates.push(-c.defect.iter().sum::<f64>());
-    Ok((
-        GcfRun {
-            samples,
-            extinction: [None; 3],
-            face_extinction: [None; 6],
-            resolution: mesh.x.len(),
-            stats,
-            volume_rate: rates,
-            final_flow: None,
-        },
-        failure,
-    ))
+
+    /// `dV/dt = −Σ_v δ_v` (discrete Gauss–Bonnet).
+    fn volume_rate(&self) -> f64 {
+        -self.curvature.defect.iter().sum::<f64>()
+    }
+
+    fn resolution(&self) -> usize {
+        self.mesh.x.len()
+    }
+
+    fn stats(&self) -> StepStats {
+        self.stats
+    }
+
+    /// One explicit Euler step; the mesh checks (tangling, depletion, volume) are failures.
+    fn step(&mut self, _mu_max: f64) -> Result<Vec<usize>, GcfError> {
+        let mu = 1.0 - self.mesh.volume() / self.v0;
+        if self.stats.accepted > MAX_STEPS {
+            return Err(GcfError::MeshFailure {
+                t: self.t,
+                mu,
+                reason: format!("more than {MAX_STEPS} steps"),
+            });
+        }
+        let dt = self.next_dt();
+        let c = &self.curvature;
+        for v in 0..self.mesh.x.len() {
+            let g2 = c.grad[v].norm_squared();
+            if g2 > 0.0 {
+                self.mesh.x[v] -= dt * c.defect[v] / g2 * c.grad[v];
+            }
+        }
+        self.t += dt;
+        self.stats.accepted += 1;
+        let t = self.t;
+        if let Err(reason) = self.mesh.check(self.min_area) {
+            return Err(GcfError::MeshFailure { t, mu, reason });
+        }
+        let volume = self.mesh.volume();
+        if volume <= 0.0 || !volume.is_finite() {
+            return Err(GcfError::MeshFailure {
+                t,
+                mu,
+                reason: format!("volume became {volume}"),
+            });
+        }
+        self.curvature = self.mesh.curvature();
+        Ok(Vec::new())
+    }
 }
 
 #[cfg(test)]

@@ -9,23 +9,32 @@
 //! * [`Scheme::Polytope`] (primary): the fixed-normal ("crystalline") polytope
 //!   `P(h) = {x : n_i·x ≤ h_i}` with `dh_i/dt = −ω_i/A_i` — [`normals`] (the normal set and the
 //!   Gauss-image shares `ω_i`), [`hull`] (exact 3D hull + flip repair), [`polytope`] (geometry
-//!   and the exact area Jacobian from the dual hull), [`stepper`] (linearly implicit Euler).
+//!   and the exact area Jacobian from the dual hull), [`stepper`] (linearly implicit Euler),
+//!   [`polytope_scheme`] (adaptive step control and extinction events).
 //!   `dV/dt = Σ A_i dh_i/dt = −Σ ω_i = −4π` holds by construction.
 //! * [`Scheme::Mesh`]: a triangulated cuboid whose vertices move along their normals by the
 //!   angle-defect Gauss curvature ([`mesh`]).
 //!
-//! [`run()`] drives either to `μ = mu_max` and returns the series of [`GcfSample`]s.
+//! Both are a [`GcfScheme`] ([`scheme`]: `name`, `citation`, `step`, and what a sample is
+//! measured from); [`scheme::drive`] steps either to `μ = mu_max`, [`run()`] picks the one of
+//! the parameters and returns the series of [`GcfSample`]s ([`sample`] measures a row).
 
 pub mod hull;
 pub mod mesh;
 pub mod normals;
 pub mod polytope;
+pub mod polytope_scheme;
 pub mod run;
+pub mod sample;
+pub mod scheme;
 pub mod stepper;
 pub mod summary;
 
+pub use mesh::MeshScheme;
 pub use normals::{FaceShare, NormalSet};
-pub use run::{initial_flow, run, run_flow, Extinction, GcfRun};
+pub use polytope_scheme::PolytopeScheme;
+pub use run::{initial_flow, run, run_flow};
+pub use scheme::{drive, Extinction, GcfRun, GcfScheme};
 pub use stepper::{Integrator, PolytopeFlow};
 pub use summary::{summarize, GcfSummary};
 

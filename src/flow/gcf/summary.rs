@@ -118,6 +118,8 @@ pub const INTACT_LEVELS: [f64; 4] = [0.1, 0.05, 0.02, 0.01];
 pub struct GcfSummary {
     /// `polytope` or `mesh`.
     pub scheme: String,
+    /// The scheme's reference (time stepping included).
+    pub citation: String,
     /// Polytope: Gauss-image share of the face normals (`zero` or `voronoi`).
     pub face_share: Option<String>,
     /// Number of normals (polytope) or vertices (mesh) actually used.
@@ -246,9 +248,9 @@ pub fn summarize(p: &GcfParams, run: &GcfRun) -> GcfSummary {
         }
     }
     let mut faces = PairFaces::default();
-    let axes0 = super::run::initial_axes(p.initial_sides());
+    let axes0 = super::sample::initial_axes(p.initial_sides());
     for (i, e) in run.face_extinction.iter().enumerate() {
-        let pair = super::run::pair_of_axis_normal(i, axes0);
+        let pair = super::sample::pair_of_axis_normal(i, axes0);
         let slot = match pair {
             FacePair::A => &mut faces.a,
             FacePair::B => &mut faces.b,
@@ -274,6 +276,7 @@ pub fn summarize(p: &GcfParams, run: &GcfRun) -> GcfSummary {
     let polytope = p.scheme == Scheme::Polytope;
     GcfSummary {
         scheme: p.scheme.name().into(),
+        citation: run.citation.into(),
         face_share: polytope.then(|| format!("{:?}", p.face_share).to_lowercase()),
         resolution: run.resolution,
         normals_requested: polytope.then_some(p.normals),
