@@ -7,4 +7,4 @@ pub mod extinction;
 pub mod golden;
 pub mod phases;
 
-pub use bilinear::{fit_bilinear, BilinearFit};
+pub use bilinear::{fit_bilinear, resolved_break, BilinearFit, NoBreak};
