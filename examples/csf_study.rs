@@ -112,7 +112,7 @@ fn mu_star_study(dir: &Path) {
                 "mu*: {} M={m}: mu* = {:.4}, rel. area-law error {:.2e}, {:.3} s",
                 label(scheme, order),
                 b.mu_star,
-                s.area_rate_rel_error,
+                rate_error(s),
                 s.wall_time_s
             );
             rows.push(MuStarRow {
@@ -123,7 +123,7 @@ fn mu_star_study(dir: &Path) {
                 plateau: b.plateau,
                 slope: b.slope,
                 rms: b.rms,
-                area_rate_rel_error: s.area_rate_rel_error,
+                area_rate_rel_error: rate_error(s),
                 mu_flat_zero: s.mu_flat_zero.unwrap_or(-1.0),
                 steps: s.steps,
                 wall_s: s.wall_time_s,
@@ -175,6 +175,12 @@ fn flat_study(dir: &Path) {
         }
     }
     write_csv(&dir.join("flat_delta.csv"), &rows).unwrap();
+}
+
+/// The relative area-rate error of a run to μ = 0.95 (long enough to measure a rate).
+fn rate_error(s: &attrition::flow::csf::CsfSummary) -> f64 {
+    s.area_rate_rel_error
+        .expect("a run to mu = 0.95 measures its area rate")
 }
 
 fn best_of(n: usize, f: impl Fn() -> attrition::flow::csf::CsfRun) -> attrition::flow::csf::CsfRun {
@@ -247,7 +253,7 @@ fn work_precision(dir: &Path) {
             eprintln!(
                 "work-precision: {} M={m} dt_max={dt_max:e}: error {:.2e} in {:.4} s ({} steps)",
                 label(scheme, order),
-                s.area_rate_rel_error,
+                rate_error(s),
                 s.wall_time_s,
                 s.steps
             );
@@ -257,7 +263,7 @@ fn work_precision(dir: &Path) {
                 dt_max,
                 steps: s.steps,
                 wall_s: s.wall_time_s,
-                area_rate_rel_error: s.area_rate_rel_error,
+                area_rate_rel_error: rate_error(s),
             });
         }
     }
@@ -290,7 +296,7 @@ fn stability(dir: &Path) {
                 Ok(x) => (
                     1,
                     x.summary.steps,
-                    x.summary.area_rate_rel_error,
+                    rate_error(&x.summary),
                     x.summary.r_final,
                     "ok".to_string(),
                 ),

@@ -28,12 +28,15 @@ fn rel_error(shape: &InitialShape, scheme: Scheme, m: usize, dt_max: f64) -> f64
     };
     let r = run(shape, &p, RunOptions::default()).unwrap();
     assert!(r.summary.mu_end >= 0.95 - 1e-9);
-    let e = (r.summary.area_rate + 2.0 * PI).abs() / (2.0 * PI);
+    let rate = r
+        .summary
+        .area_rate
+        .expect("a run to mu = 0.95 measures its rate");
+    let e = (rate + 2.0 * PI).abs() / (2.0 * PI);
     eprintln!(
-        "{:?} {:?} M={m} dt_max={dt_max}: dA/dt = {} (rel. error {e:.3e})",
+        "{:?} {:?} M={m} dt_max={dt_max}: dA/dt = {rate} (rel. error {e:.3e})",
         shape_name(shape),
         scheme,
-        r.summary.area_rate
     );
     e
 }
@@ -78,7 +81,7 @@ fn default_run_meets_the_area_law_to_1e_4() {
         RunOptions::default(),
     )
     .unwrap();
-    let e = r.summary.area_rate_rel_error;
+    let e = r.summary.area_rate_rel_error.unwrap();
     eprintln!(
         "default run: rel. area-law error {e:.3e}, {} steps",
         r.summary.steps

@@ -30,7 +30,7 @@ fn just_below_the_bound_is_stable_and_accurate() {
     // Semi-discrete −Σ sin θ_j: relative (2π)²/(6M²) = 6.6/M²; forward Euler's area defect
     // per step ≈ τ/(2r²) relative with τ = 0.95·h²/2, h = 2πr/M: 9.4/M². Both slow the
     // area loss: 16/M² ≈ 4.4e-3 at M = 60 (measured 4.2e-3); tolerance 1.5×.
-    let e = (r.summary.area_rate + 2.0 * PI).abs() / (2.0 * PI);
+    let e = (r.summary.area_rate.unwrap() + 2.0 * PI).abs() / (2.0 * PI);
     eprintln!(
         "cfl 0.95: {} steps, rel. area-law error {e:.3e}",
         r.summary.steps

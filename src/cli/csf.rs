@@ -15,6 +15,15 @@ use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+/// What `--help` says about the results that may be `n/a`.
+const AFTER_HELP: &str = "Results that do not exist are not reported (n/a in the printout, null \
+in csf_summary.json, the reason under not_reported): the area rate dA/dt when the run abrades \
+less than mu = 1e-3 by the exact law (a too short --t-max); the bilinear mu* of b/a(mu) when \
+b/a has no plateau followed by a rise: b/a never rises above its initial value by more than \
+1e-6 (a square, a regular octagon: b/a = 1), or the fitted break lies within 2 % of the \
+window [0, mu_end] of its ends or has no rise after it (a regular hexagon: b/a rises from the \
+start), or the fitted rise is below 10 RMS residuals of the fit.";
+
 fn defaults() -> CsfParams {
     CsfParams::default()
 }
@@ -43,6 +52,7 @@ impl From<SchemeArg> for Scheme {
 /// Options of `attrition csf`. Lengths are in the unit of the input coordinates, time in the
 /// flow unit [length²] (V = κ). The initial curve is one of --rect (default), --ngon, --polygon.
 #[derive(Debug, Args)]
+#[command(after_help = AFTER_HELP)]
 pub struct CsfArgs {
     /// Initial rectangle: side A along x, side B along y [length], both > 0. This is the default
     /// curve (1.4,1.2) when neither --ngon nor --polygon is given.
@@ -75,7 +85,10 @@ pub struct CsfArgs {
     /// Stop when the relative abraded area μ = 1 − A/A0 reaches this; in (0, 1).
     #[arg(long, default_value_t = defaults().mu_max, allow_hyphen_values = true)]
     pub mu_max: f64,
-    /// Also stop at this time [length²], > 0 (default: no time limit).
+    /// Also stop at this time [length²], > 0 (default: no time limit). A run that ends before
+    /// the exact law has abraded μ = 2π·t/A0 = 1e-3 reports no area rate (dA/dt = n/a, null
+    /// in csf_summary.json): the area change is then of the order of the schemes' first-step
+    /// area defects.
     #[arg(long, allow_hyphen_values = true)]
     pub t_max: Option<f64>,
     /// Flat tolerance δ [length], > 0: a point counts as still on an initial side while it is
@@ -83,7 +96,8 @@ pub struct CsfArgs {
     #[arg(long, default_value_t = defaults().delta, allow_hyphen_values = true)]
     pub delta: f64,
     /// Fixed time step [length²], > 0; replaces the geometric grid (--dt-min/--dt-ratio/--dt-max).
-    /// For --scheme explicit it must satisfy dt ≤ h²/2 (h = minimum edge length) or the run is
+    /// It must be shorter than the curve's lifetime A0/(2π) (V = κ removes area at the rate 2π),
+    /// and for --scheme explicit satisfy dt ≤ h²/2 (h = minimum edge length), or the run is
     /// refused.
     #[arg(long, allow_hyphen_values = true)]
     pub dt: Option<f64>,
@@ -381,21 +395,23 @@ pub fn run(args: &CsfArgs) -> Result<()> {
     figure(&result, &summary.scheme).write_png(&out.join("csf.png"))?;
     // A closed stdout (e.g. `| head -1`) must not turn a finished run into a panic.
     let mut stdout = std::io::stdout();
+    let na = || "n/a".to_string();
+    let rate = match (summary.area_rate, summary.area_rate_rel_error) {
+        (Some(r), Some(e)) => format!(
+            "{r:.6} (exact -2π = {:.6}, rel. error {e:.2e})",
+            summary.area_rate_exact
+        ),
+        _ => format!("n/a (exact -2π = {:.6})", summary.area_rate_exact),
+    };
     let _ = writeln!(
         stdout,
-        "csf: {} M={} steps={} t_end={:.5} mu_end={:.4}: dA/dt = {:.6} (exact -2π = {:.6}, rel. error {:.2e}), mu*_bilinear = {}, {:.3} s",
+        "csf: {} M={} steps={} t_end={:.5} mu_end={:.4}: dA/dt = {rate}, mu*_bilinear = {}, {:.3} s",
         summary.scheme,
         summary.vertices,
         summary.steps,
         summary.t_end,
         summary.mu_end,
-        summary.area_rate,
-        summary.area_rate_exact,
-        summary.area_rate_rel_error,
-        summary
-            .mu_star_bilinear
-            .map(|m| format!("{m:.4}"))
-            .unwrap_or_else(|| "n/a".into()),
+        summary.mu_star_bilinear.map(|m| format!("{m:.4}")).unwrap_or_else(na),
         summary.wall_time_s
     );
     let _ = writeln!(
@@ -403,6 +419,9 @@ pub fn run(args: &CsfArgs) -> Result<()> {
         "wrote {}/{{csf.csv, csf_summary.json, params.toml, csf.png}}",
         out.display()
     );
+    for (what, why) in &summary.not_reported {
+        let _ = writeln!(stdout, "n/a {what}: {why}");
+    }
     Ok(())
 }
 

@@ -29,7 +29,7 @@ pub mod sparse;
 pub mod time_grid;
 
 pub use params::{CsfParams, InitialShape, Scheme};
-pub use run::{run, CsfRun, CsfSummary, RunOptions};
+pub use run::{lifetime, run, CsfRun, CsfSummary, RunOptions, AREA_RATE_MIN_MU};
 pub use sample::CsfSample;
 
 use crate::error::InputError;

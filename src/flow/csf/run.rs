@@ -18,11 +18,13 @@ use super::params::{CsfParams, InitialShape, Scheme};
 use super::sample::{CsfSample, Reference};
 use super::time_grid::TimeGrid;
 use super::{CsfError, CsfScheme};
-use crate::analysis::{fit_bilinear, BilinearFit};
+use crate::analysis::{resolved_break, BilinearFit, NoBreak};
+use crate::error::InputError;
 use crate::math::Vec2;
 use crate::shape::polygon::first_self_intersection;
 use crate::shape::polygon_area;
 use serde::Serialize;
+use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::time::Instant;
 
@@ -63,12 +65,14 @@ pub struct CsfSummary {
     pub area0: f64,
     /// Initial perimeter of the input polygon.
     pub perimeter0: f64,
-    /// Measured `dA/dt`: slope of the least-squares line through `A(t)` over the run.
-    pub area_rate: f64,
+    /// Measured `dA/dt`: slope of the least-squares line through `A(t)` over the run; `None`
+    /// when the run abrades less than [`AREA_RATE_MIN_MU`] by the exact law (too short to
+    /// measure a rate).
+    pub area_rate: Option<f64>,
     /// The exact rate, `−2π`.
     pub area_rate_exact: f64,
-    /// `|area_rate + 2π| / 2π`.
-    pub area_rate_rel_error: f64,
+    /// `|area_rate + 2π| / 2π` (`None` with `area_rate`).
+    pub area_rate_rel_error: Option<f64>,
     /// `max_t |A(t) − (A0 − 2πt)| / A0` over every step.
     pub area_law_max_rel_dev: f64,
     /// Final time.
@@ -85,9 +89,12 @@ pub struct CsfSummary {
     pub h0: f64,
     /// Flat tolerance used for `flat_fraction`.
     pub delta: f64,
-    /// `μ*` of the bilinear fit of `b/a(μ)` (analysis::fit_bilinear), if it could be fitted.
+    /// `μ*` of the bilinear fit of `b/a(μ)` over `[0, μ_end]` (analysis::fit_bilinear), if
+    /// the series has a break by the criteria of [`crate::analysis::bilinear`] (`b/a` rises
+    /// above its initial value, from a plateau, significantly); `None` otherwise (a square:
+    /// `b/a ≡ 1`; a regular hexagon: `b/a` rises from the start).
     pub mu_star_bilinear: Option<f64>,
-    /// The whole bilinear fit.
+    /// The whole bilinear fit (`None` with `mu_star_bilinear`).
     pub bilinear: Option<BilinearFit>,
     /// First sampled `μ` at which the flat fraction is zero.
     pub mu_flat_zero: Option<f64>,
@@ -97,6 +104,9 @@ pub struct CsfSummary {
     pub r_final: f64,
     /// Wall time of the run loop \[s\] (not deterministic; everything else is).
     pub wall_time_s: f64,
+    /// Why a result above is `None` (`area_rate`, `mu_star_bilinear`), keyed by its name: a
+    /// result that does not exist is not reported.
+    pub not_reported: BTreeMap<String, String>,
 }
 
 /// A finished run.
@@ -156,28 +166,63 @@ impl LineFit {
     }
 }
 
-/// Runs the flow of `shape` with `params`.
-pub fn run(
-    shape: &InitialShape,
-    params: &CsfParams,
-    options: RunOptions,
-) -> Result<CsfRun, CsfError> {
-    params.validate()?;
-    let corners = initial_polygon(shape)?;
-    let mut scheme = build_scheme(&corners, params, options)?;
-    let start = Instant::now();
-    let grid = match params.dt {
+/// Smallest abraded area, by the exact law `μ = 2π t_end / A0`, over which an area rate is
+/// measured. Below it `area_rate` is not reported: the measured `ΔA` is then of the order of
+/// the schemes' first-step area defects (BGN's tangential redistribution moves up to
+/// `2e-5 A0` in its first step, measured on a comb polygon), which this threshold keeps below
+/// 2 % of the rate. A run with `--t-max 1e-12` gave `dA/dt = +10626` before.
+pub const AREA_RATE_MIN_MU: f64 = 1e-3;
+
+/// The lifetime `A0/(2π)` of a curve of area `a0` under `V = κ`.
+pub fn lifetime(a0: f64) -> f64 {
+    a0 / (2.0 * PI)
+}
+
+/// Refuses a fixed step `dt` that is not shorter than the curve's lifetime `A0/(2π)` (the area
+/// falls at the rate 2π for every simple closed curve, so one such step outlives the curve).
+pub fn check_dt_against_lifetime(corners: &[Vec2], params: &CsfParams) -> Result<(), CsfError> {
+    let Some(dt) = params.dt else {
+        return Ok(());
+    };
+    let a0 = polygon_area(corners);
+    let life = lifetime(a0);
+    if dt >= life {
+        return Err(InputError::new(
+            "dt",
+            dt,
+            format!(
+                "must be shorter than the curve's lifetime A0/(2π) = {life:.6} (A0 = {a0:.6}: \
+                 V = κ removes area at the rate 2π, so one step of this length outlives the \
+                 curve); use a step well below it, or the default geometric grid"
+            ),
+        )
+        .into());
+    }
+    Ok(())
+}
+
+/// The time grid of `params`.
+fn time_grid(params: &CsfParams) -> TimeGrid {
+    match params.dt {
         Some(dt) => TimeGrid::Fixed { dt },
         None => TimeGrid::Geometric {
             min: params.dt_min,
             ratio: params.dt_ratio,
             max: params.dt_max,
         },
-    };
-    let explicit_cap = scheme.stable_dt().is_some() && !grid.is_fixed();
-    let h0 = min_edge(scheme.curve());
+    }
+}
+
+/// Refuses, up front, an explicit step above the stability bound: the step the run would take
+/// once the grid reaches the bound.
+fn check_stability(
+    scheme: &dyn CsfScheme,
+    grid: TimeGrid,
+    params: &CsfParams,
+    options: RunOptions,
+    h0: f64,
+) -> Result<(), CsfError> {
     if let (Some(bound), true) = (scheme.stable_dt(), options.check_stability) {
-        // Refuse up front: the step the run would take once the grid reaches the bound.
         let dt = match grid {
             TimeGrid::Fixed { dt } => dt,
             TimeGrid::Geometric { .. } => params.explicit_cfl * bound,
@@ -191,47 +236,67 @@ pub fn run(
             });
         }
     }
-    let a0 = polygon_area(scheme.curve());
-    let reference = Reference::new(&corners, a0, params.delta);
-    let a_target = (1.0 - params.mu_max) * a0;
-    let mut samples = vec![reference.sample(0.0, scheme.curve())];
-    let mut curves = Vec::new();
-    if options.record_curves {
-        curves.push(scheme.curve().to_vec());
-    }
-    let (mut t, mut area, mut steps) = (0.0f64, a0, 0usize);
-    let mut fit = LineFit::default();
-    let mut max_dev = 0.0f64;
-    let (mut dt_lo, mut dt_hi) = (f64::INFINITY, 0.0f64);
-    let mut next_mu = params.sample_dmu;
-    loop {
-        let mut dt = grid.dt(t);
-        if explicit_cap {
-            if let Some(bound) = scheme.stable_dt() {
-                dt = dt.min(params.explicit_cfl * bound);
+    Ok(())
+}
+
+/// The state of the time loop.
+struct March<'a> {
+    scheme: &'a mut dyn CsfScheme,
+    params: &'a CsfParams,
+    grid: TimeGrid,
+    explicit_cap: bool,
+    reference: &'a Reference,
+    record_curves: bool,
+    a0: f64,
+    a_target: f64,
+    t: f64,
+    area: f64,
+    steps: usize,
+    fit: LineFit,
+    max_dev: f64,
+    dt_lo: f64,
+    dt_hi: f64,
+    next_mu: f64,
+    samples: Vec<CsfSample>,
+    curves: Vec<Vec<Vec2>>,
+}
+
+impl March<'_> {
+    /// The next step at time `t`, and whether it lands on `t_max`.
+    fn next_dt(&self) -> (f64, bool) {
+        let (t, p) = (self.t, self.params);
+        let mut dt = self.grid.dt(t);
+        if self.explicit_cap {
+            if let Some(bound) = self.scheme.stable_dt() {
+                dt = dt.min(p.explicit_cfl * bound);
             }
         }
-        if !grid.is_fixed() {
-            dt = dt.min(params.dt_life * area / (2.0 * PI));
+        if !self.grid.is_fixed() {
+            dt = dt.min(p.dt_life * self.area / (2.0 * PI));
             // Land on μ_max: the flow removes area at the rate 2π.
-            let remaining = (area - a_target) / (2.0 * PI);
+            let remaining = (self.area - self.a_target) / (2.0 * PI);
             dt = dt.min(1.05 * remaining);
         }
-        let mut last_by_time = false;
-        if let Some(tm) = params.t_max {
+        if let Some(tm) = p.t_max {
             if t + dt >= tm * (1.0 - 1e-12) {
-                dt = tm - t;
-                last_by_time = true;
+                return (tm - t, true);
             }
         }
-        scheme.step(dt)?;
-        steps += 1;
+        (dt, false)
+    }
+
+    /// One step; `Ok(true)` when the run is done.
+    fn step(&mut self) -> Result<bool, CsfError> {
+        let (dt, last_by_time) = self.next_dt();
+        self.scheme.step(dt)?;
+        self.steps += 1;
+        let (t, area, a0) = (self.t, self.area, self.a0);
         let t_new = if last_by_time {
-            params.t_max.unwrap_or(t + dt)
+            self.params.t_max.unwrap_or(t + dt)
         } else {
             t + dt
         };
-        let a_new = polygon_area(scheme.curve());
+        let a_new = polygon_area(self.scheme.curve());
         // The flow removes area at the rate 2π. BGN may add an O(h·δs) sliver while it
         // redistributes the vertices tangentially in its first step (its curves equidistribute
         // at once; measured 2e-5 A0 on a comb polygon), so only a growth beyond 1e-3 A0 in one
@@ -239,7 +304,7 @@ pub fn run(
         if !a_new.is_finite() || a_new > area + 1e-3 * a0 {
             return Err(CsfError::Unstable {
                 t: t_new,
-                step: steps,
+                step: self.steps,
                 reason: format!("the area went from {area} to {a_new} (it must fall at rate 2π)"),
             });
         }
@@ -248,61 +313,153 @@ pub fn run(
                 reason: format!("the area became {a_new} at t = {t_new}"),
             });
         }
-        fit.add(t, area, t_new, a_new);
-        max_dev = max_dev.max((a_new - (a0 - 2.0 * PI * t_new)).abs() / a0);
-        dt_lo = dt_lo.min(dt);
-        dt_hi = dt_hi.max(dt);
-        t = t_new;
-        area = a_new;
-        let mu = 1.0 - area / a0;
-        let done = mu >= params.mu_max - 1e-12 || last_by_time;
-        if mu >= next_mu || done {
-            let curve = scheme.curve();
-            if let Some((e1, e2)) = first_self_intersection(curve) {
-                return Err(CsfError::LostEmbedding { t, e1, e2 });
-            }
-            samples.push(reference.sample(t, curve));
-            if options.record_curves {
-                curves.push(curve.to_vec());
-            }
-            while next_mu <= mu {
-                next_mu += params.sample_dmu;
-            }
+        self.fit.add(t, area, t_new, a_new);
+        self.max_dev = self
+            .max_dev
+            .max((a_new - (a0 - 2.0 * PI * t_new)).abs() / a0);
+        self.dt_lo = self.dt_lo.min(dt);
+        self.dt_hi = self.dt_hi.max(dt);
+        self.t = t_new;
+        self.area = a_new;
+        let mu = 1.0 - a_new / a0;
+        let done = mu >= self.params.mu_max - 1e-12 || last_by_time;
+        if mu >= self.next_mu || done {
+            self.record(mu)?;
         }
-        if done {
-            break;
-        }
-        if steps > 100_000_000 {
+        if !done && self.steps > 100_000_000 {
             return Err(CsfError::Degenerate {
                 reason: "more than 1e8 steps; increase dt_max".into(),
             });
         }
+        Ok(done)
     }
+
+    /// Records a sample at the current state (after checking that the curve is embedded).
+    fn record(&mut self, mu: f64) -> Result<(), CsfError> {
+        let curve = self.scheme.curve();
+        if let Some((e1, e2)) = first_self_intersection(curve) {
+            return Err(CsfError::LostEmbedding { t: self.t, e1, e2 });
+        }
+        self.samples.push(self.reference.sample(self.t, curve));
+        if self.record_curves {
+            self.curves.push(curve.to_vec());
+        }
+        while self.next_mu <= mu {
+            self.next_mu += self.params.sample_dmu;
+        }
+        Ok(())
+    }
+}
+
+/// Runs the flow of `shape` with `params`.
+pub fn run(
+    shape: &InitialShape,
+    params: &CsfParams,
+    options: RunOptions,
+) -> Result<CsfRun, CsfError> {
+    params.validate()?;
+    let corners = initial_polygon(shape)?;
+    check_dt_against_lifetime(&corners, params)?;
+    let mut scheme = build_scheme(&corners, params, options)?;
+    let start = Instant::now();
+    let grid = time_grid(params);
+    let h0 = min_edge(scheme.curve());
+    check_stability(scheme.as_ref(), grid, params, options, h0)?;
+    let a0 = polygon_area(scheme.curve());
+    let reference = Reference::new(&corners, a0, params.delta);
+    let samples = vec![reference.sample(0.0, scheme.curve())];
+    let mut curves = Vec::new();
+    if options.record_curves {
+        curves.push(scheme.curve().to_vec());
+    }
+    let mut m = March {
+        explicit_cap: scheme.stable_dt().is_some() && !grid.is_fixed(),
+        scheme: scheme.as_mut(),
+        params,
+        grid,
+        reference: &reference,
+        record_curves: options.record_curves,
+        a0,
+        a_target: (1.0 - params.mu_max) * a0,
+        t: 0.0,
+        area: a0,
+        steps: 0,
+        fit: LineFit::default(),
+        max_dev: 0.0,
+        dt_lo: f64::INFINITY,
+        dt_hi: 0.0,
+        next_mu: params.sample_dmu,
+        samples,
+        curves,
+    };
+    while !m.step()? {}
     let wall_time_s = start.elapsed().as_secs_f64();
-    let area_rate = fit.slope();
+    let summary = summarize(&m, h0, wall_time_s);
+    Ok(CsfRun {
+        samples: m.samples,
+        summary,
+        corners,
+        curves: m.curves,
+    })
+}
+
+/// The measured area rate, or why it is not reported.
+fn area_rate(m: &March<'_>) -> Result<f64, String> {
+    let mu_law = 2.0 * PI * m.t / m.a0;
+    if mu_law < AREA_RATE_MIN_MU {
+        return Err(format!(
+            "the run ends at t = {:.3e}, where the exact law has abraded only mu = {mu_law:.1e} \
+             of the area (< {AREA_RATE_MIN_MU:e}): too little to measure a rate",
+            m.t
+        ));
+    }
+    Ok(m.fit.slope())
+}
+
+/// The bilinear fit of `b/a(μ)` over `[0, μ_end]` if a break is resolved, or why not.
+fn bilinear_of(samples: &[CsfSample]) -> Result<BilinearFit, NoBreak> {
     let mus: Vec<f64> = samples.iter().map(|s| s.mu).collect();
     let boa: Vec<f64> = samples.iter().map(|s| s.b_over_a).collect();
     let mu_end = samples.last().map(|s| s.mu).unwrap_or(0.0);
-    let bilinear = fit_bilinear(&mus, &boa, 0.0, mu_end);
-    let summary = CsfSummary {
-        scheme: scheme.name().into(),
-        citation: scheme.citation().into(),
-        vertices: scheme.curve().len(),
-        normals: scheme.normals(),
-        time_order: scheme.time_order(),
-        area0: a0,
-        perimeter0: reference.p0,
+    resolved_break(&mus, &boa, 0.0, mu_end)
+}
+
+fn summarize(m: &March<'_>, h0: f64, wall_time_s: f64) -> CsfSummary {
+    let samples = &m.samples;
+    let mut not_reported = BTreeMap::new();
+    let area_rate = match area_rate(m) {
+        Ok(r) => Some(r),
+        Err(why) => {
+            not_reported.insert("area_rate".to_string(), why);
+            None
+        }
+    };
+    let bilinear = match bilinear_of(samples) {
+        Ok(b) => Some(b),
+        Err(why) => {
+            not_reported.insert("mu_star_bilinear".to_string(), why.to_string());
+            None
+        }
+    };
+    CsfSummary {
+        scheme: m.scheme.name().into(),
+        citation: m.scheme.citation().into(),
+        vertices: m.scheme.curve().len(),
+        normals: m.scheme.normals(),
+        time_order: m.scheme.time_order(),
+        area0: m.a0,
+        perimeter0: m.reference.p0,
         area_rate,
         area_rate_exact: -2.0 * PI,
-        area_rate_rel_error: (area_rate + 2.0 * PI).abs() / (2.0 * PI),
-        area_law_max_rel_dev: max_dev,
-        t_end: t,
-        mu_end,
-        steps,
-        dt_smallest: dt_lo,
-        dt_largest: dt_hi,
+        area_rate_rel_error: area_rate.map(|r| (r + 2.0 * PI).abs() / (2.0 * PI)),
+        area_law_max_rel_dev: m.max_dev,
+        t_end: m.t,
+        mu_end: samples.last().map(|s| s.mu).unwrap_or(0.0),
+        steps: m.steps,
+        dt_smallest: m.dt_lo,
+        dt_largest: m.dt_hi,
         h0,
-        delta: params.delta,
+        delta: m.params.delta,
         mu_star_bilinear: bilinear.map(|b| b.mu_star),
         bilinear,
         mu_flat_zero: samples
@@ -312,11 +469,6 @@ pub fn run(
         r_initial: samples[0].r,
         r_final: samples.last().map(|s| s.r).unwrap_or(samples[0].r),
         wall_time_s,
-    };
-    Ok(CsfRun {
-        samples,
-        summary,
-        corners,
-        curves,
-    })
+        not_reported,
+    }
 }
