@@ -145,3 +145,50 @@ fn explicit_above_its_stability_bound() {
         &["dt = 1.000000e-2", "h²/2 = "],
     );
 }
+
+/// The unit square scaled by `s` (as text in the CSV).
+fn square(s: &str) -> String {
+    format!("0,0\n{s},0\n{s},{s}\n0,{s}\n")
+}
+
+#[test]
+fn a_polygon_too_large_to_represent_is_named_as_such() {
+    // Was "area inf is zero (perimeter inf)".
+    refuse_polygon(
+        &square("1e300"),
+        &[
+            "--polygon",
+            "too large to be represented",
+            "1e300",
+            "overflows",
+            "rescale",
+        ],
+    );
+}
+
+#[test]
+fn a_polygon_too_small_to_represent_is_named_as_such() {
+    // Was "area 0 is zero (perimeter 0)".
+    refuse_polygon(
+        &square("1e-300"),
+        &[
+            "--polygon",
+            "too small to be represented",
+            "1e-300",
+            "rescale",
+        ],
+    );
+}
+
+#[test]
+fn collinear_points_are_zero_area_not_a_self_intersection() {
+    // Was "edge 1 (vertices 1-2) intersects edge 3 (vertices 3-0)".
+    refuse_polygon(
+        "0,0\n1,0\n2,0\n3,0\n",
+        &[
+            "--polygon",
+            "all 4 vertices lie on one straight line",
+            "zero area",
+        ],
+    );
+}

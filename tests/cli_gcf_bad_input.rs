@@ -51,3 +51,90 @@ fn normals_with_the_mesh_scheme_is_refused() {
     );
     assert!(!out.exists());
 }
+
+fn refuse_polytope(text: &str, needles: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    fs::write(dir.path().join("p.csv"), text).unwrap();
+    let out = dir.path().join("o");
+    assert_refused(
+        dir.path(),
+        &["gcf", "--polytope", "p.csv", "--out", "o"],
+        needles,
+        Some(&out),
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn a_repeated_polytope_vertex_is_named_as_such() {
+    // Was "vertex 3 … lies inside (or on a face of) the convex hull … not convex".
+    refuse_polytope(
+        &format!("{TET}1,-1,-1\n"),
+        &[
+            "--polytope",
+            "vertex 4 = [1.0, -1.0, -1.0]",
+            "repeats vertex 1",
+            "once",
+        ],
+    );
+    // −0 and +0 are the same coordinate.
+    refuse_polytope(
+        "0,0,0\n1,0,0\n0,1,0\n0,0,1\n-0,0,1\n",
+        &["vertex 4", "repeats vertex 3"],
+    );
+}
+
+#[test]
+fn a_tiny_polytope_is_too_small_not_coplanar() {
+    // A 1e-300 tetrahedron was reported as "coplanar".
+    let tiny: String = TET
+        .lines()
+        .map(|l| {
+            let v: Vec<String> = l.split(',').map(|x| format!("{x}e-300")).collect();
+            v.join(",") + "\n"
+        })
+        .collect();
+    refuse_polytope(
+        &tiny,
+        &[
+            "--polytope",
+            "extent 2e-300",
+            "too small",
+            "1e-50",
+            "rescale",
+        ],
+    );
+}
+
+#[test]
+fn a_tetrahedron_at_both_ends_of_the_accepted_scale_runs() {
+    // Exponents appended to the ±1 coordinates: 1e-40 and 1e40 tetrahedra.
+    for scale in ["e-40", "e40"] {
+        let dir = tempfile::tempdir().unwrap();
+        let text: String = TET
+            .lines()
+            .map(|l| {
+                let v: Vec<String> = l.split(',').map(|x| format!("{x}{scale}")).collect();
+                v.join(",") + "\n"
+            })
+            .collect();
+        fs::write(dir.path().join("t.csv"), text).unwrap();
+        let o = util::run_in(
+            dir.path(),
+            &[
+                "gcf",
+                "--polytope",
+                "t.csv",
+                "--normals",
+                "100",
+                "--cap-density",
+                "1",
+                "--mu-max",
+                "0.2",
+                "--out",
+                "o",
+            ],
+        );
+        assert!(o.status.success(), "{scale}: {}", util::stderr(&o));
+    }
+}

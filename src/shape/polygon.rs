@@ -52,8 +52,28 @@ pub enum PolygonError {
         /// Its end vertex.
         e2n: usize,
     },
+    /// The coordinates are so large that the area (a product of two coordinates) or the
+    /// perimeter squared overflows `f64`.
+    #[error("invalid polygon: too large to be represented: with coordinates up to |{max_abs:e}| the area (a product of two coordinates) or the perimeter squared overflows f64 (largest {:.1e}); rescale the vertices (divide them by a common factor)", f64::MAX)]
+    Overflow {
+        /// The largest absolute coordinate.
+        max_abs: f64,
+    },
+    /// The polygon is so small that its area (of the order of its extent squared) underflows
+    /// the normal range of `f64`.
+    #[error("invalid polygon: too small to be represented: its extent {extent:e} squared (the scale of its area) is below the smallest normal f64 ({:.1e}); rescale the vertices (multiply them by a common factor)", f64::MIN_POSITIVE)]
+    TooSmall {
+        /// The larger side of the bounding box.
+        extent: f64,
+    },
+    /// Every vertex lies on one straight line.
+    #[error("invalid polygon: all {n} vertices lie on one straight line (collinear), so the curve encloses zero area (area 0); give vertices that enclose a region")]
+    Collinear {
+        /// Number of vertices.
+        n: usize,
+    },
     /// The enclosed area is zero (or negligible against the perimeter squared).
-    #[error("invalid polygon: area {area} is zero (perimeter {perimeter}); the curve must enclose a region")]
+    #[error("invalid polygon: area {area:e} is negligible (at most 1e-12 × perimeter² = {:e}, perimeter {perimeter:e}); the curve must enclose a region", 1e-12 * .perimeter * .perimeter)]
     ZeroArea {
         /// Signed area.
         area: f64,
@@ -172,7 +192,41 @@ fn first_spike(pts: &[Vec2]) -> Option<(usize, usize)> {
     None
 }
 
+/// Refuses a polygon whose area or perimeter squared overflows `f64`, or whose extent squared
+/// (the scale of its area) underflows its normal range: both would be misreported as a zero
+/// area otherwise.
+fn check_scale(pts: &[Vec2]) -> Result<(), PolygonError> {
+    let area = polygon_area(pts);
+    let perimeter = polygon_perimeter(pts);
+    if !(area.is_finite() && (perimeter * perimeter).is_finite()) {
+        let max_abs = pts
+            .iter()
+            .map(|p| p.x.abs().max(p.y.abs()))
+            .fold(0.0, f64::max);
+        return Err(PolygonError::Overflow { max_abs });
+    }
+    let (lo, hi) = pts.iter().fold(
+        (Vec2::repeat(f64::INFINITY), Vec2::repeat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+    );
+    let extent = (hi.x - lo.x).max(hi.y - lo.y);
+    if extent * extent < f64::MIN_POSITIVE {
+        return Err(PolygonError::TooSmall { extent });
+    }
+    Ok(())
+}
+
+/// Whether every vertex lies on the line through the first two (exact; they differ).
+fn all_collinear(pts: &[Vec2]) -> bool {
+    pts[2..].iter().all(|&p| orient2d(pts[0], pts[1], p) == 0.0)
+}
+
 /// Checks that `pts` is an admissible simple closed polygon and returns it counter-clockwise.
+///
+/// Refused, in this order: fewer than 3 vertices, a non-finite coordinate, two consecutive
+/// equal vertices, a size whose area overflows or underflows `f64` (rescale the vertices),
+/// all vertices on one line (zero area), two edges that cross or touch, an area below
+/// `1e-12 P²`, and an edge folding back onto its neighbour.
 pub fn validate_simple_polygon(pts: &[Vec2]) -> Result<Vec<Vec2>, PolygonError> {
     let n = pts.len();
     if n < 3 {
@@ -197,6 +251,10 @@ pub fn validate_simple_polygon(pts: &[Vec2]) -> Result<Vec<Vec2>, PolygonError> 
                 y: pts[i].y,
             });
         }
+    }
+    check_scale(pts)?;
+    if all_collinear(pts) {
+        return Err(PolygonError::Collinear { n });
     }
     let crossing = |(e1, e2): (usize, usize)| PolygonError::SelfIntersecting {
         e1,
@@ -309,6 +367,16 @@ mod tests {
         ];
         assert!(matches!(
             validate_simple_polygon(&line),
+            Err(PolygonError::Collinear { n: 3 })
+        ));
+        // A sliver: not collinear, but its area is negligible against P².
+        let sliver = vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(2.0, 1e-13),
+        ];
+        assert!(matches!(
+            validate_simple_polygon(&sliver),
             Err(PolygonError::ZeroArea { .. })
         ));
         let rep = vec![
@@ -330,6 +398,34 @@ mod tests {
             validate_simple_polygon(&nan),
             Err(PolygonError::NonFinite { index: 1, .. })
         ));
+    }
+
+    #[test]
+    fn unrepresentable_sizes_and_collinear_points_are_named() {
+        let square = |s: f64| {
+            vec![
+                Vec2::new(0.0, 0.0),
+                Vec2::new(s, 0.0),
+                Vec2::new(s, s),
+                Vec2::new(0.0, s),
+            ]
+        };
+        let e = validate_simple_polygon(&square(1e300)).unwrap_err();
+        assert_eq!(e, PolygonError::Overflow { max_abs: 1e300 });
+        assert!(e.to_string().contains("too large") && e.to_string().contains("rescale"));
+        let e = validate_simple_polygon(&square(1e-300)).unwrap_err();
+        assert_eq!(e, PolygonError::TooSmall { extent: 1e-300 });
+        assert!(e.to_string().contains("too small") && e.to_string().contains("rescale"));
+        // Both ends of the representable range still work.
+        assert!(validate_simple_polygon(&square(1e150)).is_ok());
+        assert!(validate_simple_polygon(&square(1e-150)).is_ok());
+        // Four collinear points used to be reported as a self-intersection.
+        let line: Vec<Vec2> = (0..4)
+            .map(|k| Vec2::new(k as f64, 2.0 * k as f64))
+            .collect();
+        let e = validate_simple_polygon(&line).unwrap_err();
+        assert_eq!(e, PolygonError::Collinear { n: 4 });
+        assert!(e.to_string().contains("zero area"));
     }
 
     #[test]

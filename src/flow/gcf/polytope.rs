@@ -177,12 +177,39 @@ pub fn hull_volume(pts: &[Vec3]) -> Result<f64, HullError> {
         .sum())
 }
 
-/// Checks that `vertices` are the vertices of a convex polytope with interior: finite, not
-/// coplanar, and each a vertex of their convex hull (exact predicates).
 /// Largest accepted `|coordinate|` of a `--polytope` vertex.
 pub const MAX_COORDINATE: f64 = 1e50;
 
-/// Checks that `vertices` are finite, of a sane scale, and in convex position.
+/// Smallest accepted extent (largest side of the bounding box) of a `--polytope`: the exact
+/// orientation tests multiply three lengths, which underflow `f64` for tiny bodies (a
+/// `1e-300` tetrahedron was reported as "coplanar"); `1e-50` mirrors [`MAX_COORDINATE`] (the
+/// dual points `n/h` of a body of size `L` have size `1/L`).
+pub const MIN_EXTENT: f64 = 1e-50;
+
+/// The first vertex that repeats an earlier one, as `(earlier, later)`.
+fn first_repeat(vertices: &[[f64; 3]]) -> Option<(usize, usize)> {
+    let mut order: Vec<usize> = (0..vertices.len()).collect();
+    // `+ 0.0` turns −0 into +0, so that equal points sort next to each other.
+    let key = |i: &usize| vertices[*i].map(|x| x + 0.0);
+    order.sort_by(|a, b| {
+        let (p, q) = (key(a), key(b));
+        (0..3)
+            .map(|k| p[k].total_cmp(&q[k]))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+            .then(a.cmp(b))
+    });
+    order
+        .windows(2)
+        .filter(|w| vertices[w[0]] == vertices[w[1]])
+        .map(|w| (w[0].min(w[1]), w[0].max(w[1])))
+        .min_by_key(|&(i, j)| (j, i))
+}
+
+/// Checks that `vertices` are the vertices of a convex polytope with interior: at least four,
+/// finite, `|coordinate| ≤ MAX_COORDINATE`, no vertex given twice, extent `≥ MIN_EXTENT`,
+/// not coplanar, and each a vertex of their convex hull (exact predicates). The error names
+/// what is wrong (and the vertex).
 pub fn validate_convex(vertices: &[[f64; 3]]) -> Result<(), crate::error::InputError> {
     use crate::error::InputError;
     if vertices.len() < 4 {
@@ -215,6 +242,34 @@ pub fn validate_convex(vertices: &[[f64; 3]]) -> Result<(), crate::error::InputE
             format!(
                 "every |coordinate| must be at most {MAX_COORDINATE:e} (lengths are in units of \
                  the body: rescale the vertices)"
+            ),
+        ));
+    }
+    if let Some((i, j)) = first_repeat(vertices) {
+        return Err(InputError::new(
+            "polytope",
+            format!("vertex {j} = {:?}", vertices[j]),
+            format!("repeats vertex {i}: every vertex must be given once; remove the repeat"),
+        ));
+    }
+    let extent = (0..3)
+        .map(|k| {
+            let (lo, hi) = pts
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                    (lo.min(p[k]), hi.max(p[k]))
+                });
+            hi - lo
+        })
+        .fold(0.0, f64::max);
+    if extent < MIN_EXTENT {
+        return Err(InputError::new(
+            "polytope",
+            format!("{} vertices of extent {extent:e}", pts.len()),
+            format!(
+                "too small to be represented: below an extent of {MIN_EXTENT:e} the orientation \
+                 tests (products of three lengths) underflow f64; rescale the vertices (lengths \
+                 are in units of the body)"
             ),
         ));
     }
