@@ -103,3 +103,16 @@ fn a_fixed_step_longer_than_the_lifetime_is_refused() {
     let o = run_in(dir.path(), &["csf", "--dt", "0.1", "--out", "o"]);
     assert!(!stderr(&o).contains("lifetime"), "{}", stderr(&o));
 }
+
+#[test]
+fn help_documents_what_is_not_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let h = stdout(&run_in(dir.path(), &["csf", "--help"]));
+    for word in ["not_reported", "mu = 1e-3", "plateau", "lifetime A0/(2π)"] {
+        assert!(h.contains(word), "csf --help lacks {word}:\n{h}");
+    }
+    let h = stdout(&run_in(dir.path(), &["gcf", "--help"]));
+    for word in ["not_reported", "within the run", "observed zero crossing"] {
+        assert!(h.contains(word), "gcf --help lacks {word}:\n{h}");
+    }
+}

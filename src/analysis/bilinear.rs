@@ -201,11 +201,14 @@ pub fn check_break(fit: &BilinearFit, lo: f64, hi: f64) -> Result<(), NoBreak> {
             window: [lo, hi],
         });
     }
-    if !(fit.slope > 0.0) {
+    // NaN fails both tests below, as it should.
+    let rising = fit.slope > 0.0;
+    if !rising {
         return Err(NoBreak::NotRising { slope: fit.slope });
     }
     let rise = fit.slope * (hi - fit.mu_star);
-    if !(rise >= MIN_SIGNIFICANCE * fit.rms) {
+    let significant = rise >= MIN_SIGNIFICANCE * fit.rms;
+    if !significant {
         return Err(NoBreak::NotSignificant { rise, rms: fit.rms });
     }
     Ok(())

@@ -3,7 +3,9 @@
 //! Flags → validated [`CsfParams`] + [`InitialShape`] → `flow::csf::run` → `csf.csv`,
 //! `csf_summary.json`, `params.toml`, `csf.png` in `--out`. Everything is validated and the
 //! whole run finishes before the first file is written, so a refused or failed run leaves no
-//! file behind.
+//! file behind. Results that do not exist (an area rate of a too short run, a bilinear μ*
+//! of a `b/a` without plateau-then-rise) are printed as `n/a`, written as `null` and
+//! explained under `not_reported` (see `AFTER_HELP`).
 
 use anyhow::{anyhow, bail, Context, Result};
 use attrition::error::InputError;

@@ -2,7 +2,8 @@
 //!
 //! Writes `gcf.csv` (columns `t,mu,volume,area,a,b,c,c_over_a,b_over_a,R,S_over_S0,S_a,S_b,S_c`),
 //! `gcf_summary.json`, `params.toml` (the resolved parameters) and `gcf.png` into `--out`.
-//! Everything is validated before anything is written.
+//! Everything is validated before anything is written; a flag that would be silently ignored
+//! is refused (`--cuboid` with `--polytope`, `--normals` with `--scheme mesh`).
 
 use anyhow::{Context, Result};
 use attrition::flow::gcf::{self, FaceShare, GcfParams, GcfSample, GcfSummary, Scheme};
@@ -35,9 +36,19 @@ pub enum FaceShareArg {
     Voronoi,
 }
 
+/// What `--help` says about the results that may be missing.
+const AFTER_HELP: &str = "Results that do not exist are not reported (- in the printout, null \
+in gcf_summary.json, the reason under not_reported). A face extinction lies within the run: \
+with events (polytope, --face-share zero) the event; otherwise the power-law fit of the pair's \
+area if its mu_e is at most mu_final and not after the first sample where that area is zero, \
+else that observed zero crossing (face_extinction_methods says which), else none. mu* intact \
+needs all three pairs. The bilinear mu* of b/a(mu) needs a plateau followed by a significant \
+rise (same criteria as csf --help).";
+
 /// Options of `attrition gcf`. Lengths are dimensionless (units of the body); time is in the
 /// matching unit of V = K.
 #[derive(Debug, Args)]
+#[command(after_help = AFTER_HELP)]
 pub struct GcfArgs {
     /// Output directory (created if missing, before the run: an unusable one is refused at
     /// once).
