@@ -165,30 +165,39 @@ fn replot_of_an_empty_directory_says_what_is_missing_and_how_to_make_it() {
 }
 
 #[test]
-fn a_compression_test_broken_down_by_its_beam_damping_names_the_flag() {
+fn heavy_beam_damping_in_a_compression_test_is_stable_and_changes_no_modulus() {
+    // `--beam-damping 5` used to blow the test up within 50 steps (and blame `record_every`).
+    // The step now covers the damping: the stable step of a damped oscillator is
+    // (2/ω)(√(1+ζ²) − ζ), so ζ = 5 runs at (√26 − 5)/(√1.01 − 0.1) of the default (ζ = 0.1)
+    // step, and the quasi-static test gives the same modulus.
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("c");
-    let o = run_in(
-        dir.path(),
-        &[
-            "dem",
-            "compress",
-            "--lattice",
-            "5,5,10",
-            "--beam-damping",
-            "5",
-            "--threads",
-            "1",
-            "--out",
-            "c",
-        ],
-    );
-    let err = stderr(&o);
-    assert!(!o.status.success(), "{err}");
-    assert!(err.contains("invalid --beam-damping = 5:"), "{err}");
-    assert!(err.contains("broke down at its start"), "{err}");
-    assert!(!err.contains("record_every"), "{err}");
-    assert!(!out.exists(), "a failed test left {out:?}");
+    let mut e = Vec::new();
+    let mut dt = Vec::new();
+    for (out, damping) in [("c5", "5"), ("c01", "0.1")] {
+        let o = run_in(
+            dir.path(),
+            &[
+                "dem",
+                "compress",
+                "--lattice",
+                "5,5,10",
+                "--beam-damping",
+                damping,
+                "--threads",
+                "1",
+                "--out",
+                out,
+            ],
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = std::fs::read_to_string(dir.path().join(out).join("compress_summary.json"));
+        let v: serde_json::Value = serde_json::from_str(&text.unwrap()).unwrap();
+        e.push(v["youngs_modulus_gpa"].as_f64().unwrap());
+        dt.push(v["dt"].as_f64().unwrap());
+    }
+    let expected = (26f64.sqrt() - 5.0) / (1.01f64.sqrt() - 0.1);
+    assert!((dt[0] / dt[1] - expected).abs() < 1e-12, "{dt:?}");
+    assert!((e[0] / e[1] - 1.0).abs() < 1e-2, "{e:?}");
 }
 
 #[test]

@@ -176,3 +176,34 @@ fn removing_beams_never_raises_the_critical_frequency() {
     let reused = DemWorld::from_sample_with_critical(&cut, &DemParams::default(), pc).unwrap();
     assert_eq!(reused.dt(), parent.dt());
 }
+
+#[test]
+fn an_unconverged_estimate_is_an_error_never_a_step() {
+    // Lanczos approaches λ_max from below (the step from above): three iterations on a block
+    // of 360 spheres are far from converged, and the estimate must not be used.
+    use attrition::dem::timestep::{critical_dt, CriticalDtError, CriticalDtParams};
+    let s = block(6, 6, 10, 2);
+    let w = DemWorld::from_sample(&s, &DemParams::default()).unwrap();
+    let mat = BeamMaterial::new(&w.params.beam);
+    let p = CriticalDtParams {
+        max_iterations: 3,
+        ..CriticalDtParams::default()
+    };
+    let e = critical_dt(&w.particles, &w.bonds, mat, &p).unwrap_err();
+    assert!(
+        matches!(e, CriticalDtError::NotConverged { iterations: 3, .. }),
+        "{e:?}"
+    );
+    let text = e.to_string();
+    assert!(
+        text.contains("did not converge") && text.contains("time.dt"),
+        "{text}"
+    );
+    let full = critical_dt(&w.particles, &w.bonds, mat, &CriticalDtParams::default()).unwrap();
+    if let CriticalDtError::NotConverged { dt_estimate, .. } = e {
+        assert!(
+            dt_estimate > full.dt_critical,
+            "the partial estimate lies above the limit"
+        );
+    }
+}

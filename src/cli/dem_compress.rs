@@ -88,6 +88,9 @@ struct Summary {
     strength_mpa: f64,
     paper_strength_mpa: f64,
     strain_at_peak: f64,
+    /// Whether the stress still rose at the test's largest strain (`max_strain`): the sample
+    /// did not fail, and `strength_mpa` is only a lower bound.
+    strength_is_lower_bound: bool,
     strain_rate: f64,
     dt: f64,
     dt_critical: f64,
@@ -197,6 +200,7 @@ pub fn run(args: &CompressArgs) -> Result<()> {
         strength_mpa: r.strength / 1e6,
         paper_strength_mpa: 110.0,
         strain_at_peak: r.strain_at_peak,
+        strength_is_lower_bound: r.strain_at_peak >= 0.98 * cp.max_strain,
         strain_rate: cp.strain_rate,
         dt: r.dt,
         dt_critical: r.dt_critical,
@@ -267,13 +271,19 @@ pub fn run(args: &CompressArgs) -> Result<()> {
     };
     Figure::new(vec![p1, p2], 2).write_png(&out.join("compress.png"))?;
     println!(
-        "preset {}: E = {:.3} GPa (paper 7.4 ± 0.5), nu = {:.3} (paper 0.2), strength = {:.1} MPa (paper 110) \
-         at strain {:.4}; H/W = {:.2}, {} particles, {} beams, dt = {:.3e} s (critical {:.3e} s), {} steps; wrote {}",
+        "preset {}: E = {:.3} GPa (paper 7.4 ± 0.5), nu = {:.3} (paper 0.2), strength {} {:.1} MPa (paper 110) \
+         at strain {:.4}{}; H/W = {:.2}, {} particles, {} beams, dt = {:.3e} s (critical {:.3e} s), {} steps; wrote {}",
         dem.preset,
         summary.youngs_modulus_gpa,
         summary.poisson_ratio,
+        if summary.strength_is_lower_bound { ">" } else { "=" },
         summary.strength_mpa,
         summary.strain_at_peak,
+        if summary.strength_is_lower_bound {
+            " (no failure within the test's largest strain: a lower bound)"
+        } else {
+            ""
+        },
         summary.height_over_width,
         r.particles,
         r.beams,

@@ -42,7 +42,7 @@ pub struct SampleSource {
     #[arg(long, allow_hyphen_values = true)]
     pub particles: Option<i64>,
     /// Seed of the on-the-fly packing (with --particles).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub pack_seed: u64,
     #[command(flatten)]
     pub dem: DemParamsSource,
@@ -158,7 +158,7 @@ pub struct ImpactArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub v0: f64,
     /// Seed of the orientation (uniform on SO(3); ChaCha8).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Safety cap on the number of steps (reaching it is an error, never a silent stop).
     #[arg(long, default_value_t = ImpactParams::default().max_steps)]
@@ -278,6 +278,7 @@ pub fn run(a: &ImpactArgs) -> Result<()> {
     let dem = a.source.dem_params()?;
     a.source.check()?;
     super::configure_threads(a.threads)?;
+    let _lock = attrition::io::OutLock::acquire(&a.out)?;
     let (sample, kind) = a.source.load()?;
     let t0 = std::time::Instant::now();
     let c0 = cpu_seconds();

@@ -64,7 +64,7 @@ pub struct PhasesArgs {
     #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub va_tolerance: f64,
     /// Master seed: orientation s is drawn from a seed derived from it and s.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Safety cap on the steps of one impact (reaching it is an error).
     #[arg(long, default_value_t = ImpactParams::default().max_steps)]
@@ -213,6 +213,7 @@ impl PhasesArgs {
 /// Runs `attrition dem phases`.
 pub fn run(a: &PhasesArgs) -> Result<()> {
     if a.replot {
+        let _lock = attrition::io::OutLock::acquire(&a.out)?;
         return plot(&a.out);
     }
     let pp = a.phases_params()?;
@@ -233,6 +234,7 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         _ => unreachable!("checked"),
     };
     super::configure_threads(a.threads)?;
+    let _lock = attrition::io::OutLock::acquire_shard(&a.out, shard.part, shard.count)?;
     let (sample, _) = a.source.load()?;
     // The critical step once for the whole sweep (rotations do not change it).
     let spec = Specimen::new(&sample, &dem)?;
@@ -681,8 +683,7 @@ pub fn run_pool(a: &PoolArgs) -> Result<()> {
         method: "mean over packings; err = sqrt(max(s^2, <err_i^2>)/P), s the standard deviation between packings",
         packings: rows,
     };
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("cannot create --out {}", a.out.display()))?;
+    let _lock = attrition::io::OutLock::acquire(&a.out)?;
     write_json(&a.out.join("phases_pooled.json"), &summary)?;
     let f = |p: Option<Pooled>| {
         p.map(|p| {

@@ -71,7 +71,7 @@ pub struct GcfArgs {
     /// default caps this is the coarse base set outside them (default 500: 3717 normals in
     /// all). Refused with --scheme mesh, which has no normal set (its resolution is
     /// --mesh-subdivisions).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub normals: Option<usize>,
     /// Polytope: Gauss-image share of the six face normals.
     #[arg(long, value_enum, default_value = "zero")]

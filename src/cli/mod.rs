@@ -87,7 +87,6 @@ fn check_threads(what: &str, threads: usize) -> Result<(), InputError> {
 
 /// Sets the number of worker threads (0 = one per core, or `RAYON_NUM_THREADS`). Results never
 /// depend on it. Refuses more than [`max_threads`], from the flag or from `RAYON_NUM_THREADS`.
-#[allow(dead_code)] // used by the parallel subcommands as they arrive
 pub fn configure_threads(threads: usize) -> Result<()> {
     check_threads("--threads", threads)?;
     if threads == 0 {
