@@ -247,102 +247,24 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         step: spec.time_step(),
     };
     let ppath = a.out.join("params.toml");
-    if ppath.exists() {
-        let text = std::fs::read_to_string(&ppath)
-            .with_context(|| format!("cannot read {}", ppath.display()))?;
-        let old: Option<Resolved> = toml::from_str(&text).ok();
-        if old.as_ref() != Some(&resolved) {
-            bail!(
-                "invalid --out {}: it holds a sweep made with other parameters ({} differs from \
-                 these flags); use another --out, or the same flags to resume",
-                a.out.display(),
-                ppath.display()
-            );
-        }
-    }
+    check_resume(&a.out, &ppath, &resolved)?;
     write_toml(&ppath, &resolved)?;
 
     let grid = pp.grid();
-    let tasks: Vec<GridTask> = grid
-        .iter()
-        .flat_map(|&v0| (0..pp.samples).map(move |s| GridTask { v0, s }))
-        .collect();
-    let todo = (0..tasks.len())
-        .filter(|&i| shard.owns(i) && !task_path(&a.out, &tasks[i].key()).exists())
-        .count();
     let t0 = std::time::Instant::now();
     let c0 = cpu_seconds();
-    let pb = progress(todo, "impacts");
-    let info = sweep::run(
-        &a.out,
-        &tasks,
-        a.seed,
-        shard,
-        |_, t, _| {
-            let p = ImpactParams {
-                v0: t.v0,
-                ..ip.clone()
-            };
-            impact_row(&spec, &p, a.seed, t.s)
-        },
-        |_| pb.inc(1),
-    )?;
-    pb.finish_and_clear();
-    let grid_wall = t0.elapsed().as_secs_f64();
-    let rows: Vec<Option<GridImpact>> = sweep::collect(&a.out, &tasks)?;
-    let missing = rows.iter().filter(|r| r.is_none()).count();
-    eprintln!(
-        "grid: {} impacts in this shard ({} resumed, {} run in {:.1} s); {} of {} missing overall",
-        info.owned,
-        info.resumed,
-        info.ran,
-        grid_wall,
-        missing,
-        tasks.len()
-    );
-    if missing > 0 {
-        eprintln!("the grid is incomplete (other shards?): the onset bisection and the summary wait for it");
+    let Some((grid_impacts, ran)) = run_grid(a, &spec, &ip, &pp, shard)? else {
         return Ok(());
-    }
-    let grid_impacts: Vec<GridImpact> = rows.into_iter().flatten().collect();
+    };
     let rows: Vec<ImpactRow> = grid_impacts.iter().map(|g| g.row).collect();
 
-    let mut onset_tasks = Vec::new();
-    let mut unbracketed = Vec::new();
-    for s in 0..pp.samples {
-        match grid_bracket(&rows, s as u32) {
-            Some(bracket) => onset_tasks.push(OnsetTask { s, bracket }),
-            None => unbracketed.push(s as u32),
-        }
-    }
-    let todo = (0..onset_tasks.len())
-        .filter(|&i| shard.owns(i) && !task_path(&a.out, &onset_tasks[i].key()).exists())
-        .count();
-    let pb = progress(todo, "v_a bisections");
-    let bisection_impacts = AtomicUsize::new(0);
-    sweep::run(
-        &a.out,
-        &onset_tasks,
-        a.seed,
-        shard,
-        |_, t, _| {
-            let r = onset_bisection(&spec, &ip, a.seed, t.s, t.bracket, pp.va_tolerance)?;
-            bisection_impacts.fetch_add(r.impacts as usize, Ordering::Relaxed);
-            Ok::<_, attrition::dem::impact::ImpactError>(r)
-        },
-        |_| pb.inc(1),
-    )?;
-    pb.finish_and_clear();
+    let Some((onset, unbracketed, bisected)) = run_onsets(a, &spec, &ip, &pp, shard, &rows)? else {
+        return Ok(());
+    };
     let wall_seconds = t0.elapsed().as_secs_f64();
     let cpu = cpu_seconds().zip(c0).map(|(b, a)| b - a);
-    let onsets: Vec<Option<OnsetRow>> = sweep::collect(&a.out, &onset_tasks)?;
-    if onsets.iter().any(|o| o.is_none()) {
-        eprintln!("onset bisections incomplete (other shards?): the summary waits for them");
-        return Ok(());
-    }
-    let onset: Vec<OnsetRow> = onsets.into_iter().flatten().collect();
     let onset_impacts: usize = onset.iter().map(|o| o.impacts as usize).sum();
-    let ran_now = info.ran + bisection_impacts.load(Ordering::Relaxed);
+    let ran_now = ran + bisected;
 
     let v_f = fragmentation_velocity(&rows, 200, a.seed).context("no v_f: the grid has no rows")?;
     let v_f_at_grid_edge = v_f.value <= grid[0] || v_f.value >= grid[grid.len() - 1];
@@ -389,6 +311,139 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
     write_fragments(&a.out, &grid_impacts, v_f.value, sample.len())?;
     write_json(&a.out.join("phases_summary.json"), &summary)?;
     plot(&a.out)?;
+    print_summary(&summary, &step, &a.out);
+    Ok(())
+}
+
+/// The grid impacts (velocities × orientations) this shard owns; `None` while some are
+/// missing (other shards). Returns every grid impact and the number this invocation ran.
+fn run_grid(
+    a: &PhasesArgs,
+    spec: &Specimen,
+    ip: &ImpactParams,
+    pp: &PhasesParams,
+    shard: Shard,
+) -> Result<Option<(Vec<GridImpact>, usize)>> {
+    let grid = pp.grid();
+    let tasks: Vec<GridTask> = grid
+        .iter()
+        .flat_map(|&v0| (0..pp.samples).map(move |s| GridTask { v0, s }))
+        .collect();
+    let todo = (0..tasks.len())
+        .filter(|&i| shard.owns(i) && !task_path(&a.out, &tasks[i].key()).exists())
+        .count();
+    let t0 = std::time::Instant::now();
+    let pb = progress(todo, "impacts");
+    let info = sweep::run(
+        &a.out,
+        &tasks,
+        a.seed,
+        shard,
+        |_, t, _| {
+            let p = ImpactParams {
+                v0: t.v0,
+                ..ip.clone()
+            };
+            impact_row(spec, &p, a.seed, t.s)
+        },
+        |_| pb.inc(1),
+    )?;
+    pb.finish_and_clear();
+    let grid_wall = t0.elapsed().as_secs_f64();
+    let rows: Vec<Option<GridImpact>> = sweep::collect(&a.out, &tasks)?;
+    let missing = rows.iter().filter(|r| r.is_none()).count();
+    eprintln!(
+        "grid: {} impacts in this shard ({} resumed, {} run in {:.1} s); {} of {} missing overall",
+        info.owned,
+        info.resumed,
+        info.ran,
+        grid_wall,
+        missing,
+        tasks.len()
+    );
+    if missing > 0 {
+        eprintln!("the grid is incomplete (other shards?): the onset bisection and the summary wait for it");
+        return Ok(None);
+    }
+    let grid_impacts: Vec<GridImpact> = rows.into_iter().flatten().collect();
+    Ok(Some((grid_impacts, info.ran)))
+}
+
+/// Refuses to resume into `out` when its `params.toml` holds another sweep's parameters.
+fn check_resume(out: &Path, ppath: &Path, resolved: &Resolved) -> Result<()> {
+    if ppath.exists() {
+        let text = std::fs::read_to_string(ppath)
+            .with_context(|| format!("cannot read {}", ppath.display()))?;
+        let old: Option<Resolved> = toml::from_str(&text).ok();
+        if old.as_ref() != Some(resolved) {
+            bail!(
+                "invalid --out {}: it holds a sweep made with other parameters ({} differs from \
+                 these flags); use another --out, or the same flags to resume",
+                out.display(),
+                ppath.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// The `v_a` bisections of every orientation whose grid brackets the onset. `None` while
+/// some are missing (other shards): then the summary waits. Returns the onsets, the
+/// orientations without a bracket and the impacts the bisections of this invocation ran.
+fn run_onsets(
+    a: &PhasesArgs,
+    spec: &Specimen,
+    ip: &ImpactParams,
+    pp: &PhasesParams,
+    shard: Shard,
+    rows: &[ImpactRow],
+) -> Result<Option<(Vec<OnsetRow>, Vec<u32>, usize)>> {
+    let mut onset_tasks = Vec::new();
+    let mut unbracketed = Vec::new();
+    for s in 0..pp.samples {
+        match grid_bracket(rows, s as u32) {
+            Some(bracket) => onset_tasks.push(OnsetTask { s, bracket }),
+            None => unbracketed.push(s as u32),
+        }
+    }
+    let todo = (0..onset_tasks.len())
+        .filter(|&i| shard.owns(i) && !task_path(&a.out, &onset_tasks[i].key()).exists())
+        .count();
+    let pb = progress(todo, "v_a bisections");
+    let bisection_impacts = AtomicUsize::new(0);
+    sweep::run(
+        &a.out,
+        &onset_tasks,
+        a.seed,
+        shard,
+        |_, t, _| {
+            let r = onset_bisection(spec, ip, a.seed, t.s, t.bracket, pp.va_tolerance)?;
+            bisection_impacts.fetch_add(r.impacts as usize, Ordering::Relaxed);
+            Ok::<_, attrition::dem::impact::ImpactError>(r)
+        },
+        |_| pb.inc(1),
+    )?;
+    pb.finish_and_clear();
+    let onsets: Vec<Option<OnsetRow>> = sweep::collect(&a.out, &onset_tasks)?;
+    if onsets.iter().any(|o| o.is_none()) {
+        eprintln!("onset bisections incomplete (other shards?): the summary waits for them");
+        return Ok(None);
+    }
+    let onset: Vec<OnsetRow> = onsets.into_iter().flatten().collect();
+    Ok(Some((
+        onset,
+        unbracketed,
+        bisection_impacts.load(Ordering::Relaxed),
+    )))
+}
+
+/// The summary line on standard output.
+fn print_summary(summary: &Summary, step: &TimeStep, out: &Path) {
+    let (v_f, v_a, va_over_vf, v_1pct) =
+        (summary.v_f, summary.v_a, summary.va_over_vf, summary.v_1pct);
+    let (rows_len, onset_impacts, wall_seconds) =
+        (summary.impacts, summary.onset_impacts, summary.wall_seconds);
+    let samples = summary.n_orientations;
     let fmt = |e: Option<Estimate>| {
         e.map(|e| format!("{:.4} ± {:.4}", e.value, e.err))
             .unwrap_or_else(|| "n/a (no bracket)".into())
@@ -403,16 +458,15 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         fmt(va_over_vf),
         fmt(v_1pct),
         fmt(v_1pct.map(|v| ratio_with_error(v, v_f))),
-        pp.samples,
+        samples,
         step.dt,
         step.fraction_of_critical,
         step.dt_critical,
-        rows.len(),
+        rows_len,
         onset_impacts,
         wall_seconds,
-        a.out.display()
+        out.display()
     );
-    Ok(())
 }
 
 /// A row of `fragment_histogram.csv`.

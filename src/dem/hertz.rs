@@ -214,6 +214,69 @@ pub fn hertz_sphere_wall(b: &Body, mat: &ContactMaterial) -> Option<ContactForce
     })
 }
 
+/// The Hertz law of a world: the pair and wall materials ([`super::contact::ContactLaw`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hertz {
+    /// Particle–particle contacts.
+    pub pair: ContactMaterial,
+    /// Particle–wall contacts.
+    pub wall: ContactMaterial,
+}
+
+impl Hertz {
+    /// The law of the parameters: `E*` of two particles and of a particle on the wall, the
+    /// contact damping ratios and friction (the same for both kinds).
+    pub fn from_params(p: &super::params::DemParams) -> Self {
+        let c = &p.contact;
+        let pair = ContactMaterial {
+            e_star: p.particle_effective_modulus(),
+            friction: c.friction,
+            damping_normal: c.damping_normal,
+            damping_tangential: c.damping_tangential,
+        };
+        let wall = ContactMaterial {
+            e_star: p.wall_effective_modulus(),
+            ..pair
+        };
+        Self { pair, wall }
+    }
+}
+
+impl super::contact::ContactLaw for Hertz {
+    fn name(&self) -> &'static str {
+        "hertz"
+    }
+    fn citation(&self) -> &'static str {
+        "Hertz 1882; K. L. Johnson, Contact Mechanics, 1985, §4.2; damping after Tsuji et al., \
+         Powder Technol. 71, 1992"
+    }
+    #[inline]
+    fn sphere_sphere(&self, bi: &Body, bj: &Body, reach: f64) -> Option<ContactForce> {
+        hertz_sphere_sphere(bi, bj, reach, &self.pair)
+    }
+    #[inline]
+    fn sphere_wall(&self, b: &Body) -> Option<ContactForce> {
+        hertz_sphere_wall(b, &self.wall)
+    }
+    fn pair_energy(&self, r_star: f64, delta: f64) -> f64 {
+        hertz_energy(self.pair.e_star, r_star, delta)
+    }
+    fn wall_energy(&self, r: f64, delta: f64) -> f64 {
+        hertz_energy(self.wall.e_star, r, delta)
+    }
+    fn critical_dt(&self, mass: f64, radius: f64, v0: f64, overlap0: f64) -> f64 {
+        super::timestep::contact_critical_dt(
+            mass,
+            radius,
+            self.wall.e_star,
+            self.pair.e_star,
+            self.pair.damping_normal,
+            v0,
+            overlap0,
+        )
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -68,9 +68,9 @@
 //! own as `fast_forward_change`; the rigid step is exact for the centre of mass, first order
 //! for the rotation). Tested in `tests/dem_impact_energy.rs` and `tests/dem_impact_balance.rs`.
 
+use super::contact::ContactLaw;
 use super::flight::fast_forward;
 use super::fragments::{fragment_motions, fragments_of};
-use super::hertz::hertz_energy;
 use super::neighbor::NO_BOND;
 use super::params::DemParams;
 use super::retire::RetireRule;
@@ -79,7 +79,6 @@ use super::sample::Sample;
 pub use super::specimen::Specimen;
 use super::stop::stop_check_flags;
 pub use super::stop::StopReason;
-use super::timestep::contact_critical_dt;
 use super::world::{DemError, DemWorld};
 use crate::error::InputError;
 use crate::math::{Quat, Vec3};
@@ -455,15 +454,10 @@ fn limit_step_for_contacts(w: &mut DemWorld, dem: &DemParams, v0: f64) -> Result
         .fold(0.0f64, f64::max);
     let mut limit = f64::INFINITY;
     for i in [p.smallest(), p.largest()] {
-        limit = limit.min(contact_critical_dt(
-            p.mass[i],
-            p.radius[i],
-            dem.wall_effective_modulus(),
-            dem.particle_effective_modulus(),
-            dem.contact.damping_normal,
-            v0,
-            overlap0,
-        ));
+        limit = limit.min(
+            w.contact_law()
+                .critical_dt(p.mass[i], p.radius[i], v0, overlap0),
+        );
     }
     match dem.time.dt {
         Some(dt) if dt > limit => {
@@ -520,9 +514,9 @@ pub fn impact_world(
     Ok(w)
 }
 
-/// Hertz energy of the formerly bonded pair of beam `b` in the world's current state, overlap
+/// Contact energy of the formerly bonded pair of beam `b` in the world's current state, overlap
 /// from `min(r_i + r_j, l0)` (0 if the spheres do not overlap) \[J\].
-fn contact_energy_of(w: &DemWorld, e_star: f64, b: usize) -> f64 {
+fn contact_energy_of(w: &DemWorld, b: usize) -> f64 {
     let p = &w.particles;
     let [i, j] = w.bonds.pairs[b];
     let (i, j) = (i as usize, j as usize);
@@ -530,7 +524,7 @@ fn contact_energy_of(w: &DemWorld, e_star: f64, b: usize) -> f64 {
     let reach = (ri + rj).min(w.bonds.rest_length[b]);
     let d = (p.position[j] - p.position[i]).norm();
     if d < reach {
-        hertz_energy(e_star, ri * rj / (ri + rj), reach - d)
+        w.contact_law().pair_energy(ri * rj / (ri + rj), reach - d)
     } else {
         0.0
     }
@@ -545,7 +539,6 @@ pub fn impact_with(
     mut observe: impl FnMut(&DemWorld),
 ) -> Result<ImpactResult, ImpactError> {
     ip.validate()?;
-    let dem = spec.dem;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let rot = uniform_rotation(&mut rng);
     let mut w = impact_world(spec, ip, &rot)?;
@@ -561,7 +554,6 @@ pub fn impact_with(
     let mut skipped = 0.0;
     let mut ff_change = 0.0;
     let mut contact_at_break = 0.0;
-    let e_star = dem.particle_effective_modulus();
     let mut ret: Option<Retired> = None;
     let mut particle_steps = 0u64;
     let mut last_break = 0u64;
@@ -591,24 +583,11 @@ pub fn impact_with(
         }
         for b in &info.newly_broken {
             broken_energy += w.beam_energy(b.0 as usize);
-            contact_at_break += contact_energy_of(&w, e_star, b.0 as usize);
+            contact_at_break += contact_energy_of(&w, b.0 as usize);
         }
         observe(&w);
         if w.step % ip.check_every == 0 {
-            let (kt, kr) = w.particles.kinetic_energy();
-            let held = initial_total + contact_at_break;
-            let ke = kt + kr;
-            if ke.is_nan() || ke > 2.0 * held {
-                return Err(ImpactError::Unstable {
-                    v0: ip.v0,
-                    step: w.step,
-                    what: format!(
-                        "kinetic energy {:.3e} J exceeds twice the {:.3e} J the impact holds",
-                        kt + kr,
-                        held
-                    ),
-                });
-            }
+            kinetic_guard(&w, ip, initial_total + contact_at_break)?;
             if info.broken_total != frag_broken {
                 frag = fragments_of(&w);
                 frag_broken = info.broken_total;
@@ -651,6 +630,56 @@ pub fn impact_with(
             }
         }
     };
+    let tally = Tally {
+        initial_total,
+        initial_kinetic,
+        broken_energy,
+        contact_at_break,
+        skipped,
+        ff_change,
+        particle_steps,
+    };
+    finish(w, ret, &tally, ip, reason, &rot, seed)
+}
+
+/// What an impact has summed along the way (energies \[J\], time \[s\], cost).
+struct Tally {
+    initial_total: f64,
+    initial_kinetic: f64,
+    broken_energy: f64,
+    contact_at_break: f64,
+    skipped: f64,
+    ff_change: f64,
+    particle_steps: u64,
+}
+
+/// Refuses a run whose kinetic energy exceeds twice the energy it holds (`held`) \[J\].
+fn kinetic_guard(w: &DemWorld, ip: &ImpactParams, held: f64) -> Result<(), ImpactError> {
+    let (kt, kr) = w.particles.kinetic_energy();
+    let ke = kt + kr;
+    if ke.is_nan() || ke > 2.0 * held {
+        return Err(ImpactError::Unstable {
+            v0: ip.v0,
+            step: w.step,
+            what: format!(
+                "kinetic energy {ke:.3e} J exceeds twice the {held:.3e} J the impact holds"
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// The end of an impact: the whole body (the simulated world and what was retired), its
+/// fragments and energy account, refused if the balance is outside `max_balance_error`.
+fn finish(
+    mut w: DemWorld,
+    mut ret: Option<Retired>,
+    t: &Tally,
+    ip: &ImpactParams,
+    reason: StopReason,
+    rot: &Quat,
+    seed: u64,
+) -> Result<ImpactResult, ImpactError> {
     // The whole body: the simulated world, and what was retired from it.
     let (e, d, retirements, retired_particles, retired_encounters, retired_unwatched) =
         match ret.take() {
@@ -673,9 +702,9 @@ pub fn impact_with(
     let total_mass: f64 = fv.iter().map(|m| m.mass).sum();
     let vz_com = fv.iter().map(|m| m.mass * m.velocity.z).sum::<f64>() / total_mass;
     let q = rot.into_inner();
-    let balance_error = initial_total + contact_at_break
-        - (final_kinetic + elastic_left + broken_energy + d.total());
-    let relative = balance_error / initial_total;
+    let balance_error = t.initial_total + t.contact_at_break
+        - (final_kinetic + elastic_left + t.broken_energy + d.total());
+    let relative = balance_error / t.initial_total;
     if relative.is_nan() || relative.abs() > ip.max_balance_error {
         return Err(ImpactError::Unstable {
             v0: ip.v0,
@@ -697,17 +726,17 @@ pub fn impact_with(
         beams: w.bonds.len(),
         particles: w.particles.len(),
         energies: ImpactEnergies {
-            initial_total,
-            initial_kinetic,
+            initial_total: t.initial_total,
+            initial_kinetic: t.initial_kinetic,
             final_kinetic,
             final_kinetic_fragments,
             elastic_left,
-            broken_beams: broken_energy,
-            contact_at_break,
+            broken_beams: t.broken_energy,
+            contact_at_break: t.contact_at_break,
             dissipated_damping: d.normal,
             dissipated_friction: d.friction,
             dissipated_beam_damping: d.beam_damping,
-            fast_forward_change: ff_change,
+            fast_forward_change: t.ff_change,
             balance_error,
             balance_error_relative: relative,
         },
@@ -716,8 +745,8 @@ pub fn impact_with(
         dt: w.dt(),
         time: w.time,
         stop: reason,
-        fast_forward_time: skipped,
-        particle_steps,
+        fast_forward_time: t.skipped,
+        particle_steps: t.particle_steps,
         retirements,
         retired_particles,
         retired_encounters,

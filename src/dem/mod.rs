@@ -10,7 +10,7 @@
 //!   lattice samples for tests and benches; [`params`]: `DemParams` (material, beam, contact,
 //!   wall, time, presets), validation, TOML;
 //! * **dynamics** — [`particle`], [`bond`]: the owning sets (structure of arrays), breaking
-//!   bookkeeping; [`cells`]: the cell list; [`beam_law`], [`hertz`]: the pair laws (pure functions); [`neighbor`]: cell
+//!   bookkeeping; [`cells`]: the cell list; [`beam_law`], [`hertz`]: the pair laws (pure functions), [`contact`]: the contact-law seam; [`neighbor`]: cell
 //!   list with skin; [`verlet`]: the two integration halves; [`world`]: `DemWorld::step()`,
 //!   energies and the measured dissipation; [`timestep`]: the critical step estimate;
 //! * **one impact** — [`specimen`]: a sample with its critical step, estimated once;
@@ -24,6 +24,7 @@ pub mod beam_law;
 pub mod bond;
 pub mod cells;
 pub mod compress;
+pub mod contact;
 pub mod delaunay;
 pub mod flight;
 pub mod fragments;

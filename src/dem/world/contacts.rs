@@ -65,7 +65,7 @@ impl DemWorld {
             .resize(self.active.len(), PairOut::default());
     }
 
-    /// Hertz pairs, wall, and the per-particle sums of beam records and pair forces.
+    /// Contact pairs, wall, and the per-particle sums of beam records and pair forces.
     pub(super) fn contacts_and_sums(&mut self) {
         self.refresh_active();
         let tb2 = Instant::now();
@@ -73,8 +73,7 @@ impl DemWorld {
             particles: p,
             bonds,
             neighbors,
-            pp,
-            pw,
+            contact,
             active,
             active_out,
             active_offsets,
@@ -89,7 +88,7 @@ impl DemWorld {
         } = self;
         let p_ro: &ParticleSet = p;
         let bonds_ro: &BondSet = bonds;
-        let pp = *pp;
+        let law = *contact;
         let nl: &NeighborList = neighbors;
         let active: &[u32] = active;
         let contacts: usize = active_out
@@ -101,59 +100,18 @@ impl DemWorld {
                 let [i, j] = nl.pairs[k];
                 let (i, j) = (i as usize, j as usize);
                 let c = Self::reach(bonds_ro, p_ro, i, j, nl.bond[k]).and_then(|reach| {
-                    hertz_sphere_sphere(&Self::body(p_ro, i), &Self::body(p_ro, j), reach, &pp)
+                    law.sphere_sphere(&Self::body(p_ro, i), &Self::body(p_ro, j), reach)
                 });
-                match c {
-                    Some(ContactForce {
-                        force,
-                        torque_i,
-                        torque_j,
-                        damping_force,
-                        friction_force,
-                        ..
-                    }) => {
-                        *out = PairOut {
-                            force,
-                            torque_i,
-                            torque_j,
-                            damping: damping_force,
-                            friction: friction_force,
-                        };
-                        1
-                    }
-                    None => {
-                        *out = PairOut::default();
-                        0
-                    }
-                }
+                *out = c.map(PairOut::from).unwrap_or_default();
+                usize::from(c.is_some())
             })
             .sum();
         let tc = Instant::now();
         let wall = params.wall.enabled;
-        let pw = *pw;
         // Beam sums in rank order: the records a particle reads are near each other.
         let records: &[[f64; 9]] = records;
         let (sum_offsets, sum_links): (&[u32], &[u32]) = (sum_offsets, sum_links);
-        beam_sum
-            .par_iter_mut()
-            .enumerate()
-            .with_min_len(MIN_LEN)
-            .for_each(|(r, out)| {
-                let mut sf = Vec3::zeros();
-                let mut st = Vec3::zeros();
-                let links = &sum_links[sum_offsets[r] as usize..sum_offsets[r + 1] as usize];
-                for &e in links {
-                    let o = &records[(e >> 1) as usize];
-                    if e & 1 == 0 {
-                        sf -= Vec3::new(o[0], o[1], o[2]);
-                        st += Vec3::new(o[3], o[4], o[5]);
-                    } else {
-                        sf += Vec3::new(o[0], o[1], o[2]);
-                        st += Vec3::new(o[6], o[7], o[8]);
-                    }
-                }
-                *out = [sf.x, sf.y, sf.z, st.x, st.y, st.z];
-            });
+        sum_beam_records(beam_sum, records, sum_offsets, sum_links);
         let beam_sum: &[[f64; 6]] = beam_sum;
         let rank: &[u32] = rank;
         let active_out: &[PairOut] = active_out;
@@ -199,7 +157,7 @@ impl DemWorld {
                         radius: radius[i],
                         mass: mass[i],
                     };
-                    if let Some(c) = hertz_sphere_wall(&b, &pw) {
+                    if let Some(c) = law.sphere_wall(&b) {
                         sf += c.force;
                         st += c.torque_i;
                         touching = 1;
@@ -217,4 +175,47 @@ impl DemWorld {
         self.timings.pairs += (tc - tb2).as_secs_f64();
         self.timings.gather += (td - tc).as_secs_f64();
     }
+}
+
+impl From<ContactForce> for PairOut {
+    fn from(c: ContactForce) -> Self {
+        PairOut {
+            force: c.force,
+            torque_i: c.torque_i,
+            torque_j: c.torque_j,
+            damping: c.damping_force,
+            friction: c.friction_force,
+        }
+    }
+}
+
+/// The beam force and torque on every particle, in rank order (`beam_sum[rank]`), from the
+/// beams' load records: per rank the CSR `offsets`/`links` lists its records as
+/// `record · 2 + (1 if the particle is the beam's j end)`, in a fixed order (the same bytes
+/// on any number of threads).
+fn sum_beam_records(
+    beam_sum: &mut [[f64; 6]],
+    records: &[[f64; 9]],
+    offsets: &[u32],
+    links: &[u32],
+) {
+    beam_sum
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(MIN_LEN)
+        .for_each(|(r, out)| {
+            let mut sf = Vec3::zeros();
+            let mut st = Vec3::zeros();
+            for &e in &links[offsets[r] as usize..offsets[r + 1] as usize] {
+                let o = &records[(e >> 1) as usize];
+                if e & 1 == 0 {
+                    sf -= Vec3::new(o[0], o[1], o[2]);
+                    st += Vec3::new(o[3], o[4], o[5]);
+                } else {
+                    sf += Vec3::new(o[0], o[1], o[2]);
+                    st += Vec3::new(o[6], o[7], o[8]);
+                }
+            }
+            *out = [sf.x, sf.y, sf.z, st.x, st.y, st.z];
+        });
 }

@@ -67,7 +67,7 @@ impl DemWorld {
         if wall {
             for i in 0..p.len() {
                 if p.position[i].z < p.radius[i] {
-                    if let Some(c) = hertz_sphere_wall(&Self::body(p, i), &self.pw) {
+                    if let Some(c) = self.contact.sphere_wall(&Self::body(p, i)) {
                         self.wall_out.push(WallOut {
                             particle: i as u32,
                             damping: c.damping_force,

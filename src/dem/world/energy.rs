@@ -68,7 +68,7 @@ impl DemWorld {
                 let d = (p.position[j] - p.position[i]).norm();
                 if d < reach {
                     let r_star = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-                    contact += hertz_energy(self.pp.e_star, r_star, reach - d);
+                    contact += self.contact.pair_energy(r_star, reach - d);
                 }
             }
         }
@@ -77,7 +77,7 @@ impl DemWorld {
             for i in 0..p.len() {
                 let delta = p.radius[i] - p.position[i].z;
                 if delta > 0.0 {
-                    wall += hertz_energy(self.pw.e_star, p.radius[i], delta);
+                    wall += self.contact.wall_energy(p.radius[i], delta);
                 }
             }
         }

@@ -6,9 +6,9 @@
 //! 2. rebuild the neighbour list if some particle moved more than half the skin;
 //! 3. forces: every beam ([`super::beam_law::beam_forces_chunk`], 8 beams per SIMD chunk,
 //!    which also returns the load ratios; broken beams are masked lanes), every candidate
-//!    pair without an intact beam ([`super::hertz::hertz_sphere_sphere`], overlap from
+//!    pair without an intact beam (the contact law, [`super::contact`]; Hertz, overlap from
 //!    `min(r_i + r_j, l0)` for a formerly bonded pair), the wall `z = 0`
-//!    ([`super::hertz::hertz_sphere_wall`]);
+//!    (the same law);
 //! 4. [`verlet::half_kick`];
 //! 5. breaking at `t_n`: every intact beam whose ratio at step 3 reached 1 is marked broken
 //!    ([`BondSet::break_bond`]) and the forces are summed again without it. Its force acted in
@@ -35,9 +35,8 @@ use super::beam_law::{
     BeamMaterial, BeamRest, BeamStiffness, BeamStrain, ChunkLoads, EndLanes, Lanes, LANES,
 };
 use super::bond::{BondId, BondSet};
-use super::hertz::{
-    hertz_energy, hertz_sphere_sphere, hertz_sphere_wall, Body, ContactForce, ContactMaterial,
-};
+use super::contact::{ContactLaw, ContactModel};
+use super::hertz::{Body, ContactForce};
 use super::neighbor::{NeighborList, NO_BOND};
 use super::params::DemParams;
 use super::particle::{Frame, ParticleSet};
@@ -147,8 +146,8 @@ pub struct DemWorld {
     dt: f64,
     critical: Option<CriticalDtInfo>,
     beam_mat: BeamMaterial,
-    pp: ContactMaterial,
-    pw: ContactMaterial,
+    /// The contact law between unbonded spheres and with the wall.
+    contact: ContactModel,
     beam_k: Vec<BeamStiffness>,
     /// The beams in chunks of [`LANES`], in Morton order of their ends (static data).
     chunks: Vec<BeamChunk>,
@@ -281,17 +280,7 @@ impl DemWorld {
             params.time.skin_factor * mean_r,
             &bonds,
         );
-        let c = &params.contact;
-        let pp = ContactMaterial {
-            e_star: params.particle_effective_modulus(),
-            friction: c.friction,
-            damping_normal: c.damping_normal,
-            damping_tangential: c.damping_tangential,
-        };
-        let pw = ContactMaterial {
-            e_star: params.wall_effective_modulus(),
-            ..pp
-        };
+        let contact = ContactModel::from_params(params);
         let nb = bonds.len();
         let mut w = Self {
             params: params.clone(),
@@ -303,8 +292,7 @@ impl DemWorld {
             dt,
             critical,
             beam_mat,
-            pp,
-            pw,
+            contact,
             beam_k: Vec::new(),
             chunks: Vec::new(),
             chunk_map: Vec::new(),
@@ -377,6 +365,11 @@ impl DemWorld {
         w.compute_forces();
         (w.particles.velocity, w.particles.omega) = saved;
         (w, old, old_beams)
+    }
+
+    /// The contact law of the world.
+    pub fn contact_law(&self) -> &ContactModel {
+        &self.contact
     }
 
     /// The time step \[s\].
