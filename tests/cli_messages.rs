@@ -183,6 +183,8 @@ fn heavy_beam_damping_in_a_compression_test_is_stable_and_changes_no_modulus() {
                 "5,5,10",
                 "--beam-damping",
                 damping,
+                "--strain-rate",
+                "400",
                 "--threads",
                 "1",
                 "--out",

@@ -89,20 +89,8 @@ impl CompressParams {
             1.0,
         )?;
         require_positive("compress.platen_thickness", self.platen_thickness)?;
-        if !(self.ramp_time.is_finite() && self.ramp_time >= 0.0) {
-            return Err(InputError::new(
-                "compress.ramp_time",
-                self.ramp_time,
-                "must be >= 0",
-            ));
-        }
-        if !(self.beam_damping.is_finite() && self.beam_damping >= 0.0) {
-            return Err(InputError::new(
-                "compress.beam_damping",
-                self.beam_damping,
-                "must be >= 0",
-            ));
-        }
+        crate::error::require_non_negative("compress.ramp_time", self.ramp_time)?;
+        crate::error::require_non_negative("compress.beam_damping", self.beam_damping)?;
         if !(self.fit_lo >= 0.0 && self.fit_lo < self.fit_hi && self.fit_hi <= 1.0) {
             return Err(InputError::new(
                 "compress.fit_lo/fit_hi",
@@ -110,10 +98,7 @@ impl CompressParams {
                 "need 0 <= fit_lo < fit_hi <= 1",
             ));
         }
-        if self.record_every == 0 {
-            return Err(InputError::new("compress.record_every", 0, "must be >= 1"));
-        }
-        Ok(())
+        crate::error::require_at_least("compress.record_every", self.record_every, 1, "step")
     }
 }
 

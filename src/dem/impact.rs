@@ -172,61 +172,17 @@ impl ImpactParams {
                 ),
             ));
         }
-        if !(self.gap.is_finite() && self.gap >= 0.0) {
-            return Err(InputError::new(
-                "gap",
-                self.gap,
-                "must be a finite number >= 0 (in units of v0 dt)",
-            ));
-        }
-        if self.check_every == 0 {
-            return Err(InputError::new("check_every", 0, "must be >= 1 step"));
-        }
-        if self.lookahead_every == 0 {
-            return Err(InputError::new("lookahead_every", 0, "must be >= 1 step"));
-        }
-        if !(self.lookahead_margin.is_finite() && self.lookahead_margin > 0.0) {
-            return Err(InputError::new(
-                "lookahead_margin",
-                self.lookahead_margin,
-                "must be a finite number > 0 (mean radii)",
-            ));
-        }
-        if self.fast_forward_lead == 0 {
-            return Err(InputError::new("fast_forward_lead", 0, "must be >= 1 step"));
-        }
-        if self.max_steps == 0 {
-            return Err(InputError::new("max_steps", 0, "must be >= 1 step"));
-        }
-        if !(self.retire_fraction > 0.0 && self.retire_fraction <= 1.0) {
-            return Err(InputError::new(
-                "retire_fraction",
-                self.retire_fraction,
-                "must be in (0, 1]",
-            ));
-        }
-        if !(self.retire_load_ratio > 0.0 && self.retire_load_ratio <= 1.0) {
-            return Err(InputError::new(
-                "retire_load_ratio",
-                self.retire_load_ratio,
-                "must be in (0, 1]",
-            ));
-        }
-        if !(self.max_balance_error > 0.0 && self.max_balance_error <= 1.0) {
-            return Err(InputError::new(
-                "max_balance_error",
-                self.max_balance_error,
-                "must be in (0, 1] (a fraction of the initial energy)",
-            ));
-        }
-        if !(self.retire_gap.is_finite() && self.retire_gap >= 0.0) {
-            return Err(InputError::new(
-                "retire_gap",
-                self.retire_gap,
-                "must be a finite number >= 0 (mean radii)",
-            ));
-        }
-        Ok(())
+        use crate::error::{require_at_least, require_fraction, require_non_negative};
+        require_non_negative("gap", self.gap)?;
+        require_at_least("check_every", self.check_every, 1, "step")?;
+        require_at_least("lookahead_every", self.lookahead_every, 1, "step")?;
+        crate::error::require_positive("lookahead_margin", self.lookahead_margin)?;
+        require_at_least("fast_forward_lead", self.fast_forward_lead, 1, "step")?;
+        require_at_least("max_steps", self.max_steps, 1, "step")?;
+        require_fraction("retire_fraction", self.retire_fraction)?;
+        require_fraction("retire_load_ratio", self.retire_load_ratio)?;
+        require_fraction("max_balance_error", self.max_balance_error)?;
+        require_non_negative("retire_gap", self.retire_gap)
     }
 }
 

@@ -20,7 +20,7 @@
 //! Effective Hertz modulus of two bodies (Johnson, *Contact Mechanics*, 1985, eq. 4.22):
 //! `1/E* = (1 − ν₁²)/E₁ + (1 − ν₂²)/E₂`.
 
-use crate::error::{require_positive, InputError};
+use crate::error::{require_non_negative, require_poisson, require_positive, InputError};
 use serde::{Deserialize, Serialize};
 
 /// A named starting set of DEM parameters (`--preset`, or `preset = "…"` in a parameter file).
@@ -324,26 +324,6 @@ impl Default for TimeParams {
     }
 }
 
-fn require_poisson(field: &str, v: f64) -> Result<(), InputError> {
-    if v.is_finite() && v > -1.0 && v < 0.5 {
-        Ok(())
-    } else {
-        Err(InputError::new(
-            field,
-            v,
-            "a Poisson ratio must lie strictly between -1 and 0.5",
-        ))
-    }
-}
-
-fn require_non_negative(field: &str, v: f64) -> Result<(), InputError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(InputError::new(field, v, "must be a finite number >= 0"))
-    }
-}
-
 /// Effective modulus `E*` of two elastic bodies \[Pa\].
 pub fn effective_modulus(e1: f64, nu1: f64, e2: f64, nu2: f64) -> f64 {
     1.0 / ((1.0 - nu1 * nu1) / e1 + (1.0 - nu2 * nu2) / e2)
@@ -455,13 +435,7 @@ impl DemParams {
         if let Some(dt) = t.dt {
             require_positive("time.dt", dt)?;
         }
-        if !(t.dt_fraction.is_finite() && t.dt_fraction > 0.0 && t.dt_fraction <= 1.0) {
-            return Err(InputError::new(
-                "time.dt_fraction",
-                t.dt_fraction,
-                "must lie in (0, 1]",
-            ));
-        }
+        crate::error::require_fraction("time.dt_fraction", t.dt_fraction)?;
         require_positive("time.skin_factor", t.skin_factor)?;
         Ok(())
     }
