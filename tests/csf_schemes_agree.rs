@@ -8,9 +8,9 @@
 //! max |Δ(b/a)| at M = K = 200 is ≈ 1e-3 (the crystalline b/a starts rising a little later);
 //! we require < 3e-3 for b/a and < 0.01 for μ*.
 
-use attrition::flow::csf::{run, CsfParams, CsfSample, InitialShape, RunOptions, Scheme};
+use attrition::flow::csf::{run, CsfParams, CsfRow, InitialShape, RunOptions, Scheme};
 
-fn interp(s: &[CsfSample], mu: f64) -> f64 {
+fn interp(s: &[CsfRow], mu: f64) -> f64 {
     let k = s.iter().position(|r| r.mu >= mu).unwrap();
     let (a, b) = (&s[k - 1], &s[k]);
     a.b_over_a + (b.b_over_a - a.b_over_a) * (mu - a.mu) / (b.mu - a.mu)

@@ -62,7 +62,7 @@ fn schemes_agree_where_both_are_valid() {
         ..Default::default()
     })
     .unwrap();
-    let at = |s: &[attrition::flow::gcf::GcfSample], mu: f64| {
+    let at = |s: &[attrition::flow::gcf::GcfRow], mu: f64| {
         s[s.partition_point(|x| x.mu < mu).min(s.len() - 1)]
     };
     for mu in [0.02, 0.05, 0.09] {

@@ -3,7 +3,7 @@
 //! reports as gone into face and face-pair extinction events at the midpoint of their step
 //! (a pair is gone with its later face).
 
-use attrition::flow::gcf::sample::Body;
+use attrition::flow::gcf::row::Body;
 use attrition::flow::gcf::stepper::StepStats;
 use attrition::flow::gcf::{
     drive, initial_flow, run, GcfError, GcfParams, GcfScheme, MeshScheme, PolytopeScheme, Scheme,

@@ -327,7 +327,7 @@ fn run_error(e: CsfError, args: &CsfArgs) -> anyhow::Error {
 
 fn figure(run: &csf::CsfRun, scheme: &str) -> Figure {
     let s = &run.samples;
-    let pick = |f: fn(&csf::CsfSample) -> f64| s.iter().map(|r| (r.mu, f(r))).collect();
+    let pick = |f: fn(&csf::CsfRow) -> f64| s.iter().map(|r| (r.mu, f(r))).collect();
     let mut vlines = Vec::new();
     if let Some(m) = run.summary.mu_star_bilinear {
         vlines.push((m, format!(" μ* = {m:.3}")));

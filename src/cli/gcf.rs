@@ -6,7 +6,7 @@
 //! is refused (`--cuboid` with `--polytope`, `--normals` with `--scheme mesh`).
 
 use anyhow::{Context, Result};
-use attrition::flow::gcf::{self, FaceShare, GcfParams, GcfSample, GcfSummary, Scheme};
+use attrition::flow::gcf::{self, FaceShare, GcfParams, GcfRow, GcfSummary, Scheme};
 use attrition::io::plot::{Figure, Mark, Panel, Series};
 use attrition::io::{write_csv, write_json, write_toml};
 use attrition::shape::FacePair;
@@ -309,8 +309,8 @@ struct SummaryFile<'a> {
 
 /// `gcf.png`: c/a, b/a, R and S/S0 (with S_a, S_b, S_c) against μ, with the face-pair
 /// extinctions marked.
-pub fn plot(path: &Path, s: &[GcfSample], summary: &GcfSummary) -> Result<()> {
-    let col = |f: fn(&GcfSample) -> f64| s.iter().map(|x| (x.mu, f(x))).collect::<Vec<_>>();
+pub fn plot(path: &Path, s: &[GcfRow], summary: &GcfSummary) -> Result<()> {
+    let col = |f: fn(&GcfRow) -> f64| s.iter().map(|x| (x.mu, f(x))).collect::<Vec<_>>();
     let mut vlines: Vec<(f64, String)> = Vec::new();
     for pair in FacePair::ALL {
         if let Some(m) = summary.face_extinction_mu.get(pair) {

@@ -16,7 +16,7 @@
 //! * [`crystalline::Crystalline`] — fixed-normal scheme `dh_i/dt = −Δθ_i/L_i` (convex input).
 //!
 //! [`run::run`] takes a shape and [`params::CsfParams`] and returns the series of
-//! [`sample::CsfSample`] rows plus a [`run::CsfSummary`]; the model never writes files.
+//! [`row::CsfRow`] rows plus a [`run::CsfSummary`]; the model never writes files.
 
 pub mod bgn;
 pub mod crystalline;
@@ -24,13 +24,13 @@ pub mod curve;
 pub mod explicit;
 pub mod params;
 pub mod run;
-pub mod sample;
+pub mod row;
 pub mod sparse;
 pub mod time_grid;
 
 pub use params::{CsfParams, InitialShape, Scheme};
 pub use run::{lifetime, run, CsfRun, CsfSummary, RunOptions, AREA_RATE_MIN_MU};
-pub use sample::CsfSample;
+pub use row::CsfRow;
 
 use crate::error::InputError;
 use crate::math::Vec2;

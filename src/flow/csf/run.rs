@@ -15,7 +15,7 @@ use super::crystalline::Crystalline;
 use super::curve::{initial_polygon, min_edge, resample_keep_corners};
 use super::explicit::Explicit;
 use super::params::{CsfParams, InitialShape, Scheme};
-use super::sample::{CsfSample, Reference};
+use super::row::{CsfRow, Reference};
 use super::time_grid::TimeGrid;
 use super::{CsfError, CsfScheme};
 use crate::analysis::{resolved_break, BilinearFit, NoBreak};
@@ -113,7 +113,7 @@ pub struct CsfSummary {
 #[derive(Debug, Clone)]
 pub struct CsfRun {
     /// Samples, `t = 0` first.
-    pub samples: Vec<CsfSample>,
+    pub samples: Vec<CsfRow>,
     /// The summary.
     pub summary: CsfSummary,
     /// The initial polygon (corners, counter-clockwise).
@@ -257,7 +257,7 @@ struct March<'a> {
     dt_lo: f64,
     dt_hi: f64,
     next_mu: f64,
-    samples: Vec<CsfSample>,
+    samples: Vec<CsfRow>,
     curves: Vec<Vec<Vec2>>,
 }
 
@@ -340,7 +340,7 @@ impl March<'_> {
         if let Some((e1, e2)) = first_self_intersection(curve) {
             return Err(CsfError::LostEmbedding { t: self.t, e1, e2 });
         }
-        self.samples.push(self.reference.sample(self.t, curve));
+        self.samples.push(self.reference.row(self.t, curve));
         if self.record_curves {
             self.curves.push(curve.to_vec());
         }
@@ -367,7 +367,7 @@ pub fn run(
     check_stability(scheme.as_ref(), grid, params, options, h0)?;
     let a0 = polygon_area(scheme.curve());
     let reference = Reference::new(&corners, a0, params.delta);
-    let samples = vec![reference.sample(0.0, scheme.curve())];
+    let samples = vec![reference.row(0.0, scheme.curve())];
     let mut curves = Vec::new();
     if options.record_curves {
         curves.push(scheme.curve().to_vec());
@@ -417,7 +417,7 @@ fn area_rate(m: &March<'_>) -> Result<f64, String> {
 }
 
 /// The bilinear fit of `b/a(μ)` over `[0, μ_end]` if a break is resolved, or why not.
-fn bilinear_of(samples: &[CsfSample]) -> Result<BilinearFit, NoBreak> {
+fn bilinear_of(samples: &[CsfRow]) -> Result<BilinearFit, NoBreak> {
     let mus: Vec<f64> = samples.iter().map(|s| s.mu).collect();
     let boa: Vec<f64> = samples.iter().map(|s| s.b_over_a).collect();
     let mu_end = samples.last().map(|s| s.mu).unwrap_or(0.0);

@@ -19,7 +19,7 @@
 //! Intact surface: the area of triangles whose three vertices still lie on one of the six
 //! initial face planes (within `1e-9` of the size) — flat faces have `δ = 0` and do not move.
 
-use super::sample::{initial_axes, Body};
+use super::row::{initial_axes, Body};
 use super::scheme::{drive, GcfRun, GcfScheme};
 use super::stepper::StepStats;
 use super::{GcfError, GcfParams};

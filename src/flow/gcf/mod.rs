@@ -15,9 +15,9 @@
 //! * [`Scheme::Mesh`]: a triangulated cuboid whose vertices move along their normals by the
 //!   angle-defect Gauss curvature ([`mesh`]).
 //!
-//! Both are a [`GcfScheme`] ([`scheme`]: `name`, `citation`, `step`, and what a sample is
+//! Both are a [`GcfScheme`] ([`scheme`]: `name`, `citation`, `step`, and what a row is
 //! measured from); [`scheme::drive`] steps either to `μ = mu_max`, [`run()`] picks the one of
-//! the parameters and returns the series of [`GcfSample`]s ([`sample`] measures a row).
+//! the parameters and returns the series of [`GcfRow`]s ([`row`] measures one).
 
 pub mod hull;
 pub mod mesh;
@@ -25,7 +25,7 @@ pub mod normals;
 pub mod polytope;
 pub mod polytope_scheme;
 pub mod run;
-pub mod sample;
+pub mod row;
 pub mod scheme;
 pub mod stepper;
 pub mod summary;
@@ -228,7 +228,7 @@ impl GcfParams {
 
 /// One recorded state (the CSV row of `gcf.csv`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct GcfSample {
+pub struct GcfRow {
     /// Time.
     pub t: f64,
     /// Relative abraded mass `1 − V/V0`.

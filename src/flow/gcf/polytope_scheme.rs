@@ -13,7 +13,7 @@
 //! [`super::scheme::drive`]). With `fixed_dt` every step has that size and any rejection is
 //! [`GcfError::Unstable`].
 
-use super::sample::Body;
+use super::row::Body;
 use super::scheme::GcfScheme;
 use super::stepper::{Integrator, PolytopeFlow, Rejection, StepStats, Trial};
 use super::{GcfError, GcfParams};

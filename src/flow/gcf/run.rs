@@ -1,5 +1,5 @@
 //! Running a scheme: [`run`] picks the scheme of the parameters and drives it with
-//! [`super::scheme::drive`] from the initial body to `μ = mu_max`, one [`GcfSample`] per
+//! [`super::scheme::drive`] from the initial body to `μ = mu_max`, one [`GcfRow`] per
 //! accepted step.
 //!
 //! * Polytope ([`PolytopeScheme`]): the rounded cuboid (or rounded polytope) of
@@ -16,7 +16,7 @@ use super::stepper::{InitError, PolytopeFlow};
 use super::{GcfError, GcfParams, Scheme};
 
 pub use super::polytope_scheme::{PolytopeScheme, EVENT_DMU};
-pub use super::sample::{initial_axes, make_sample, pair_of_axis_normal, Body};
+pub use super::row::{initial_axes, measure_row, pair_of_axis_normal, Body};
 pub use super::scheme::{Extinction, GcfRun};
 
 /// Runs the flow described by `p`.

@@ -1,14 +1,14 @@
 //! The seam between the run loop and the discretisations of `V = K`: the [`GcfScheme`] trait
 //! (the 3D twin of [`crate::flow::csf::CsfScheme`]) and the loop [`drive`] that steps any
-//! scheme to `μ = mu_max`, records one [`GcfSample`] per accepted step and turns the flat-face
+//! scheme to `μ = mu_max`, records one [`GcfRow`] per accepted step and turns the flat-face
 //! extinctions a scheme reports into [`Extinction`] events.
 //!
 //! A new scheme is one file: a type implementing [`GcfScheme`] (its own step control inside
 //! [`GcfScheme::step`]), driven by [`drive`].
 
-use super::sample::{make_sample, pair_of_axis_normal, Body};
+use super::row::{measure_row, pair_of_axis_normal, Body};
 use super::stepper::{PolytopeFlow, StepStats};
-use super::{GcfError, GcfSample};
+use super::{GcfError, GcfRow};
 use serde::Serialize;
 
 /// A discretisation of the Gauss curvature flow, stepped by [`drive`].
@@ -17,7 +17,7 @@ pub trait GcfScheme {
     fn name(&self) -> &'static str;
     /// Literature reference of the scheme and its time stepping.
     fn citation(&self) -> &'static str;
-    /// The current state, as measured for a [`GcfSample`].
+    /// The current state, as measured for a [`GcfRow`].
     fn body(&self) -> Body<'_>;
     /// The instantaneous volume rate `dV/dt` of the current state (`−4π` up to rounding for
     /// both schemes: Gauss–Bonnet holds discretely).
@@ -49,7 +49,7 @@ pub struct GcfRun {
     /// The scheme's reference ([`GcfScheme::citation`]).
     pub citation: &'static str,
     /// One sample per accepted step (the first at `t = 0`).
-    pub samples: Vec<GcfSample>,
+    pub samples: Vec<GcfRow>,
     /// Face-pair extinction events `a, b, c`, recorded exactly when the scheme has them (face
     /// share `zero`: the later of the two faces of the pair); `None` otherwise.
     pub extinction: [Option<Extinction>; 3],
@@ -76,7 +76,7 @@ pub fn drive(
 ) -> (GcfRun, Option<GcfError>) {
     let b0 = scheme.body();
     let (v0, s0) = (b0.volume, b0.area);
-    let mut samples = vec![make_sample(b0, v0, s0, axes0)];
+    let mut samples = vec![measure_row(b0, v0, s0, axes0)];
     let mut rates = vec![scheme.volume_rate()];
     let mut extinction = [None; 3];
     let mut face_extinction: [Option<Extinction>; 6] = [None; 6];
@@ -90,7 +90,7 @@ pub fn drive(
             }
         };
         let before = samples[samples.len() - 1];
-        let after = make_sample(scheme.body(), v0, s0, axes0);
+        let after = measure_row(scheme.body(), v0, s0, axes0);
         let ev = Extinction {
             t: 0.5 * (before.t + after.t),
             // As `before.mu + after.mu`, summed in the order of the original loop (bitwise

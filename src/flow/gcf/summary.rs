@@ -26,10 +26,10 @@
 //!   within the noise.
 //! * `not_reported`: for every `null` result above, why it does not exist.
 
-use super::sample::{initial_axes, pair_of_axis_normal};
+use super::row::{initial_axes, pair_of_axis_normal};
 use super::scheme::GcfRun;
 use super::stepper::RejectionCounts;
-use super::{GcfParams, GcfSample, Scheme};
+use super::{GcfParams, GcfRow, Scheme};
 use crate::analysis::bilinear::{self, NoBreak};
 use crate::analysis::extinction::{crossing, fit_power_law, window};
 use crate::analysis::fit_bilinear;
@@ -206,7 +206,7 @@ fn interp(x: &[f64], y: &[f64], xq: f64) -> f64 {
 }
 
 /// Pair area ratio column of a sample.
-pub fn pair_column(s: &GcfSample, pair: FacePair) -> f64 {
+pub fn pair_column(s: &GcfRow, pair: FacePair) -> f64 {
     match pair {
         FacePair::A => s.s_a,
         FacePair::B => s.s_b,
@@ -215,7 +215,7 @@ pub fn pair_column(s: &GcfSample, pair: FacePair) -> f64 {
 }
 
 /// Power-law fit of the extinction of `pair` on `μ`.
-pub fn fit_pair(samples: &[GcfSample], pair: FacePair) -> Option<(f64, f64)> {
+pub fn fit_pair(samples: &[GcfRow], pair: FacePair) -> Option<(f64, f64)> {
     let y: Vec<f64> = samples.iter().map(|s| pair_column(s, pair)).collect();
     let y0 = *y.first()?;
     if y0 <= 0.0 {
@@ -232,7 +232,7 @@ pub fn fit_pair(samples: &[GcfSample], pair: FacePair) -> Option<(f64, f64)> {
 }
 
 /// Least-squares slope of `V(t)`.
-fn volume_slope(s: &[GcfSample]) -> f64 {
+fn volume_slope(s: &[GcfRow]) -> f64 {
     let n = s.len() as f64;
     let (mt, mv) = (
         s.iter().map(|x| x.t).sum::<f64>() / n,
@@ -439,7 +439,7 @@ mod tests {
                 } else {
                     0.1 * ((mu_e - mu) / mu_e).powi(2)
                 };
-                GcfSample {
+                GcfRow {
                     t: mu,
                     mu,
                     volume: 1.0 - mu,

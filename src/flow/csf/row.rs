@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 /// One row of `csf.csv`: columns `t,mu,area,perimeter,R,b_over_a,flat_fraction`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct CsfSample {
+pub struct CsfRow {
     /// Time (flow units, `[length]²`).
     pub t: f64,
     /// Relative abraded area `1 − A/A0`.
@@ -27,7 +27,7 @@ pub struct CsfSample {
     pub flat_fraction: f64,
 }
 
-/// What a sample is measured against: the initial sides, their perimeter, `A0` and `δ`.
+/// What a row is measured against: the initial sides, their perimeter, `A0` and `δ`.
 #[derive(Debug, Clone)]
 pub struct Reference {
     /// The initial sides (corner to corner).
@@ -59,10 +59,10 @@ impl Reference {
     }
 
     /// Measures `curve` at time `t`.
-    pub fn sample(&self, t: f64, curve: &[Vec2]) -> CsfSample {
+    pub fn row(&self, t: f64, curve: &[Vec2]) -> CsfRow {
         let area = polygon_area(curve);
         let perimeter = polygon_perimeter(curve);
-        CsfSample {
+        CsfRow {
             t,
             mu: 1.0 - area / self.a0,
             area,

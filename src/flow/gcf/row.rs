@@ -1,8 +1,8 @@
-//! From a body to its [`GcfSample`] row: what every scheme measures the same way (extents,
+//! From a body to its [`GcfRow`] row: what every scheme measures the same way (extents,
 //! axis ratios, projected circularity, intact surface per face pair). Shared by the schemes and
 //! the run loop, so neither imports the other.
 
-use super::GcfSample;
+use super::GcfRow;
 use crate::math::Vec3;
 use crate::shape::{projected_circularity, Extents3, FacePair, IntactSurface};
 
@@ -16,7 +16,7 @@ pub fn pair_of_axis_normal(i: usize, axes0: [usize; 3]) -> FacePair {
     FacePair::normal_to_axis(i / 2, axes0)
 }
 
-/// What a sample is measured from.
+/// What a row is measured from.
 #[derive(Debug, Clone, Copy)]
 pub struct Body<'a> {
     /// Time.
@@ -31,8 +31,8 @@ pub struct Body<'a> {
     pub face_areas: [f64; 6],
 }
 
-/// The sample of `body`, with the initial volume `v0`, initial area `s0` and initial axes.
-pub fn make_sample(body: Body<'_>, v0: f64, s0: f64, axes0: [usize; 3]) -> GcfSample {
+/// The recorded row of `body`, with the initial volume `v0`, initial area `s0` and initial axes.
+pub fn measure_row(body: Body<'_>, v0: f64, s0: f64, axes0: [usize; 3]) -> GcfRow {
     let Body {
         t,
         vertices,
@@ -49,7 +49,7 @@ pub fn make_sample(body: Body<'_>, v0: f64, s0: f64, axes0: [usize; 3]) -> GcfSa
         s.add(pair_of_axis_normal(i, axes0), fa);
     }
     let [sa, sb, sc] = s.pair_ratios();
-    GcfSample {
+    GcfRow {
         t,
         mu: 1.0 - volume / v0,
         volume,
