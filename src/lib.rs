@@ -20,5 +20,6 @@ pub mod error;
 pub mod flow;
 pub mod io;
 pub mod math;
+pub mod series;
 pub mod shape;
 pub mod sweep;

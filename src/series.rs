@@ -1,0 +1,168 @@
+//! The one recorded-series type every model hands to the comparison (DESIGN.md §0, §1, §6):
+//! a [`ShapeSeries`] of [`ShapeRow`]s, the shape descriptors of §1 against the relative
+//! abraded mass `μ`, whatever produced them.
+//!
+//! * `csf` (2D): [`ShapeSeries::from_csf`] from the [`CsfRow`]s of a run; there is no third
+//!   axis, so `c_over_a` is `None`, and the intact surface is the flat fraction of the sides.
+//! * `gcf` (3D): [`ShapeSeries::from_gcf`] from the [`GcfRow`]s of a run.
+//! * `dem`: the coming impact sequences (DESIGN §4.7) will record one [`ShapeRow`] per impact
+//!   (the residue's descriptors, `μ = 1 − M_residue/M_0`) into the same type, so `compare`
+//!   reads all three models alike and aligns them on `μ`.
+//!
+//! The model-specific rows ([`CsfRow`], [`GcfRow`]) stay the columns of `csf.csv` and
+//! `gcf.csv`; this type is what they have in common.
+
+use crate::flow::csf::CsfRow;
+use crate::flow::gcf::GcfRow;
+use serde::{Deserialize, Serialize};
+
+/// One recorded state in the descriptors of DESIGN.md §1, shared by all models.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ShapeRow {
+    /// Relative abraded mass `μ = 1 − m_r`, with the residual mass fraction `m_r` = `A/A0`
+    /// (2D), `V/V0` (3D), `M_residue/M_0` (DEM).
+    pub mu: f64,
+    /// Axis ratio `c/a` of the body-frame extents sorted `a ≥ b ≥ c` (DEM: of the union of
+    /// spheres). `None` in 2D, which has no third axis.
+    pub c_over_a: Option<f64>,
+    /// Axis ratio `b/a` of the body-frame extents sorted `a ≥ b ≥ c` (2D: smaller over larger
+    /// of the two extents).
+    pub b_over_a: f64,
+    /// Circularity `R = 4πA/P²` of the convex hull of the body projected along the axis of its
+    /// smallest extent (2D: of the curve itself).
+    #[serde(rename = "R")]
+    pub r: f64,
+    /// Intact surface ratio `S/S0`. Mesh/polytope: area of the facets that carry the six
+    /// initial face normals over the initial total area. DEM: particles of the initial outer
+    /// layer still in the residue over their initial number. 2D: length of the initial sides
+    /// still within `δ` of their original line over `P0` (the flat fraction).
+    #[serde(rename = "S_over_S0")]
+    pub s_over_s0: f64,
+    /// The intact surface per face pair `[S_a, S_b, S_c]` over `S0` (the `a` faces are the two
+    /// smallest ends, the `c` faces the two largest), where the model resolves them (3D);
+    /// `None` in 2D.
+    pub s_pairs: Option<[f64; 3]>,
+}
+
+/// A recorded series: which model and variant produced it, and its rows in recording order
+/// (`μ` non-decreasing).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShapeSeries {
+    /// The model: `csf`, `gcf` or `dem` (the `model` column of `compare.csv`).
+    pub model: String,
+    /// The variant within the model, e.g. the scheme (`bgn`, `polytope`, `mesh`) or a
+    /// parameter set (the `variant` column of `compare.csv`).
+    pub variant: String,
+    /// The rows, first recorded first.
+    pub rows: Vec<ShapeRow>,
+}
+
+impl From<&CsfRow> for ShapeRow {
+    fn from(s: &CsfRow) -> Self {
+        Self {
+            mu: s.mu,
+            c_over_a: None,
+            b_over_a: s.b_over_a,
+            r: s.r,
+            s_over_s0: s.flat_fraction,
+            s_pairs: None,
+        }
+    }
+}
+
+impl From<&GcfRow> for ShapeRow {
+    fn from(s: &GcfRow) -> Self {
+        Self {
+            mu: s.mu,
+            c_over_a: Some(s.c_over_a),
+            b_over_a: s.b_over_a,
+            r: s.r,
+            s_over_s0: s.s_over_s0,
+            s_pairs: Some([s.s_a, s.s_b, s.s_c]),
+        }
+    }
+}
+
+impl ShapeSeries {
+    /// The series of the rows of a curve-shortening-flow run (model `csf`).
+    pub fn from_csf(variant: impl Into<String>, rows: &[CsfRow]) -> Self {
+        Self {
+            model: "csf".into(),
+            variant: variant.into(),
+            rows: rows.iter().map(ShapeRow::from).collect(),
+        }
+    }
+
+    /// The series of the rows of a Gauss-curvature-flow run (model `gcf`).
+    pub fn from_gcf(variant: impl Into<String>, rows: &[GcfRow]) -> Self {
+        Self {
+            model: "gcf".into(),
+            variant: variant.into(),
+            rows: rows.iter().map(ShapeRow::from).collect(),
+        }
+    }
+
+    /// The `(μ, value)` pairs of one descriptor, skipping rows where it is not defined.
+    pub fn column(&self, f: impl Fn(&ShapeRow) -> Option<f64>) -> Vec<(f64, f64)> {
+        self.rows
+            .iter()
+            .filter_map(|r| f(r).map(|v| (r.mu, v)))
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::flow::csf::{self, CsfParams, InitialShape, RunOptions};
+    use crate::flow::gcf::{self, GcfParams};
+
+    #[test]
+    fn csf_conversion_keeps_mu_and_descriptors() {
+        let p = CsfParams {
+            vertices: 64,
+            mu_max: 0.2,
+            ..Default::default()
+        };
+        let run = csf::run(&InitialShape::default(), &p, RunOptions::default()).unwrap();
+        assert!(run.samples.len() > 2);
+        let s = ShapeSeries::from_csf(p.scheme.name(), &run.samples);
+        assert_eq!(s.model, "csf");
+        assert_eq!(s.variant, p.scheme.name());
+        assert_eq!(s.rows.len(), run.samples.len());
+        for (row, c) in s.rows.iter().zip(&run.samples) {
+            assert_eq!(row.mu, c.mu);
+            assert_eq!(row.b_over_a, c.b_over_a);
+            assert_eq!(row.r, c.r);
+            assert_eq!(row.s_over_s0, c.flat_fraction);
+            assert_eq!(row.c_over_a, None);
+            assert_eq!(row.s_pairs, None);
+        }
+        assert_eq!(s.column(|r| r.c_over_a), vec![]);
+        assert_eq!(s.column(|r| Some(r.mu)).len(), s.rows.len());
+    }
+
+    #[test]
+    fn gcf_conversion_keeps_mu_and_descriptors() {
+        let p = GcfParams {
+            normals: 100,
+            cap_density: 1.0,
+            mu_max: 0.1,
+            ..Default::default()
+        };
+        let run = gcf::run(&p).unwrap();
+        assert!(run.samples.len() > 2);
+        let s = ShapeSeries::from_gcf(p.scheme.name(), &run.samples);
+        assert_eq!((s.model.as_str(), s.variant.as_str()), ("gcf", "polytope"));
+        assert_eq!(s.rows.len(), run.samples.len());
+        for (row, g) in s.rows.iter().zip(&run.samples) {
+            assert_eq!(row.mu, g.mu);
+            assert_eq!(row.c_over_a, Some(g.c_over_a));
+            assert_eq!(row.b_over_a, g.b_over_a);
+            assert_eq!(row.r, g.r);
+            assert_eq!(row.s_over_s0, g.s_over_s0);
+            assert_eq!(row.s_pairs, Some([g.s_a, g.s_b, g.s_c]));
+        }
+        assert_eq!(s.column(|r| r.c_over_a).len(), s.rows.len());
+    }
+}
