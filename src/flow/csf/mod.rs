@@ -23,14 +23,14 @@ pub mod crystalline;
 pub mod curve;
 pub mod explicit;
 pub mod params;
-pub mod run;
 pub mod row;
+pub mod run;
 pub mod sparse;
 pub mod time_grid;
 
 pub use params::{CsfParams, InitialShape, Scheme};
-pub use run::{lifetime, run, CsfRun, CsfSummary, RunOptions, AREA_RATE_MIN_MU};
 pub use row::CsfRow;
+pub use run::{lifetime, run, CsfRun, CsfSummary, RunOptions, AREA_RATE_MIN_MU};
 
 use crate::error::InputError;
 use crate::math::Vec2;
