@@ -52,6 +52,34 @@ fn normals_with_the_mesh_scheme_is_refused() {
     assert!(!out.exists());
 }
 
+#[test]
+fn a_flag_of_the_other_scheme_is_refused() {
+    // Polytope-only flags with the mesh, mesh-only flags with the polytope: each would be
+    // silently ignored, so each is refused by name, with its value and the scheme it needs.
+    let cases: [(&str, &str, &str, &str); 8] = [
+        ("mesh", "--face-share", "voronoi", "polytope"),
+        ("mesh", "--cap-density", "8", "polytope"),
+        ("mesh", "--cap-deg", "10", "polytope"),
+        ("mesh", "--rounding", "0.01", "polytope"),
+        ("mesh", "--tol", "0.001", "polytope"),
+        ("polytope", "--mesh-subdivisions", "6", "mesh"),
+        ("polytope", "--mesh-cfl", "0.01", "mesh"),
+        ("mesh", "--normals", "200", "polytope"),
+    ];
+    for (scheme, flag, value, allowed) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("o");
+        let needs = format!("--scheme {allowed}");
+        assert_refused(
+            dir.path(),
+            &["gcf", "--scheme", scheme, flag, value, "--out", "o"],
+            &[flag, value, scheme, &needs],
+            Some(&out),
+        );
+        assert!(!out.exists(), "{flag} with --scheme {scheme}");
+    }
+}
+
 fn refuse_polytope(text: &str, needles: &[&str]) {
     let dir = tempfile::tempdir().unwrap();
     fs::write(dir.path().join("p.csv"), text).unwrap();

@@ -18,6 +18,17 @@ use std::time::Instant;
 /// 0.02`) is valid to μ = 0.146 (validation/gcf/stability.csv).
 pub const MESH_MU_MAX: f64 = 0.1;
 
+/// The library defaults: the one source of every default below.
+fn defaults() -> GcfParams {
+    GcfParams::default()
+}
+
+/// `text` followed by the default, as clap shows it for `default_value_t`: for the flags that
+/// stay `Option` so that a flag given with the other scheme can be refused.
+fn with_default(text: &str, default: impl std::fmt::Display) -> String {
+    format!("{text} [default: {default}]")
+}
+
 /// Scheme names on the command line.
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum SchemeArg {
@@ -27,6 +38,24 @@ pub enum SchemeArg {
     Mesh,
 }
 
+impl From<Scheme> for SchemeArg {
+    fn from(s: Scheme) -> Self {
+        match s {
+            Scheme::Polytope => SchemeArg::Polytope,
+            Scheme::Mesh => SchemeArg::Mesh,
+        }
+    }
+}
+
+impl From<SchemeArg> for Scheme {
+    fn from(s: SchemeArg) -> Self {
+        match s {
+            SchemeArg::Polytope => Scheme::Polytope,
+            SchemeArg::Mesh => Scheme::Mesh,
+        }
+    }
+}
+
 /// Face-share names on the command line.
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum FaceShareArg {
@@ -34,6 +63,31 @@ pub enum FaceShareArg {
     Zero,
     /// Flat faces get their Voronoi share like every other normal.
     Voronoi,
+}
+
+impl From<FaceShare> for FaceShareArg {
+    fn from(s: FaceShare) -> Self {
+        match s {
+            FaceShare::Zero => FaceShareArg::Zero,
+            FaceShare::Voronoi => FaceShareArg::Voronoi,
+        }
+    }
+}
+
+impl From<FaceShareArg> for FaceShare {
+    fn from(s: FaceShareArg) -> Self {
+        match s {
+            FaceShareArg::Zero => FaceShare::Zero,
+            FaceShareArg::Voronoi => FaceShare::Voronoi,
+        }
+    }
+}
+
+impl std::fmt::Display for FaceShareArg {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.to_possible_value().expect("no value is skipped");
+        f.write_str(v.get_name())
+    }
 }
 
 /// What `--help` says about the results that may be missing.
@@ -46,7 +100,10 @@ needs all three pairs. The bilinear mu* of b/a(mu) needs a plateau followed by a
 rise (same criteria as csf --help).";
 
 /// Options of `attrition gcf`. Lengths are dimensionless (units of the body); time is in the
-/// matching unit of V = K.
+/// matching unit of V = K. Every default is `GcfParams::default()`'s. The flags of one scheme
+/// (polytope: `--normals`, `--face-share`, `--cap-density`, `--cap-deg`, `--rounding`,
+/// `--tol`; mesh: `--mesh-subdivisions`, `--mesh-cfl`) are `Option`s, so that giving one with
+/// the other scheme is refused rather than ignored.
 #[derive(Debug, Args)]
 #[command(after_help = AFTER_HELP)]
 pub struct GcfArgs {
@@ -65,44 +122,77 @@ pub struct GcfArgs {
     #[arg(long, value_name = "FILE")]
     pub polytope: Option<PathBuf>,
     /// Discretisation.
-    #[arg(long, value_enum, default_value = "polytope")]
+    #[arg(long, value_enum, default_value_t = SchemeArg::from(defaults().scheme))]
     pub scheme: SchemeArg,
-    /// Polytope: Fibonacci normals added to the six axis normals, in [26, 1000000]; with the
-    /// default caps this is the coarse base set outside them (default 500: 3717 normals in
-    /// all). Refused with --scheme mesh, which has no normal set (its resolution is
-    /// --mesh-subdivisions).
-    #[arg(long, allow_hyphen_values = true)]
+    // Polytope: the base normal set (`GcfParams::normals`).
+    #[arg(long, allow_hyphen_values = true, help = with_default(
+        "Polytope: Fibonacci normals added to the six axis normals, in [26, 1000000]; with \
+         the default caps this is the coarse base set outside them (the default gives 3717 \
+         normals in all). Refused with --scheme mesh, which has no normal set (its \
+         resolution is --mesh-subdivisions).",
+        defaults().normals,
+    ))]
     pub normals: Option<usize>,
-    /// Polytope: Gauss-image share of the six face normals.
-    #[arg(long, value_enum, default_value = "zero")]
-    pub face_share: FaceShareArg,
-    /// Polytope: normal density within --cap-deg of the six axis normals (where the flat-face
-    /// boundaries move), relative to the rest; 1 = uniform, in [1, 64].
-    #[arg(long, default_value_t = 64.0, allow_hyphen_values = true)]
-    pub cap_density: f64,
-    /// Polytope: angular radius of the refined caps [degrees], in (0, 45].
-    #[arg(long, default_value_t = 15.0, allow_hyphen_values = true)]
-    pub cap_deg: f64,
-    /// Polytope: edge-rounding radius of the initial body, as a fraction of its smallest
-    /// extent (dimensionless), in (0, 0.1).
-    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
-    pub rounding: f64,
-    /// Stop at this relative abraded mass μ = 1 − V/V0 (dimensionless), in (0, 1).
-    /// Default 0.95 for the polytope scheme, 0.1 for the mesh (the default mesh tangles near
-    /// the corners at μ ≈ 0.15 whatever the step).
-    #[arg(long, allow_hyphen_values = true)]
+    // Polytope: `GcfParams::face_share`.
+    #[arg(long, value_enum, help = with_default(
+        "Polytope: Gauss-image share of the six face normals. Refused with --scheme mesh.",
+        FaceShareArg::from(defaults().face_share),
+    ))]
+    pub face_share: Option<FaceShareArg>,
+    // Polytope: `GcfParams::cap_density`.
+    #[arg(long, allow_hyphen_values = true, help = with_default(
+        "Polytope: normal density within --cap-deg of the six axis normals (where the \
+         flat-face boundaries move), relative to the rest; 1 = uniform, in [1, 64]. Refused \
+         with --scheme mesh.",
+        defaults().cap_density,
+    ))]
+    pub cap_density: Option<f64>,
+    // Polytope: `GcfParams::cap_deg`.
+    #[arg(long, allow_hyphen_values = true, help = with_default(
+        "Polytope: angular radius of the refined caps [degrees], in (0, 45]. Refused with \
+         --scheme mesh.",
+        defaults().cap_deg,
+    ))]
+    pub cap_deg: Option<f64>,
+    // Polytope: `GcfParams::rounding`.
+    #[arg(long, allow_hyphen_values = true, help = with_default(
+        "Polytope: edge-rounding radius of the initial body, as a fraction of its smallest \
+         extent (dimensionless), in (0, 0.1). Refused with --scheme mesh (the mesh starts \
+         from the sharp cuboid).",
+        defaults().rounding,
+    ))]
+    pub rounding: Option<f64>,
+    // `GcfParams::mu_max` for the polytope, `MESH_MU_MAX` for the mesh.
+    #[arg(long, allow_hyphen_values = true, help = format!(
+        "Stop at this relative abraded mass μ = 1 − V/V0 (dimensionless), in (0, 1). \
+         Default {} for the polytope scheme, {MESH_MU_MAX} for the mesh (the default mesh \
+         tangles near the corners at μ ≈ 0.15 whatever the step).",
+        defaults().mu_max,
+    ))]
     pub mu_max: Option<f64>,
-    /// Local error tolerance of the adaptive step, relative to V^(1/3) (dimensionless), > 0;
-    /// 2.5e-5 … 4e-4 change the face-extinction μ by < 2e-4.
-    #[arg(long, default_value_t = 1e-4, allow_hyphen_values = true)]
-    pub tol: f64,
-    /// Mesh: subdivisions of the smallest side (at least 2; 12 → 1222 vertices).
-    #[arg(long, default_value_t = 12)]
-    pub mesh_subdivisions: usize,
-    /// Mesh: step Δt = cfl · min_v ℓ_v/|K_v| (largest vertex move per step, in units of its
-    /// shortest incident edge), in (0, 10); above ~0.05 the default mesh tangles early.
-    #[arg(long, default_value_t = 0.02, allow_hyphen_values = true)]
-    pub mesh_cfl: f64,
+    // Polytope: `GcfParams::tol`.
+    #[arg(long, allow_hyphen_values = true, help = with_default(
+        "Polytope: local error tolerance of the adaptive step, relative to V^(1/3) \
+         (dimensionless), > 0; 2.5e-5 … 4e-4 change the face-extinction μ by < 2e-4. Refused \
+         with --scheme mesh (its step is set by --mesh-cfl).",
+        defaults().tol,
+    ))]
+    pub tol: Option<f64>,
+    // Mesh: `GcfParams::mesh_subdivisions`.
+    #[arg(long, help = with_default(
+        "Mesh: subdivisions of the smallest side (at least 2; 12 → 1222 vertices). Refused \
+         with --scheme polytope (its resolution is --normals).",
+        defaults().mesh_subdivisions,
+    ))]
+    pub mesh_subdivisions: Option<usize>,
+    // Mesh: `GcfParams::mesh_cfl`.
+    #[arg(long, allow_hyphen_values = true, help = with_default(
+        "Mesh: step Δt = cfl · min_v ℓ_v/|K_v| (largest vertex move per step, in units of \
+         its shortest incident edge), in (0, 10); above ~0.05 the default mesh tangles \
+         early. Refused with --scheme polytope (its step is set by --tol).",
+        defaults().mesh_cfl,
+    ))]
+    pub mesh_cfl: Option<f64>,
 }
 
 fn parse_cuboid(s: &str) -> Result<[f64; 3]> {
@@ -154,7 +244,8 @@ fn read_vertices(path: &Path) -> Result<Vec<[f64; 3]>> {
 }
 
 /// Refuses flag combinations where one flag would be silently ignored: `--cuboid` with
-/// `--polytope` (two initial bodies), `--normals` with `--scheme mesh` (no normal set).
+/// `--polytope` (two initial bodies), and a flag of one scheme with the other
+/// ([`scheme_only_flags`]).
 fn refuse_ignored_flags(a: &GcfArgs) -> Result<()> {
     if let (Some(c), Some(path)) = (&a.cuboid, &a.polytope) {
         anyhow::bail!(
@@ -163,63 +254,113 @@ fn refuse_ignored_flags(a: &GcfArgs) -> Result<()> {
             path.display()
         );
     }
-    if let (SchemeArg::Mesh, Some(n)) = (a.scheme, a.normals) {
-        anyhow::bail!(
-            "invalid --normals = {n}: the mesh scheme has no normal set (its resolution is \
-             --mesh-subdivisions); --normals is allowed with --scheme polytope only"
-        );
+    let (other, why) = match a.scheme {
+        SchemeArg::Mesh => ("polytope", "the mesh scheme"),
+        SchemeArg::Polytope => ("mesh", "the polytope scheme"),
+    };
+    for (flag, value, reason) in scheme_only_flags(a) {
+        if let Some(v) = value {
+            anyhow::bail!(
+                "invalid {flag} = {v}: {why} {reason}; {flag} is allowed with --scheme \
+                 {other} only"
+            );
+        }
     }
     Ok(())
 }
 
-/// The validated parameters of the command line.
+/// The flags that only the other scheme reads, as given (flag, value if given, why the chosen
+/// scheme does not read it).
+fn scheme_only_flags(a: &GcfArgs) -> Vec<(&'static str, Option<String>, &'static str)> {
+    match a.scheme {
+        SchemeArg::Mesh => vec![
+            (
+                "--normals",
+                a.normals.map(|v| v.to_string()),
+                "has no normal set (its resolution is --mesh-subdivisions)",
+            ),
+            (
+                "--face-share",
+                a.face_share.map(|v| v.to_string()),
+                "has no normal set, so no Gauss-image shares",
+            ),
+            (
+                "--cap-density",
+                a.cap_density.map(|v| v.to_string()),
+                "has no normal set to refine",
+            ),
+            (
+                "--cap-deg",
+                a.cap_deg.map(|v| v.to_string()),
+                "has no normal set to refine",
+            ),
+            (
+                "--rounding",
+                a.rounding.map(|v| v.to_string()),
+                "starts from the sharp cuboid",
+            ),
+            (
+                "--tol",
+                a.tol.map(|v| v.to_string()),
+                "has no adaptive step (its step is set by --mesh-cfl)",
+            ),
+        ],
+        SchemeArg::Polytope => vec![
+            (
+                "--mesh-subdivisions",
+                a.mesh_subdivisions.map(|v| v.to_string()),
+                "has no vertex mesh (its resolution is --normals)",
+            ),
+            (
+                "--mesh-cfl",
+                a.mesh_cfl.map(|v| v.to_string()),
+                "has no vertex mesh (its step is set by --tol)",
+            ),
+        ],
+    }
+}
+
+/// The validated parameters of the command line. A flag not given takes the value of
+/// `GcfParams::default()` (the `--mu-max` of the mesh: [`MESH_MU_MAX`]).
 pub fn params(a: &GcfArgs) -> Result<GcfParams> {
     refuse_ignored_flags(a)?;
     let polytope = match &a.polytope {
         Some(path) => Some(read_vertices(path)?),
         None => None,
     };
-    let defaults = GcfParams::default();
+    let d = defaults();
+    let scheme = Scheme::from(a.scheme);
     let p = GcfParams {
         polytope,
         cuboid: match &a.cuboid {
             Some(c) => parse_cuboid(c)?,
-            None => defaults.cuboid,
+            None => d.cuboid,
         },
-        scheme: match a.scheme {
-            SchemeArg::Polytope => Scheme::Polytope,
-            SchemeArg::Mesh => Scheme::Mesh,
-        },
-        normals: a.normals.unwrap_or(defaults.normals),
-        face_share: match a.face_share {
-            FaceShareArg::Zero => FaceShare::Zero,
-            FaceShareArg::Voronoi => FaceShare::Voronoi,
-        },
-        cap_density: a.cap_density,
-        cap_deg: a.cap_deg,
-        rounding: a.rounding,
-        mu_max: a.mu_max.unwrap_or(match a.scheme {
-            SchemeArg::Polytope => 0.95,
-            SchemeArg::Mesh => MESH_MU_MAX,
+        scheme,
+        normals: a.normals.unwrap_or(d.normals),
+        face_share: a.face_share.map_or(d.face_share, FaceShare::from),
+        cap_density: a.cap_density.unwrap_or(d.cap_density),
+        cap_deg: a.cap_deg.unwrap_or(d.cap_deg),
+        rounding: a.rounding.unwrap_or(d.rounding),
+        mu_max: a.mu_max.unwrap_or(match scheme {
+            Scheme::Polytope => d.mu_max,
+            Scheme::Mesh => MESH_MU_MAX,
         }),
-        tol: a.tol,
-        mesh_subdivisions: a.mesh_subdivisions,
-        mesh_cfl: a.mesh_cfl,
-        ..GcfParams::default()
+        tol: a.tol.unwrap_or(d.tol),
+        mesh_subdivisions: a.mesh_subdivisions.unwrap_or(d.mesh_subdivisions),
+        mesh_cfl: a.mesh_cfl.unwrap_or(d.mesh_cfl),
+        ..d
     };
     p.validate().map_err(|e| {
-        // Name the flag as the user wrote it.
-        let flag = match e.field.as_str() {
-            "mu_max" => "--mu-max".to_string(),
-            "normals" => "--normals".to_string(),
-            "rounding" => "--rounding".to_string(),
-            "tol" => "--tol".to_string(),
-            "mesh_subdivisions" => "--mesh-subdivisions".to_string(),
-            "mesh_cfl" => "--mesh-cfl".to_string(),
-            "cap_density" => "--cap-density".to_string(),
-            "cap_deg" => "--cap-deg".to_string(),
-            "polytope" => "--polytope".to_string(),
-            f => f.to_string(),
+        // Name the flag as the user wrote it: field `mesh_cfl` is flag `--mesh-cfl`.
+        let flag = if e
+            .field
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_')
+        {
+            format!("--{}", e.field.replace('_', "-"))
+        } else {
+            e.field.clone()
         };
         anyhow::anyhow!("invalid {flag} = {}: {}", e.value, e.allowed)
     })?;
