@@ -3,7 +3,8 @@
 //! Writes `gcf.csv` (columns `t,mu,volume,area,a,b,c,c_over_a,b_over_a,R,S_over_S0,S_a,S_b,S_c`),
 //! `gcf_summary.json`, `params.toml` (the resolved parameters) and `gcf.png` into `--out`.
 //! Everything is validated before anything is written; a flag that would be silently ignored
-//! is refused (`--cuboid` with `--polytope`, `--normals` with `--scheme mesh`).
+//! is refused (`--cuboid` with `--polytope`, a flag of one scheme with the other, e.g. `--normals`
+//! or `--rounding` with `--scheme mesh`, `--mesh-cfl` with `--scheme polytope`).
 
 use anyhow::{Context, Result};
 use attrition::flow::gcf::{self, FaceShare, GcfParams, GcfRow, GcfSummary, Scheme};

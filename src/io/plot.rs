@@ -209,14 +209,10 @@ fn tick_label(v: f64, log: bool) -> String {
     }
 }
 
-fn draw_panel<DB: DrawingBackend>(
-    area: &DrawingArea<DB, plotters::coord::Shift>,
-    panel: &Panel,
-) -> Result<(), Box<dyn std::error::Error + 'static>>
-where
-    DB::ErrorType: 'static,
-{
-    let pts: Vec<Vec<(f64, f64)>> = panel
+/// The points of every series on the plotted (possibly log10) axes; points that a log axis
+/// cannot show (≤ 0, not finite) are dropped.
+fn transformed_points(panel: &Panel) -> Vec<Vec<(f64, f64)>> {
+    panel
         .series
         .iter()
         .map(|s| {
@@ -227,7 +223,12 @@ where
                 })
                 .collect()
         })
-        .collect();
+        .collect()
+}
+
+/// The x and y ranges on the plotted axes: the panel's, else the data's (y padded by 5 %); an
+/// empty x range is widened to one unit.
+fn axis_ranges(panel: &Panel, pts: &[Vec<(f64, f64)>]) -> ((f64, f64), (f64, f64)) {
     let (x0, x1) = match panel.x_range {
         Some((a, b)) => (
             transform(a, panel.log_x).unwrap_or(0.0),
@@ -247,6 +248,39 @@ where
     } else {
         (x0 - 0.5, x0 + 0.5)
     };
+    ((x0, x1), (y0, y1))
+}
+
+/// The label row (0..4) of each vertical marker: labels of markers closer than 12 % of the x
+/// span `x_span` to the previous one drop one row (up to four rows) so they do not overlap;
+/// isolated markers keep the top row.
+fn vline_label_rows(panel: &Panel, x_span: f64) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..panel.vlines.len()).collect();
+    order.sort_by(|&i, &j| panel.vlines[i].0.total_cmp(&panel.vlines[j].0));
+    let mut row = vec![0usize; panel.vlines.len()];
+    for w in 1..order.len() {
+        let (prev, cur) = (order[w - 1], order[w]);
+        let close = match (
+            transform(panel.vlines[prev].0, panel.log_x),
+            transform(panel.vlines[cur].0, panel.log_x),
+        ) {
+            (Some(a), Some(b)) => (b - a).abs() < 0.12 * x_span,
+            _ => false,
+        };
+        row[cur] = if close { (row[prev] + 1) % 4 } else { 0 };
+    }
+    row
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    panel: &Panel,
+) -> Result<(), Box<dyn std::error::Error + 'static>>
+where
+    DB::ErrorType: 'static,
+{
+    let pts = transformed_points(panel);
+    let ((x0, x1), (y0, y1)) = axis_ranges(panel, &pts);
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, ("sans-serif", 20))
         .margin(12)
@@ -266,22 +300,7 @@ where
         .axis_desc_style(("sans-serif", 16))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
-    // Labels of markers closer than 12 % of the x span to the previous one drop one row
-    // (up to four rows) so they do not overlap; isolated markers keep the top row.
-    let mut order: Vec<usize> = (0..panel.vlines.len()).collect();
-    order.sort_by(|&i, &j| panel.vlines[i].0.total_cmp(&panel.vlines[j].0));
-    let mut row = vec![0usize; panel.vlines.len()];
-    for w in 1..order.len() {
-        let (prev, cur) = (order[w - 1], order[w]);
-        let close = match (
-            transform(panel.vlines[prev].0, panel.log_x),
-            transform(panel.vlines[cur].0, panel.log_x),
-        ) {
-            (Some(a), Some(b)) => (b - a).abs() < 0.12 * (x1 - x0),
-            _ => false,
-        };
-        row[cur] = if close { (row[prev] + 1) % 4 } else { 0 };
-    }
+    let row = vline_label_rows(panel, x1 - x0);
     for (k, (x, label)) in panel.vlines.iter().enumerate() {
         if let Some(xv) = transform(*x, panel.log_x) {
             let style = ShapeStyle::from(&RGBColor(120, 120, 120)).stroke_width(1);

@@ -55,6 +55,113 @@ pub struct Crystalline {
     sub_dt: f64,
 }
 
+/// The side normals of the polygon `pts` (counter-clockwise, about the origin) as
+/// `(angle, support number)`, outward, with collinear consecutive sides merged; and the
+/// length of the shortest side.
+fn input_sides(pts: &[Vec2]) -> (Vec<(f64, f64)>, f64) {
+    let n = pts.len();
+    let mut sides: Vec<(f64, f64)> = Vec::new();
+    let mut min_len = f64::INFINITY;
+    for i in 0..n {
+        let d = pts[(i + 1) % n] - pts[i];
+        min_len = min_len.min(d.norm());
+        let nrm = Vec2::new(d.y, -d.x) / d.norm();
+        let ang = nrm.y.atan2(nrm.x);
+        let hs = nrm.dot(&pts[i]);
+        if let Some(last) = sides.last() {
+            if angle_gap(last.0, ang) < 1e-12 {
+                continue;
+            }
+        }
+        sides.push((ang, hs));
+    }
+    if sides.len() > 1 && angle_gap(sides[sides.len() - 1].0, sides[0].0) < 1e-12 {
+        sides.pop();
+    }
+    (sides, min_len)
+}
+
+/// The fixed normal angles `φ_i`: every side normal plus `round(m·gap/2π) − 1` equally spaced
+/// ones in each gap, accumulated gap by gap so they increase monotonically over one turn.
+fn normal_angles(sides: &[(f64, f64)], m: usize) -> Vec<f64> {
+    let ns = sides.len();
+    let mut phi = Vec::new();
+    let mut a = sides[0].0;
+    for s in 0..ns {
+        let gap = angle_gap(sides[s].0, sides[(s + 1) % ns].0);
+        let k = ((m as f64 * gap / (2.0 * PI)).round() as usize).max(1);
+        for q in 0..k {
+            phi.push(a + gap * q as f64 / k as f64);
+        }
+        a += gap;
+    }
+    phi
+}
+
+/// `α_i = φ_{i+1} − φ_i` (cyclically) and the Gauss-image shares `Δθ_i = (α_{i−1} + α_i)/2`.
+fn gauss_shares(phi: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let k = phi.len();
+    let alpha: Vec<f64> = (0..k)
+        .map(|i| {
+            if i + 1 < k {
+                phi[i + 1] - phi[i]
+            } else {
+                phi[0] + 2.0 * PI - phi[i]
+            }
+        })
+        .collect();
+    let dtheta: Vec<f64> = (0..k)
+        .map(|i| 0.5 * (alpha[(i + k - 1) % k] + alpha[i]))
+        .collect();
+    (alpha, dtheta)
+}
+
+/// The support numbers along `phi` of the polygon of `sides` with its corners rounded by
+/// radius `eps`: the support of the inner parallel polygon at distance `ε` (intersections of
+/// consecutive shifted lines), plus `ε`.
+fn rounded_support(phi: &[f64], sides: &[(f64, f64)], eps: f64) -> Vec<f64> {
+    let ns = sides.len();
+    let inner: Vec<Vec2> = (0..ns)
+        .map(|s| {
+            let (a1, h1) = sides[s];
+            let (a2, h2) = sides[(s + 1) % ns];
+            line_intersection(a1, h1 - eps, a2, h2 - eps)
+        })
+        .collect();
+    phi.iter()
+        .map(|&p| {
+            let nrm = Vec2::new(p.cos(), p.sin());
+            inner
+                .iter()
+                .map(|w| nrm.dot(w))
+                .fold(f64::NEG_INFINITY, f64::max)
+                + eps
+        })
+        .collect()
+}
+
+/// The pattern of the lower triangle of the symmetric cyclic tridiagonal `k × k` matrix (the
+/// diagonal and, for each `i`, the entry coupling `i` and `i + 1`), and the slots of those two
+/// entries of each row.
+fn cyclic_tridiagonal(k: usize) -> (Pattern, Vec<[usize; 2]>) {
+    let low = |i: usize, j: usize| (i.max(j), i.min(j));
+    let mut entries = Vec::with_capacity(2 * k);
+    for i in 0..k {
+        entries.push((i, i));
+        entries.push(low(i, (i + 1) % k));
+    }
+    let pattern = Pattern::new(k, &entries);
+    let slots = (0..k)
+        .map(|i| {
+            [pattern.slot(i, i), {
+                let (r, c) = low(i, (i + 1) % k);
+                pattern.slot(r, c)
+            }]
+        })
+        .collect();
+    (pattern, slots)
+}
+
 impl Crystalline {
     /// Citation shown in summaries.
     pub const CITATION: &'static str =
@@ -75,93 +182,18 @@ impl Crystalline {
         let n = corners.len();
         let origin = corners.iter().fold(Vec2::zeros(), |s, p| s + p) / n as f64;
         let pts: Vec<Vec2> = corners.iter().map(|p| p - origin).collect();
-        // Side normals (outward for counter-clockwise order) and support numbers, merging
-        // collinear sides.
-        let mut sides: Vec<(f64, f64)> = Vec::new();
-        let mut min_len = f64::INFINITY;
-        for i in 0..n {
-            let d = pts[(i + 1) % n] - pts[i];
-            min_len = min_len.min(d.norm());
-            let nrm = Vec2::new(d.y, -d.x) / d.norm();
-            let ang = nrm.y.atan2(nrm.x);
-            let hs = nrm.dot(&pts[i]);
-            if let Some(last) = sides.last() {
-                if angle_gap(last.0, ang) < 1e-12 {
-                    continue;
-                }
-            }
-            sides.push((ang, hs));
-        }
-        if sides.len() > 1 && angle_gap(sides[sides.len() - 1].0, sides[0].0) < 1e-12 {
-            sides.pop();
-        }
-        let ns = sides.len();
+        let (sides, min_len) = input_sides(&pts);
         let eps = CORNER_EPS_REL * min_len;
-        // Inner parallel polygon at distance ε: intersections of consecutive shifted lines.
-        let inner: Vec<Vec2> = (0..ns)
-            .map(|s| {
-                let (a1, h1) = sides[s];
-                let (a2, h2) = sides[(s + 1) % ns];
-                line_intersection(a1, h1 - eps, a2, h2 - eps)
-            })
-            .collect();
-        // Angles accumulated gap by gap, so they increase monotonically over one turn.
-        let mut phi = Vec::new();
-        let mut a = sides[0].0;
-        for s in 0..ns {
-            let gap = angle_gap(sides[s].0, sides[(s + 1) % ns].0);
-            let k = ((m as f64 * gap / (2.0 * PI)).round() as usize).max(1);
-            for q in 0..k {
-                phi.push(a + gap * q as f64 / k as f64);
-            }
-            a += gap;
-        }
+        let phi = normal_angles(&sides, m);
         let k = phi.len();
         if k < 3 {
             return Err(CsfError::Degenerate {
                 reason: format!("only {k} normals"),
             });
         }
-        let alpha: Vec<f64> = (0..k)
-            .map(|i| {
-                if i + 1 < k {
-                    phi[i + 1] - phi[i]
-                } else {
-                    phi[0] + 2.0 * PI - phi[i]
-                }
-            })
-            .collect();
-        let dtheta: Vec<f64> = (0..k)
-            .map(|i| 0.5 * (alpha[(i + k - 1) % k] + alpha[i]))
-            .collect();
-        let h: Vec<f64> = phi
-            .iter()
-            .map(|&p| {
-                let nrm = Vec2::new(p.cos(), p.sin());
-                inner
-                    .iter()
-                    .map(|w| nrm.dot(w))
-                    .fold(f64::NEG_INFINITY, f64::max)
-                    + eps
-            })
-            .collect();
-        // Lower triangle of the symmetric cyclic tridiagonal matrix: the diagonal and, for each
-        // i, the entry coupling i and i + 1.
-        let low = |i: usize, j: usize| (i.max(j), i.min(j));
-        let mut entries = Vec::with_capacity(2 * k);
-        for i in 0..k {
-            entries.push((i, i));
-            entries.push(low(i, (i + 1) % k));
-        }
-        let pattern = Pattern::new(k, &entries);
-        let slots = (0..k)
-            .map(|i| {
-                [pattern.slot(i, i), {
-                    let (r, c) = low(i, (i + 1) % k);
-                    pattern.slot(r, c)
-                }]
-            })
-            .collect();
+        let (alpha, dtheta) = gauss_shares(&phi);
+        let h = rounded_support(&phi, &sides, eps);
+        let (pattern, slots) = cyclic_tridiagonal(k);
         let nnz = pattern.nnz();
         let mut this = Self {
             phi,

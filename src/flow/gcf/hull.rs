@@ -69,62 +69,185 @@ struct Face {
     mark: u32,
 }
 
+impl Face {
+    fn new(v: [u32; 3], adj: [u32; 3]) -> Self {
+        Face {
+            v,
+            adj,
+            alive: true,
+            outside: Vec::new(),
+            mark: 0,
+        }
+    }
+}
+
+/// The initial simplex of [`Hull3::build`], oriented so that its faces are counter-clockwise
+/// from outside: extreme in x, farthest from it, farthest from the line, farthest from the
+/// plane (exact test for non-coplanarity).
+fn initial_simplex(pts: &[Vec3]) -> Result<[u32; 4], HullError> {
+    let n = pts.len();
+    let deg = HullError::Degenerate { n };
+    if n < 4 {
+        return Err(deg);
+    }
+    let i0 = (0..n)
+        .min_by(|&a, &b| pts[a].x.total_cmp(&pts[b].x))
+        .unwrap();
+    let i1 = (0..n)
+        .max_by(|&a, &b| {
+            (pts[a] - pts[i0])
+                .norm_squared()
+                .total_cmp(&(pts[b] - pts[i0]).norm_squared())
+        })
+        .unwrap();
+    let d01 = pts[i1] - pts[i0];
+    let i2 = (0..n)
+        .max_by(|&a, &b| {
+            d01.cross(&(pts[a] - pts[i0]))
+                .norm_squared()
+                .total_cmp(&d01.cross(&(pts[b] - pts[i0])).norm_squared())
+        })
+        .unwrap();
+    let i3 = (0..n)
+        .max_by(|&a, &b| {
+            orient3d(&pts[i0], &pts[i1], &pts[i2], &pts[a])
+                .abs()
+                .total_cmp(&orient3d(&pts[i0], &pts[i1], &pts[i2], &pts[b]).abs())
+        })
+        .unwrap();
+    let o = orient3d(&pts[i0], &pts[i1], &pts[i2], &pts[i3]);
+    if o == 0.0 {
+        return Err(deg);
+    }
+    let (a, b, c, d) = if o > 0.0 {
+        (i0, i1, i2, i3)
+    } else {
+        (i0, i2, i1, i3)
+    };
+    Ok([a as u32, b as u32, c as u32, d as u32])
+}
+
+/// The farthest outside point of `f` (floating distance only chooses; exact tests decide).
+fn farthest_outside(f: &Face, pts: &[Vec3]) -> u32 {
+    let nrm = face_normal(f, pts);
+    let base = pts[f.v[0] as usize];
+    *f.outside
+        .iter()
+        .max_by(|&&x, &&y| {
+            nrm.dot(&(pts[x as usize] - base))
+                .total_cmp(&nrm.dot(&(pts[y as usize] - base)))
+        })
+        .unwrap()
+}
+
+/// The buffers of one Quickhull step, reused across steps.
+#[derive(Default)]
+struct Workspace {
+    /// Marks faces visited in the current step.
+    epoch: u32,
+    /// The faces that see the new point.
+    visible: Vec<u32>,
+    /// The horizon edges `(u, v, outer face)`.
+    horizon: Vec<(u32, u32, u32)>,
+    bfs: Vec<u32>,
+    /// The outside points of the visible faces, to be reassigned.
+    orphans: Vec<u32>,
+}
+
+impl Workspace {
+    /// The faces that see `p`, by breadth-first search from `f0`, and the horizon around them.
+    fn visible_region(&mut self, faces: &mut [Face], f0: usize, pts: &[Vec3], p: u32) {
+        self.epoch += 1;
+        let epoch = self.epoch;
+        self.visible.clear();
+        self.horizon.clear();
+        self.bfs.clear();
+        self.bfs.push(f0 as u32);
+        faces[f0].mark = epoch;
+        while let Some(g) = self.bfs.pop() {
+            self.visible.push(g);
+            for k in 0..3 {
+                let h = faces[g as usize].adj[k];
+                if faces[h as usize].mark == epoch {
+                    continue;
+                }
+                if sees(&faces[h as usize], pts, p) {
+                    faces[h as usize].mark = epoch;
+                    self.bfs.push(h);
+                }
+            }
+        }
+        for &g in &self.visible {
+            for k in 0..3 {
+                let h = faces[g as usize].adj[k];
+                if faces[h as usize].mark != epoch {
+                    let v = faces[g as usize].v;
+                    self.horizon.push((v[k], v[(k + 1) % 3], h));
+                }
+            }
+        }
+    }
+}
+
+/// Adds the cone of new faces from the `horizon` edges to `p`, linked to the outer faces and
+/// to each other; returns the index of the first new face.
+fn add_cone(faces: &mut Vec<Face>, horizon: &[(u32, u32, u32)], p: u32) -> usize {
+    let first_new = faces.len();
+    let mut by_start: HashMap<u32, u32> = HashMap::with_capacity(horizon.len());
+    for &(u, v, outer) in horizon {
+        let id = faces.len() as u32;
+        by_start.insert(u, id);
+        faces.push(Face::new([u, v, p], [outer, u32::MAX, u32::MAX]));
+        let of = &mut faces[outer as usize];
+        let k = (0..3)
+            .find(|&k| of.v[k] == v && of.v[(k + 1) % 3] == u)
+            .expect("horizon edge must exist in the outer face");
+        of.adj[k] = id;
+    }
+    #[allow(clippy::needless_range_loop)]
+    for id in first_new..faces.len() {
+        let [u, v, _] = faces[id].v;
+        let next = by_start[&v]; // face (v, w, p): its edge 2 is p → v
+        faces[id].adj[1] = next;
+        faces[next as usize].adj[2] = id as u32;
+        debug_assert!(by_start.contains_key(&u));
+    }
+    first_new
+}
+
+/// The hull of the live faces, renumbered.
+fn compact(faces: &[Face]) -> Hull3 {
+    let mut map = vec![u32::MAX; faces.len()];
+    let mut k = 0u32;
+    for (i, f) in faces.iter().enumerate() {
+        if f.alive {
+            map[i] = k;
+            k += 1;
+        }
+    }
+    let mut tris = Vec::with_capacity(k as usize);
+    let mut adj = Vec::with_capacity(k as usize);
+    for f in faces.iter().filter(|f| f.alive) {
+        tris.push(f.v);
+        adj.push([
+            map[f.adj[0] as usize],
+            map[f.adj[1] as usize],
+            map[f.adj[2] as usize],
+        ]);
+    }
+    Hull3 { tris, adj }
+}
+
 impl Hull3 {
     /// Builds the hull of `pts`. Points strictly inside, or exactly on the boundary of the hull
     /// of the others, are not vertices (see [`Hull3::vertex_mask`]).
     pub fn build(pts: &[Vec3]) -> Result<Hull3, HullError> {
         let n = pts.len();
-        let deg = HullError::Degenerate { n };
-        if n < 4 {
-            return Err(deg);
-        }
-        // Initial simplex: extreme in x, farthest from it, farthest from the line, farthest
-        // from the plane (exact test for non-coplanarity).
-        let i0 = (0..n)
-            .min_by(|&a, &b| pts[a].x.total_cmp(&pts[b].x))
-            .unwrap();
-        let i1 = (0..n)
-            .max_by(|&a, &b| {
-                (pts[a] - pts[i0])
-                    .norm_squared()
-                    .total_cmp(&(pts[b] - pts[i0]).norm_squared())
-            })
-            .unwrap();
-        let d01 = pts[i1] - pts[i0];
-        let i2 = (0..n)
-            .max_by(|&a, &b| {
-                d01.cross(&(pts[a] - pts[i0]))
-                    .norm_squared()
-                    .total_cmp(&d01.cross(&(pts[b] - pts[i0])).norm_squared())
-            })
-            .unwrap();
-        let i3 = (0..n)
-            .max_by(|&a, &b| {
-                orient3d(&pts[i0], &pts[i1], &pts[i2], &pts[a])
-                    .abs()
-                    .total_cmp(&orient3d(&pts[i0], &pts[i1], &pts[i2], &pts[b]).abs())
-            })
-            .unwrap();
-        let o = orient3d(&pts[i0], &pts[i1], &pts[i2], &pts[i3]);
-        if o == 0.0 {
-            return Err(deg);
-        }
-        let (a, b, c, d) = if o > 0.0 {
-            (i0, i1, i2, i3)
-        } else {
-            (i0, i2, i1, i3)
-        };
-        let (a, b, c, d) = (a as u32, b as u32, c as u32, d as u32);
+        let [a, b, c, d] = initial_simplex(pts)?;
         let mut faces: Vec<Face> = Vec::with_capacity(4 * n);
         let init = [[a, b, c], [a, d, b], [b, d, c], [c, d, a]];
         for v in init {
-            faces.push(Face {
-                v,
-                adj: [u32::MAX; 3],
-                alive: true,
-                outside: Vec::new(),
-                mark: 0,
-            });
+            faces.push(Face::new(v, [u32::MAX; 3]));
         }
         link_by_edges(&mut faces, &[0, 1, 2, 3]);
         // Assign every other point to one face that sees it.
@@ -137,90 +260,23 @@ impl Hull3 {
             }
         }
         let mut stack: Vec<u32> = (0..4).collect();
-        let mut epoch = 0u32;
-        let mut visible: Vec<u32> = Vec::new();
-        let mut horizon: Vec<(u32, u32, u32)> = Vec::new(); // (u, v, outer face)
-        let mut bfs: Vec<u32> = Vec::new();
-        let mut orphans: Vec<u32> = Vec::new();
+        let mut w = Workspace::default();
         while let Some(f0) = stack.pop() {
             let f0 = f0 as usize;
             if !faces[f0].alive || faces[f0].outside.is_empty() {
                 continue;
             }
-            // The farthest outside point of f0 (floating distance only chooses; exact tests decide).
-            let nrm = face_normal(&faces[f0], pts);
-            let base = pts[faces[f0].v[0] as usize];
-            let p = *faces[f0]
-                .outside
-                .iter()
-                .max_by(|&&x, &&y| {
-                    nrm.dot(&(pts[x as usize] - base))
-                        .total_cmp(&nrm.dot(&(pts[y as usize] - base)))
-                })
-                .unwrap();
-            // Visible region by BFS.
-            epoch += 1;
-            visible.clear();
-            horizon.clear();
-            bfs.clear();
-            bfs.push(f0 as u32);
-            faces[f0].mark = epoch;
-            while let Some(g) = bfs.pop() {
-                visible.push(g);
-                for k in 0..3 {
-                    let h = faces[g as usize].adj[k];
-                    if faces[h as usize].mark == epoch {
-                        continue;
-                    }
-                    if sees(&faces[h as usize], pts, p) {
-                        faces[h as usize].mark = epoch;
-                        bfs.push(h);
-                    }
-                }
-            }
-            for &g in &visible {
-                for k in 0..3 {
-                    let h = faces[g as usize].adj[k];
-                    if faces[h as usize].mark != epoch {
-                        let v = faces[g as usize].v;
-                        horizon.push((v[k], v[(k + 1) % 3], h));
-                    }
-                }
-            }
-            // The horizon is one cycle; create the cone of new faces to p.
-            orphans.clear();
-            for &g in &visible {
+            let p = farthest_outside(&faces[f0], pts);
+            w.visible_region(&mut faces, f0, pts, p);
+            // The horizon is one cycle; replace the visible faces by the cone to p.
+            w.orphans.clear();
+            for &g in &w.visible {
                 let fg = &mut faces[g as usize];
                 fg.alive = false;
-                orphans.append(&mut fg.outside);
+                w.orphans.append(&mut fg.outside);
             }
-            let first_new = faces.len();
-            let mut by_start: HashMap<u32, u32> = HashMap::with_capacity(horizon.len());
-            for &(u, v, outer) in &horizon {
-                let id = faces.len() as u32;
-                by_start.insert(u, id);
-                faces.push(Face {
-                    v: [u, v, p],
-                    adj: [outer, u32::MAX, u32::MAX],
-                    alive: true,
-                    outside: Vec::new(),
-                    mark: 0,
-                });
-                let of = &mut faces[outer as usize];
-                let k = (0..3)
-                    .find(|&k| of.v[k] == v && of.v[(k + 1) % 3] == u)
-                    .expect("horizon edge must exist in the outer face");
-                of.adj[k] = id;
-            }
-            #[allow(clippy::needless_range_loop)]
-            for id in first_new..faces.len() {
-                let [u, v, _] = faces[id].v;
-                let next = by_start[&v]; // face (v, w, p): its edge 2 is p → v
-                faces[id].adj[1] = next;
-                faces[next as usize].adj[2] = id as u32;
-                debug_assert!(by_start.contains_key(&u));
-            }
-            for &q in &orphans {
+            let first_new = add_cone(&mut faces, &w.horizon, p);
+            for &q in &w.orphans {
                 if q == p {
                     continue;
                 }
@@ -234,26 +290,7 @@ impl Hull3 {
                 }
             }
         }
-        // Compact.
-        let mut map = vec![u32::MAX; faces.len()];
-        let mut k = 0u32;
-        for (i, f) in faces.iter().enumerate() {
-            if f.alive {
-                map[i] = k;
-                k += 1;
-            }
-        }
-        let mut tris = Vec::with_capacity(k as usize);
-        let mut adj = Vec::with_capacity(k as usize);
-        for f in faces.iter().filter(|f| f.alive) {
-            tris.push(f.v);
-            adj.push([
-                map[f.adj[0] as usize],
-                map[f.adj[1] as usize],
-                map[f.adj[2] as usize],
-            ]);
-        }
-        Ok(Hull3 { tris, adj })
+        Ok(compact(&faces))
     }
 
     /// Which of `n` points are hull vertices.
