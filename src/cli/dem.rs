@@ -48,37 +48,43 @@ pub enum DemCommand {
     Pool(super::dem_phases::PoolArgs),
 }
 
+/// `PackParams::default().sides` as the `--sides` flag reads it.
+fn default_sides() -> String {
+    let [a, b, c] = PackParams::default().sides;
+    format!("{a:?},{b:?},{c:?}")
+}
+
 /// Options of `attrition dem pack`.
 #[derive(Debug, Args)]
 pub struct PackArgs {
     /// Number of spheres N (4 to 10,000,000).
-    #[arg(long, default_value_t = 12_000, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = PackParams::default().particles as i64, allow_hyphen_values = true)]
     pub particles: i64,
     /// Seed of the packing (diameters and initial positions; ChaCha8).
-    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
+    #[arg(long, default_value_t = PackParams::default().seed, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Relative box sides A,B,C along x,y,z with A >= B >= C > 0 (the box is scaled to the
     /// solid fraction).
-    #[arg(long, default_value = "1.4,1.2,1.0", allow_hyphen_values = true)]
+    #[arg(long, default_value_t = default_sides(), allow_hyphen_values = true)]
     pub sides: String,
     /// Solid fraction Σ V_i / V_box, spheres confined by the walls (0 < φ <= 0.74).
-    #[arg(long, default_value_t = 0.65, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = PackParams::default().solid_fraction, allow_hyphen_values = true)]
     pub solid_fraction: f64,
     /// Mean sphere diameter <d> [m].
-    #[arg(long, default_value_t = 0.5e-3, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = PackParams::default().mean_diameter, allow_hyphen_values = true)]
     pub mean_diameter: f64,
     /// Relative spread of the diameters: uniform in <d>(1 ± spread/2), 0 <= spread < 1.
-    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = PackParams::default().spread, allow_hyphen_values = true)]
     pub spread: f64,
     /// Particle density [kg/m³].
-    #[arg(long, default_value_t = 3000.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = PackParams::default().density, allow_hyphen_values = true)]
     pub density: f64,
     /// Delaunay edges longer than this times (r_i + r_j) get no beam (slivers along the surface); >= 1.
-    #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = PackParams::default().beam_cutoff, allow_hyphen_values = true)]
     pub beam_cutoff: f64,
     /// Exponent of the overlap energy in the final relaxation (2 = harmonic, up to 6); larger
     /// evens the overlaps out.
-    #[arg(long, default_value_t = 4.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = PackParams::default().overlap_exponent, allow_hyphen_values = true)]
     pub overlap_exponent: f64,
     /// Worker threads (0 = one per core, or RAYON_NUM_THREADS), at most 4 x the cores. The
     /// sample does not depend on it.
