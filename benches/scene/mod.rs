@@ -55,7 +55,11 @@ pub fn world(s: &Sample) -> DemWorld {
     for p in s.positions.iter_mut() {
         p[2] += 5e-6 - lowest;
     }
-    let mut p = DemParams::default();
+    // The parameters the bench has always run with (table1 beams, the literal rule, the
+    // defaults before issue 10), so that its throughput compares across versions; the
+    // default `paper` beams cost the same per step (same beam count, same law).
+    let mut p = attrition::dem::params::Preset::Table1Beams.params();
+    p.beam.compression_breaks = true;
     p.wall.enabled = true;
     let mut w = DemWorld::from_sample(&s, &p).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(2);
