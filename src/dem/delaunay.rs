@@ -25,6 +25,7 @@
 //! Replacing `v[k]` by `p` keeps the sign positive exactly when `p` is on `v[k]`'s side of that
 //! face. A ghost stores `∞` in one slot; replacing `∞` by `p` is positive when `p` is outside.
 
+use crate::dem::morton;
 use crate::math::Vec3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -92,25 +93,6 @@ fn c3(p: &[f64; 3]) -> Coord3D<f64> {
         y: p[1],
         z: p[2],
     }
-}
-
-/// Morton key of `p` on a 1024³ grid over the bounding box `[lo, lo + ext]`.
-fn morton_key(p: &[f64; 3], lo: &[f64; 3], ext: &[f64; 3]) -> u32 {
-    let mut key = 0u32;
-    for k in 0..3 {
-        let t = if ext[k] > 0.0 {
-            ((p[k] - lo[k]) / ext[k] * 1023.0).clamp(0.0, 1023.0) as u32
-        } else {
-            0
-        };
-        let mut x = t & 0x3ff;
-        x = (x | (x << 16)) & 0x030000ff;
-        x = (x | (x << 8)) & 0x0300f00f;
-        x = (x | (x << 4)) & 0x030c30c3;
-        x = (x | (x << 2)) & 0x09249249;
-        key |= x << k;
-    }
-    key
 }
 
 /// Counters of one construction (for benchmarks and tests).
@@ -578,22 +560,18 @@ fn face_key(v: &[u32; 4], k: usize) -> [u32; 3] {
 /// (the last round holds about half the points), each round sorted by Morton key.
 fn brio_order(pts: &[[f64; 3]]) -> Vec<u32> {
     let n = pts.len();
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for p in pts {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
-    let ext = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
+    let (lo, ext) = morton::bounding_box(pts);
     let mut idx: Vec<u32> = (0..n as u32).collect();
     let mut rng = ChaCha8Rng::seed_from_u64(0x0b1a_de1a_0e1a_0001);
     for i in (1..n).rev() {
         let j = rng.random_range(0..=i);
         idx.swap(i, j);
     }
-    let keys: Vec<u32> = pts.iter().map(|p| morton_key(p, &lo, &ext)).collect();
+    // Keys on a 1024³ grid over the bounding box.
+    let keys: Vec<u64> = pts
+        .iter()
+        .map(|p| morton::key_in_box(p, &lo, &ext, 10))
+        .collect();
     let mut bounds = vec![n];
     let mut m = n;
     while m > 64 {

@@ -9,6 +9,7 @@
 //!   [`pack`]: random packing; [`delaunay`]: the beam network; [`lattice`]: deterministic
 //!   lattice samples for tests and benches; [`params`]: `DemParams` (material, beam, contact,
 //!   wall, time, presets), validation, TOML;
+//!   [`morton`]: the one Morton (Z-order) code and the orders it gives;
 //! * **dynamics** — [`particle`], [`bond`]: the owning sets (structure of arrays), breaking
 //!   bookkeeping; [`cells`]: the cell list; [`beam_law`], [`hertz`]: the pair laws (pure functions); [`neighbor`]: cell
 //!   list with skin; [`verlet`]: the two integration halves; [`world`]: `DemWorld::step()`,
@@ -30,6 +31,7 @@ pub mod fragments;
 pub mod hertz;
 pub mod impact;
 pub mod lattice;
+pub mod morton;
 pub mod neighbor;
 pub mod pack;
 pub mod params;

@@ -33,6 +33,7 @@ pub mod fire;
 pub mod measure;
 
 use crate::dem::delaunay::{Delaunay, DelaunayError};
+use crate::dem::morton;
 use crate::dem::sample::{Sample, SAMPLE_FORMAT_VERSION};
 use crate::error::{require_positive, InputError};
 use crate::math::Vec3;
@@ -210,17 +211,15 @@ fn debug_stage(name: &str, fi: &FireInfo) {
     }
 }
 
-/// Interleaves the low 10 bits of three integers (Morton / Z-order key).
-fn morton(c: [usize; 3]) -> u32 {
-    let spread = |v: usize| {
-        let mut x = (v as u32) & 0x3ff;
-        x = (x | (x << 16)) & 0x030000ff;
-        x = (x | (x << 8)) & 0x0300f00f;
-        x = (x | (x << 4)) & 0x030c30c3;
-        x = (x | (x << 2)) & 0x09249249;
-        x
-    };
-    spread(c[0]) | (spread(c[1]) << 1) | (spread(c[2]) << 2)
+/// The Morton order of the cells (of one mean diameter) holding `x`: indices sorted by the key
+/// of their cell, 10 bits per axis, ties by index.
+fn morton_order(x: &[Vec3], box_sides: [f64; 3]) -> Vec<usize> {
+    let cells = crate::dem::cells::CellList::build(x, box_sides, 1.0);
+    let keys: Vec<u64> = x
+        .iter()
+        .map(|p| morton::interleave(cells.coords(p).map(|c| c as u64), 10))
+        .collect();
+    morton::order(&keys)
 }
 
 /// Packs `params.particles` spheres (see the module docs).
@@ -247,10 +246,7 @@ pub fn pack(params: &PackParams) -> Result<Packing, PackError> {
     // Spatial (Morton) order before relaxing: neighbours close in memory, far fewer cache
     // misses in the force loop. Only the numbering changes.
     {
-        let cells = crate::dem::cells::CellList::build(&x, box_sides, 1.0);
-        let keys: Vec<u32> = x.iter().map(|p| morton(cells.coords(p))).collect();
-        let mut order: Vec<usize> = (0..n).collect();
-        order.sort_by_key(|&i| (keys[i], i));
+        let order = morton_order(&x, box_sides);
         x = order.iter().map(|&i| x[i]).collect();
         radii = order.iter().map(|&i| radii[i]).collect();
     }
@@ -294,10 +290,7 @@ pub fn pack(params: &PackParams) -> Result<Packing, PackError> {
     info.converged &= fi.converged;
 
     // Morton order of the final cells (cells of one mean diameter).
-    let cells = crate::dem::cells::CellList::build(&x, box_sides, 1.0);
-    let mut order: Vec<usize> = (0..n).collect();
-    let keys: Vec<u32> = x.iter().map(|p| morton(cells.coords(p))).collect();
-    order.sort_by_key(|&i| (keys[i], i));
+    let order = morton_order(&x, box_sides);
 
     let d = params.mean_diameter;
     let positions: Vec<[f64; 3]> = order

@@ -238,39 +238,6 @@ pub(super) fn beams_portable(
     r_max
 }
 
-/// Rank of every point along a Morton (Z-order) curve through their bounding box, 21 bits per
-/// axis (ties by index).
-pub(super) fn morton_ranks(x: &[Vec3]) -> Vec<u32> {
-    let (mut lo, mut hi) = (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY));
-    for p in x {
-        lo = lo.inf(p);
-        hi = hi.sup(p);
-    }
-    let scale = (hi - lo).map(|e| if e > 0.0 { 2_097_151.0 / e } else { 0.0 });
-    let spread = |v: u64| {
-        let mut v = v & 0x1f_ffff;
-        v = (v | v << 32) & 0x1f00000000ffff;
-        v = (v | v << 16) & 0x1f0000ff0000ff;
-        v = (v | v << 8) & 0x100f00f00f00f00f;
-        v = (v | v << 4) & 0x10c30c30c30c30c3;
-        (v | v << 2) & 0x1249249249249249
-    };
-    let code: Vec<u64> = x
-        .iter()
-        .map(|p| {
-            let q = (p - lo).component_mul(&scale);
-            spread(q.x as u64) | spread(q.y as u64) << 1 | spread(q.z as u64) << 2
-        })
-        .collect();
-    let mut order: Vec<u32> = (0..x.len() as u32).collect();
-    order.sort_unstable_by_key(|&i| (code[i as usize], i));
-    let mut rank = vec![0u32; x.len()];
-    for (r, &i) in order.iter().enumerate() {
-        rank[i as usize] = r as u32;
-    }
-    rank
-}
-
 impl DemWorld {
     /// Builds the static chunks of the beam law: Morton order of the particles (so that the
     /// beams of one chunk and of neighbouring chunks share particles and cache lines), beams
@@ -283,7 +250,7 @@ impl DemWorld {
         let bonds = &self.bonds;
         let n = p.len();
         let nb = bonds.len();
-        let rank = morton_ranks(&p.position);
+        let rank = crate::dem::morton::ranks_in_box(&p.position, 21);
         let mut by_rank: Vec<u32> = (0..n as u32).collect();
         by_rank.sort_unstable_by_key(|&i| rank[i as usize]);
         let mut order: Vec<u32> = (0..nb as u32).collect();
