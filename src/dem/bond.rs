@@ -9,6 +9,7 @@
 //! step through `break_bond` (and sums the forces again without it, see [`super::world`]); a
 //! broken beam never heals.
 
+use super::csr::Csr;
 use super::params::BeamParams;
 use super::particle::ParticleSet;
 use crate::math::{Quat, Vec3};
@@ -18,7 +19,7 @@ use crate::math::{Quat, Vec3};
 pub struct BondId(pub u32);
 
 /// One entry of a particle's beam adjacency: the other particle and the beam.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct BondLink {
     /// The other particle.
     pub other: u32,
@@ -46,8 +47,7 @@ pub struct BondSet {
     pub broken: Vec<bool>,
     /// Step at which each beam broke (`u64::MAX` while intact).
     pub broken_at: Vec<u64>,
-    offsets: Vec<u32>,
-    links: Vec<BondLink>,
+    links: Csr<BondLink>,
     n_broken: usize,
 }
 
@@ -65,8 +65,7 @@ impl BondSet {
             rel0: Vec::with_capacity(nb),
             broken: vec![false; nb],
             broken_at: vec![u64::MAX; nb],
-            offsets: Vec::new(),
-            links: Vec::new(),
+            links: Csr::default(),
             n_broken: 0,
         };
         for &[i, j] in pairs {
@@ -95,28 +94,15 @@ impl BondSet {
     }
 
     fn build_adjacency(&mut self, n: usize) {
-        let mut count = vec![0u32; n + 1];
-        for &[i, j] in &self.pairs {
-            count[i as usize + 1] += 1;
-            count[j as usize + 1] += 1;
-        }
-        for k in 0..n {
-            count[k + 1] += count[k];
-        }
-        let mut fill = count.clone();
-        let mut links = vec![BondLink { other: 0, bond: 0 }; 2 * self.pairs.len()];
-        for (b, &[i, j]) in self.pairs.iter().enumerate() {
-            let b = b as u32;
-            links[fill[i as usize] as usize] = BondLink { other: j, bond: b };
-            fill[i as usize] += 1;
-            links[fill[j as usize] as usize] = BondLink { other: i, bond: b };
-            fill[j as usize] += 1;
-        }
-        for k in 0..n {
-            links[count[k] as usize..count[k + 1] as usize].sort_by_key(|l| (l.other, l.bond));
-        }
-        self.offsets = count;
-        self.links = links;
+        let ends = self.pairs.iter().enumerate().flat_map(|(b, &[i, j])| {
+            let bond = b as u32;
+            [
+                (i as usize, BondLink { other: j, bond }),
+                (j as usize, BondLink { other: i, bond }),
+            ]
+        });
+        self.links = Csr::from_pairs(n, ends);
+        self.links.sort_rows_by_key(|l| (l.other, l.bond));
     }
 
     /// Number of beams (intact or broken).
@@ -141,7 +127,7 @@ impl BondSet {
 
     /// The beams of particle `i`, sorted by the other particle.
     pub fn links(&self, i: usize) -> &[BondLink] {
-        &self.links[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+        self.links.row(i)
     }
 
     /// The beam joining `i` and `j`, if any (intact or broken).
@@ -193,8 +179,7 @@ impl BondSet {
             rel0: pick(&self.rel0, &old),
             broken: pick(&self.broken, &old),
             broken_at: pick(&self.broken_at, &old),
-            offsets: Vec::new(),
-            links: Vec::new(),
+            links: Csr::default(),
             n_broken: 0,
         };
         // The kept particles keep their order, so `i < j` and the directions still hold.
@@ -233,5 +218,20 @@ mod tests {
         assert!(b.broken[1] && b.broken[2] && !b.broken[0]);
         assert_eq!(b.broken_count(), 2);
         assert_eq!(b.broken_at[2], 7);
+    }
+
+    #[test]
+    fn links_list_every_beam_of_a_particle_sorted_by_the_other() {
+        let pos: Vec<Vec3> = (0..5).map(|k| Vec3::x() * (k as f64 * 1e-3)).collect();
+        let p = ParticleSet::new(&pos, &[5e-4; 5], 3000.0);
+        let pairs = [[1, 4], [0, 3], [3, 4], [0, 1], [1, 3]];
+        let b = BondSet::new(&pairs, &p, &BeamParams::default());
+        let link = |other, bond| BondLink { other, bond };
+        assert_eq!(b.links(0), &[link(1, 3), link(3, 1)]);
+        assert_eq!(b.links(1), &[link(0, 3), link(3, 4), link(4, 0)]);
+        assert!(b.links(2).is_empty());
+        assert_eq!(b.links(3), &[link(0, 1), link(1, 4), link(4, 2)]);
+        assert_eq!(b.links(4), &[link(1, 0), link(3, 2)]);
+        assert!(BondSet::empty(3).links(2).is_empty());
     }
 }

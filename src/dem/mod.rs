@@ -10,6 +10,7 @@
 //!   lattice samples for tests and benches; [`params`]: `DemParams` (material, beam, contact,
 //!   wall, time, presets), validation, TOML;
 //!   [`morton`]: the one Morton (Z-order) code and the orders it gives;
+//!   [`csr`]: compressed-row tables (the per-particle adjacencies);
 //! * **dynamics** — [`particle`], [`bond`]: the owning sets (structure of arrays), breaking
 //!   bookkeeping; [`cells`]: the cell list; [`beam_law`], [`hertz`]: the pair laws (pure functions); [`neighbor`]: cell
 //!   list with skin; [`verlet`]: the two integration halves; [`world`]: `DemWorld::step()`,
@@ -25,6 +26,7 @@ pub mod beam_law;
 pub mod bond;
 pub mod cells;
 pub mod compress;
+pub mod csr;
 pub mod delaunay;
 pub mod flight;
 pub mod fragments;

@@ -10,6 +10,7 @@
 
 use super::bond::BondSet;
 use super::cells::CellList;
+use super::csr::Csr;
 use crate::math::Vec3;
 use rayon::prelude::*;
 
@@ -17,7 +18,7 @@ use rayon::prelude::*;
 pub const NO_BOND: u32 = u32::MAX;
 
 /// One entry of a particle's pair list: the pair, and whether the particle is its `j`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct PairLink {
     /// Index into [`NeighborList::pairs`].
     pub pair: u32,
@@ -35,8 +36,7 @@ pub struct NeighborList {
     /// Skin `s` \[m\].
     pub skin: f64,
     reference: Vec<Vec3>,
-    offsets: Vec<u32>,
-    links: Vec<PairLink>,
+    links: Csr<PairLink>,
     builds: u64,
 }
 
@@ -58,7 +58,7 @@ impl NeighborList {
 
     /// The pairs of particle `i`, in pair order.
     pub fn links(&self, i: usize) -> &[PairLink] {
-        &self.links[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+        self.links.row(i)
     }
 
     /// Whether the list may have missed a pair: the displacements `d = x − x⁰` since the last
@@ -98,8 +98,7 @@ impl NeighborList {
         if n == 0 {
             self.pairs.clear();
             self.bond.clear();
-            self.offsets = vec![0];
-            self.links.clear();
+            self.links = Csr::empty(0);
             return;
         }
         let r_max = r.iter().cloned().fold(0.0, f64::max);
@@ -133,36 +132,14 @@ impl NeighborList {
                     .push(bonds.find(i, j as usize).map(|b| b.0).unwrap_or(NO_BOND));
             }
         }
-        let mut count = vec![0u32; n + 1];
-        for &[i, j] in &self.pairs {
-            count[i as usize + 1] += 1;
-            count[j as usize + 1] += 1;
-        }
-        for k in 0..n {
-            count[k + 1] += count[k];
-        }
-        let mut fill = count.clone();
-        let mut links = vec![
-            PairLink {
-                pair: 0,
-                is_j: false
-            };
-            2 * self.pairs.len()
-        ];
-        for (p, &[i, j]) in self.pairs.iter().enumerate() {
-            links[fill[i as usize] as usize] = PairLink {
-                pair: p as u32,
-                is_j: false,
-            };
-            fill[i as usize] += 1;
-            links[fill[j as usize] as usize] = PairLink {
-                pair: p as u32,
-                is_j: true,
-            };
-            fill[j as usize] += 1;
-        }
-        self.offsets = count;
-        self.links = links;
+        let ends = self.pairs.iter().enumerate().flat_map(|(p, &[i, j])| {
+            let pair = p as u32;
+            [
+                (i as usize, PairLink { pair, is_j: false }),
+                (j as usize, PairLink { pair, is_j: true }),
+            ]
+        });
+        self.links = Csr::from_pairs(n, ends);
     }
 }
 

@@ -2,17 +2,15 @@
 //! ([`crate::dem::cells::CellList`]).
 
 use crate::dem::cells::CellList;
+use crate::dem::csr::Csr;
 use crate::math::Vec3;
 use rayon::prelude::*;
 
-/// Verlet neighbour lists in compressed rows: the neighbours of `i` are
-/// `list[offset[i]..offset[i + 1]]`, every pair appearing in both rows.
+/// Verlet neighbour lists in compressed rows ([`Csr`]): row `i` holds the neighbours of `i`,
+/// every pair appearing in both rows.
 #[derive(Debug, Clone, Default)]
 pub struct NeighbourList {
-    /// Row offsets, length `n + 1`.
-    pub offset: Vec<usize>,
-    /// Neighbour indices.
-    pub list: Vec<u32>,
+    rows: Csr<u32>,
 }
 
 impl NeighbourList {
@@ -36,18 +34,13 @@ impl NeighbourList {
                 row
             })
             .collect();
-        let mut offset = Vec::with_capacity(rows.len() + 1);
-        offset.push(0);
-        let mut list = Vec::with_capacity(rows.iter().map(Vec::len).sum());
-        for r in rows {
-            list.extend_from_slice(&r);
-            offset.push(list.len());
+        Self {
+            rows: Csr::from_rows(rows),
         }
-        Self { offset, list }
     }
 
     /// Neighbours of particle `i`.
     pub fn row(&self, i: usize) -> &[u32] {
-        &self.list[self.offset[i]..self.offset[i + 1]]
+        self.rows.row(i)
     }
 }
