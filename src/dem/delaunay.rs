@@ -292,6 +292,8 @@ impl Delaunay {
             .unwrap_or(start)
     }
 
+    /// Inserts point `pi`: finds a tetrahedron in conflict with it, grows the cavity from
+    /// there, re-fills the cavity from `pi` and links the new tetrahedra.
     fn insert(
         &mut self,
         pi: u32,
@@ -299,30 +301,52 @@ impl Delaunay {
         info: &mut DelaunayInfo,
     ) -> Result<(), DelaunayError> {
         let p = self.points[pi as usize];
+        let t0 = self.first_conflict(pi, &p, b, info)?;
+        self.dig_cavity(t0, &p, b);
+        info.cavity_tets += b.cavity.len() as u64;
+        self.fill_cavity(pi, b);
+        self.link_new(b);
+        Ok(())
+    }
+
+    /// A tetrahedron in conflict with `p` (point `pi`), by a walk from the last new one; an
+    /// error when `p` repeats a vertex.
+    fn first_conflict(
+        &self,
+        pi: u32,
+        p: &[f64; 3],
+        b: &mut Builder,
+        info: &mut DelaunayInfo,
+    ) -> Result<usize, DelaunayError> {
         let start = if self.alive.get(b.last).copied().unwrap_or(false) {
             b.last
         } else {
             (0..self.tets.len()).find(|&u| self.alive[u]).unwrap_or(0)
         };
-        let t0 = self.locate(start, &p, b, info);
-        if !self.conflict(t0, &p) {
-            // Only possible when p coincides with a vertex of t0.
-            let tet = self.tets[t0];
-            let first = tet
-                .v
-                .iter()
-                .find(|&&v| v != INF && self.points[v as usize] == p)
-                .copied()
-                .unwrap_or(0);
-            return Err(DelaunayError::Duplicate {
-                first: first as usize,
-                second: pi as usize,
-                x: p[0],
-                y: p[1],
-                z: p[2],
-            });
+        let t0 = self.locate(start, p, b, info);
+        if self.conflict(t0, p) {
+            return Ok(t0);
         }
-        // Cavity by breadth-first search.
+        // Only possible when p coincides with a vertex of t0.
+        let tet = self.tets[t0];
+        let first = tet
+            .v
+            .iter()
+            .find(|&&v| v != INF && self.points[v as usize] == *p)
+            .copied()
+            .unwrap_or(0);
+        Err(DelaunayError::Duplicate {
+            first: first as usize,
+            second: pi as usize,
+            x: p[0],
+            y: p[1],
+            z: p[2],
+        })
+    }
+
+    /// The cavity of `p` by breadth-first search from `t0` into `b.cavity`, and its boundary
+    /// faces `(inside tet, slot, outside tet, slot back)` into `b.boundary`.
+    fn dig_cavity(&self, t0: usize, p: &[f64; 3], b: &mut Builder) {
         b.generation = b.generation.wrapping_add(1);
         if b.mark.len() < self.tets.len() {
             b.mark.resize(self.tets.len(), (0, false));
@@ -342,7 +366,7 @@ impl Delaunay {
                 let inside = if mg == g {
                     inside
                 } else {
-                    let c = self.conflict(u, &p);
+                    let c = self.conflict(u, p);
                     b.mark[u] = (g, c);
                     if c {
                         b.cavity.push(u as u32);
@@ -359,8 +383,11 @@ impl Delaunay {
                 }
             }
         }
-        info.cavity_tets += b.cavity.len() as u64;
-        // Free the cavity, then fill it: one new tetrahedron per boundary face.
+    }
+
+    /// Frees the cavity and fills it: one new tetrahedron per boundary face, joined to `pi`
+    /// and linked to the tetrahedron outside that face; their ids into `b.new_ids`.
+    fn fill_cavity(&mut self, pi: u32, b: &mut Builder) {
         let mut bnd = std::mem::take(&mut b.boundary);
         let mut new_v: Vec<[u32; 4]> = Vec::with_capacity(bnd.len());
         for &(t, k, _, _) in &bnd {
@@ -396,7 +423,13 @@ impl Delaunay {
         if b.mark.len() < self.tets.len() {
             b.mark.resize(self.tets.len(), (0, false));
         }
-        // Link the new tetrahedra to each other across the faces that contain p.
+        bnd.clear();
+        b.boundary = bnd;
+    }
+
+    /// Links the new tetrahedra to each other across the faces that contain the new point, and
+    /// starts the next walk from a finite one of them.
+    fn link_new(&mut self, b: &mut Builder) {
         b.faces.clear();
         for &id in &b.new_ids {
             let tet = self.tets[id as usize];
@@ -420,9 +453,6 @@ impl Delaunay {
             .copied()
             .find(|&id| self.tets[id as usize].inf_slot().is_none())
             .unwrap_or(b.new_ids[0]) as usize;
-        bnd.clear();
-        b.boundary = bnd;
-        Ok(())
     }
 
     /// The finite tetrahedra, each positively oriented.
