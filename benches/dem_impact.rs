@@ -4,12 +4,12 @@
 //! `n300_v300_no_retire` in the same run gives the ratio).
 
 use attrition::dem::impact::{impact, ImpactParams};
-use attrition::dem::pack::{make_sample, PackParams};
+use attrition::dem::pack::{pack_sample, PackParams};
 use attrition::dem::params::DemParams;
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn bench(c: &mut Criterion) {
-    let (s, _) = make_sample(&PackParams {
+    let (s, _) = pack_sample(&PackParams {
         particles: 300,
         ..PackParams::default()
     })

@@ -6,7 +6,7 @@
 use attrition::dem::compress::{
     compress, compression_sample, stand_upright, CompressParams, SampleShape,
 };
-use attrition::dem::pack::make_sample;
+use attrition::dem::pack::pack_sample;
 use attrition::dem::params::Preset;
 
 /// 1,000 particles at 40 s⁻¹ (the sample is 0.8× as tall as the 2,000-particle one, so
@@ -49,7 +49,7 @@ fn calibrated_preset_gives_table_1_stiffness_and_table1_the_beam_law_ratio() {
 fn tall_sample_is_the_lying_packing_stood_upright() {
     let pp = SampleShape::Tall.pack_params(60, 3);
     assert_eq!(pp.sides, [2.0, 1.0, 1.0]);
-    let (lying, _) = make_sample(&pp).unwrap();
+    let (lying, _) = pack_sample(&pp).unwrap();
     let s = compression_sample(SampleShape::Tall, 60, 3).unwrap();
     assert_eq!(s, stand_upright(&lying));
     s.validate().unwrap();

@@ -6,7 +6,7 @@
 #![allow(clippy::needless_range_loop)] // x, y, z indexed together with the box sides
 
 use attrition::dem::pack::measure::solid_fraction_grid;
-use attrition::dem::pack::{make_sample, pack, PackParams};
+use attrition::dem::pack::{pack, pack_sample, PackParams};
 use attrition::math::Vec3;
 use attrition::shape::intact::outer_layer;
 
@@ -21,7 +21,7 @@ fn params(n: usize, seed: u64) -> PackParams {
 #[test]
 fn packing_has_the_target_solid_fraction_and_small_overlaps() {
     let p = params(1500, 3);
-    let (s, rep) = make_sample(&p).unwrap();
+    let (s, rep) = pack_sample(&p).unwrap();
     assert_eq!(s.len(), 1500);
     s.validate().unwrap();
     let st = rep.pack.stats;
@@ -86,12 +86,12 @@ fn same_seed_gives_identical_bytes_at_any_thread_count() {
             .num_threads(threads)
             .build()
             .unwrap()
-            .install(|| make_sample(&p).unwrap().0.to_json().unwrap())
+            .install(|| pack_sample(&p).unwrap().0.to_json().unwrap())
     };
     let one = run(1);
     let two = run(2);
     assert!(one == two, "1 and 2 threads differ");
-    let other = make_sample(&params(800, 10)).unwrap().0.to_json().unwrap();
+    let other = pack_sample(&params(800, 10)).unwrap().0.to_json().unwrap();
     assert!(one != other, "another seed gave the same sample");
 }
 

@@ -1,12 +1,12 @@
 //! The sample file round-trips exactly and every corruption is refused with an error naming
 //! the field (never a panic).
 
-use attrition::dem::pack::{make_sample, PackParams};
+use attrition::dem::pack::{pack_sample, PackParams};
 use attrition::dem::sample::{Sample, SampleError, SAMPLE_FORMAT_VERSION};
 use std::path::Path;
 
 fn sample() -> Sample {
-    make_sample(&PackParams {
+    pack_sample(&PackParams {
         particles: 200,
         seed: 4,
         ..PackParams::default()

@@ -1,12 +1,12 @@
 //! Scenes of the DEM step benchmarks (shared by `benches/dem_step.rs` and
 //! `examples/dem_speed.rs` through `#[path]`): the jittered lattice and a real packed sample
-//! (`dem::pack::make_sample`, random packing with Delaunay beams, ≈ 6.8 beams per particle,
+//! (`dem::pack::pack_sample`, random packing with Delaunay beams, ≈ 6.8 beams per particle,
 //! the peers' scene of /work/shared/reference/peers.md). Packing 12,000 spheres takes seconds,
 //! so the packed sample is cached as a sample file under `target/`.
 #![allow(dead_code)]
 
 use attrition::dem::lattice::{lattice_sample, LatticeParams};
-use attrition::dem::pack::{make_sample, PackParams};
+use attrition::dem::pack::{pack_sample, PackParams};
 use attrition::dem::params::DemParams;
 use attrition::dem::sample::Sample;
 use attrition::dem::world::DemWorld;
@@ -31,7 +31,7 @@ pub fn packed(n: usize) -> Sample {
     if let Ok(s) = Sample::read(&path) {
         return s;
     }
-    let (s, _) = make_sample(&PackParams {
+    let (s, _) = pack_sample(&PackParams {
         particles: n,
         seed: 1,
         ..PackParams::default()

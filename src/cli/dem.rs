@@ -4,7 +4,7 @@
 //! of independent packings pooled).
 
 use anyhow::{Context, Result};
-use attrition::dem::pack::{beams::BeamStats, make_sample, PackInfo, PackParams};
+use attrition::dem::pack::{beams::BeamStats, pack_sample, PackInfo, PackParams};
 use attrition::dem::sample::{Sample, SampleSummary};
 use attrition::error::InputError;
 use attrition::io::vtk::{write_vtk_beams, write_vtk_particles, VtkBeams, VtkParticles};
@@ -202,7 +202,7 @@ fn run_pack(a: &PackArgs) -> Result<()> {
     let params = a.params()?;
     super::configure_threads(a.threads)?;
     let _lock = OutLock::acquire(&a.out)?;
-    let (sample, report) = make_sample(&params).context("cannot make the sample")?;
+    let (sample, report) = pack_sample(&params).context("cannot make the sample")?;
     let t_write = std::time::Instant::now();
     let bytes = sample.to_json()?;
     write_atomic(&a.out.join("sample.json"), &bytes)?;

@@ -19,7 +19,7 @@
 use anyhow::{Context, Result};
 use attrition::dem::fragments::fragments_of;
 use attrition::dem::impact::{impact_with, ImpactParams, ImpactResult};
-use attrition::dem::pack::{make_sample, PackParams};
+use attrition::dem::pack::{pack_sample, PackParams};
 use attrition::dem::params::{DemParams, Preset};
 use attrition::dem::sample::Sample;
 use attrition::dem::specimen::{Specimen, TimeStep};
@@ -135,7 +135,7 @@ impl SampleSource {
             (Some(p), _) => Ok((Sample::read(p)?, format!("file {}", p.display()))),
             (None, Some(n)) => {
                 let pp = self.pack_params(n)?;
-                let (s, _) = make_sample(&pp).context("cannot pack the sample")?;
+                let (s, _) = pack_sample(&pp).context("cannot pack the sample")?;
                 Ok((
                     s,
                     format!(

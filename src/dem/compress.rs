@@ -26,7 +26,7 @@
 //! 90° about y ([`stand_upright`]), which carries the packing, its beams and its outer
 //! layer over unchanged.
 
-use super::pack::{make_sample, PackError, PackParams};
+use super::pack::{pack_sample, PackError, PackParams};
 use super::params::DemParams;
 use super::sample::Sample;
 use super::world::{DemError, DemWorld};
@@ -193,7 +193,7 @@ pub fn compression_sample(
     particles: usize,
     seed: u64,
 ) -> Result<Sample, PackError> {
-    let (s, _) = make_sample(&shape.pack_params(particles, seed))?;
+    let (s, _) = pack_sample(&shape.pack_params(particles, seed))?;
     Ok(match shape {
         SampleShape::Tall => stand_upright(&s),
         SampleShape::Impact => s,

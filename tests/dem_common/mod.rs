@@ -3,7 +3,7 @@
 #![allow(dead_code)]
 
 use attrition::dem::lattice::{lattice_sample, LatticeParams};
-use attrition::dem::pack::{make_sample, PackParams};
+use attrition::dem::pack::{pack_sample, PackParams};
 use attrition::dem::params::DemParams;
 use attrition::dem::sample::Sample;
 use attrition::dem::world::DemWorld;
@@ -13,7 +13,7 @@ use rand_chacha::ChaCha8Rng;
 
 /// A random packing of `particles` spheres (`dem pack` defaults) from `seed`.
 pub fn packed(particles: usize, seed: u64) -> Sample {
-    make_sample(&PackParams {
+    pack_sample(&PackParams {
         particles,
         seed,
         ..PackParams::default()

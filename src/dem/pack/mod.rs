@@ -323,7 +323,7 @@ pub struct SampleReport {
 }
 
 /// Packs, tetrahedralises and bonds: the complete [`Sample`] and its report.
-pub fn make_sample(params: &PackParams) -> Result<(Sample, SampleReport), PackError> {
+pub fn pack_sample(params: &PackParams) -> Result<(Sample, SampleReport), PackError> {
     let t0 = std::time::Instant::now();
     let packing = pack(params)?;
     let pack_seconds = t0.elapsed().as_secs_f64();
