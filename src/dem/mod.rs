@@ -9,9 +9,11 @@
 //!   [`pack`]: random packing; [`delaunay`]: the beam network; [`lattice`]: deterministic
 //!   lattice samples for tests and benches; [`params`]: `DemParams` (material, beam, contact,
 //!   wall, time, presets), validation, TOML;
+//!   [`morton`]: the one Morton (Z-order) code and the orders it gives;
+//!   [`csr`]: compressed-row tables (the per-particle adjacencies);
 //! * **dynamics** — [`particle`], [`bond`]: the owning sets (structure of arrays), breaking
-//!   bookkeeping; [`cells`]: the cell list; [`beam_law`], [`hertz`]: the pair laws (pure functions), [`contact`]: the contact-law seam; [`neighbor`]: cell
-//!   list with skin; [`verlet`]: the two integration halves; [`world`]: `DemWorld::step()`,
+//!   bookkeeping; [`cells`]: the cell list; [`beam_law`], [`hertz`]: the pair laws (pure
+//!   functions); [`contact`]: the contact-law seam; [`neighbor`]: contact candidates with skin; [`verlet`]: the two integration halves; [`world`]: `DemWorld::step()`,
 //!   energies and the measured dissipation; [`timestep`]: the critical step estimate;
 //! * **one impact** — [`specimen`]: a sample with its critical step, estimated once;
 //!   [`fragments`]: connected components and their rigid-body kinematics; [`stop`]: the stop
@@ -25,12 +27,14 @@ pub mod bond;
 pub mod cells;
 pub mod compress;
 pub mod contact;
+pub mod csr;
 pub mod delaunay;
 pub mod flight;
 pub mod fragments;
 pub mod hertz;
 pub mod impact;
 pub mod lattice;
+pub mod morton;
 pub mod neighbor;
 pub mod pack;
 pub mod params;
