@@ -7,7 +7,6 @@
 
 use attrition::dem::lattice::{lattice_sample, LatticeParams};
 use attrition::dem::pack::{pack_sample, PackParams};
-use attrition::dem::params::DemParams;
 use attrition::dem::sample::Sample;
 use attrition::dem::world::DemWorld;
 use attrition::math::Vec3;
