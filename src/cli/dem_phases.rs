@@ -258,7 +258,12 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
     };
     let rows: Vec<ImpactRow> = grid_impacts.iter().map(|g| g.row).collect();
 
-    let Some((onset, unbracketed, bisected)) = run_onsets(a, &spec, &ip, &pp, shard, &rows)? else {
+    let Some(Onsets {
+        onset,
+        unbracketed,
+        bisected,
+    }) = run_onsets(a, &spec, &ip, &pp, shard, &rows)?
+    else {
         return Ok(());
     };
     let wall_seconds = t0.elapsed().as_secs_f64();
@@ -397,7 +402,7 @@ fn run_onsets(
     pp: &PhasesParams,
     shard: Shard,
     rows: &[ImpactRow],
-) -> Result<Option<(Vec<OnsetRow>, Vec<u32>, usize)>> {
+) -> Result<Option<Onsets>> {
     let mut onset_tasks = Vec::new();
     let mut unbracketed = Vec::new();
     for s in 0..pp.samples {
@@ -430,11 +435,21 @@ fn run_onsets(
         return Ok(None);
     }
     let onset: Vec<OnsetRow> = onsets.into_iter().flatten().collect();
-    Ok(Some((
+    Ok(Some(Onsets {
         onset,
         unbracketed,
-        bisection_impacts.load(Ordering::Relaxed),
-    )))
+        bisected: bisection_impacts.load(Ordering::Relaxed),
+    }))
+}
+
+/// The onsets of a complete sweep ([`run_onsets`]).
+struct Onsets {
+    /// One per bracketed orientation.
+    onset: Vec<OnsetRow>,
+    /// Orientations whose grid did not bracket the onset.
+    unbracketed: Vec<u32>,
+    /// Impacts the bisections of this invocation ran.
+    bisected: usize,
 }
 
 /// The summary line on standard output.
