@@ -226,6 +226,40 @@ pub fn run(args: &CompressArgs) -> Result<()> {
             dem: &dem,
         },
     )?;
+    plot(out, &r, &summary, dem.preset)?;
+    println!(
+        "preset {}: E = {:.3} GPa (paper 7.4 ± 0.5), nu = {:.3} (paper 0.2), strength {} {:.1} MPa (paper 110) \
+         at strain {:.4}{}; H/W = {:.2}, {} particles, {} beams, dt = {:.3e} s (critical {:.3e} s), {} steps; wrote {}",
+        dem.preset,
+        summary.youngs_modulus_gpa,
+        summary.poisson_ratio,
+        if summary.strength_is_lower_bound { ">" } else { "=" },
+        summary.strength_mpa,
+        summary.strain_at_peak,
+        if summary.strength_is_lower_bound {
+            " (no failure within the test's largest strain: a lower bound)"
+        } else {
+            ""
+        },
+        summary.height_over_width,
+        r.particles,
+        r.beams,
+        r.dt,
+        r.dt_critical,
+        r.steps,
+        out.display()
+    );
+    Ok(())
+}
+
+/// Draws `DIR/compress.png`: the axial stress and the lateral strain of the middle third
+/// against the axial strain, Table 1's lines dashed.
+fn plot(
+    out: &std::path::Path,
+    r: &attrition::dem::compress::CompressResult,
+    summary: &Summary,
+    preset: attrition::dem::params::Preset,
+) -> Result<()> {
     let pts: Vec<(f64, f64)> = r
         .series
         .iter()
@@ -241,7 +275,7 @@ pub fn run(args: &CompressArgs) -> Result<()> {
     let p1 = Panel {
         title: format!(
             "preset {}: E = {:.2} GPa, σ_max = {:.0} MPa",
-            dem.preset, summary.youngs_modulus_gpa, summary.strength_mpa
+            preset, summary.youngs_modulus_gpa, summary.strength_mpa
         ),
         x_label: "axial strain [%]".into(),
         y_label: "axial stress [MPa]".into(),
@@ -270,27 +304,5 @@ pub fn run(args: &CompressArgs) -> Result<()> {
         ..Default::default()
     };
     Figure::new(vec![p1, p2], 2).write_png(&out.join("compress.png"))?;
-    println!(
-        "preset {}: E = {:.3} GPa (paper 7.4 ± 0.5), nu = {:.3} (paper 0.2), strength {} {:.1} MPa (paper 110) \
-         at strain {:.4}{}; H/W = {:.2}, {} particles, {} beams, dt = {:.3e} s (critical {:.3e} s), {} steps; wrote {}",
-        dem.preset,
-        summary.youngs_modulus_gpa,
-        summary.poisson_ratio,
-        if summary.strength_is_lower_bound { ">" } else { "=" },
-        summary.strength_mpa,
-        summary.strain_at_peak,
-        if summary.strength_is_lower_bound {
-            " (no failure within the test's largest strain: a lower bound)"
-        } else {
-            ""
-        },
-        summary.height_over_width,
-        r.particles,
-        r.beams,
-        r.dt,
-        r.dt_critical,
-        r.steps,
-        out.display()
-    );
     Ok(())
 }

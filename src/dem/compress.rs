@@ -296,6 +296,88 @@ fn fit_failure(
     }
 }
 
+/// The particles of the two platens (within `thickness` of the lowest and highest centre)
+/// and of the middle third of the height.
+struct Layers {
+    bottom: Vec<usize>,
+    top: Vec<usize>,
+    middle: Vec<usize>,
+}
+
+/// The platens and middle third of `w` (`thickness` \[m\], `platen_thickness` in mean
+/// diameters for the message); too thin a sample is an error naming the field.
+fn layers(w: &DemWorld, thickness: f64, platen_thickness: f64) -> Result<Layers, DemError> {
+    let n = w.particles.len();
+    let zs: Vec<f64> = w.particles.position.iter().map(|x| x.z).collect();
+    let zmin = zs.iter().cloned().fold(f64::INFINITY, f64::min);
+    let zmax = zs.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let t = thickness;
+    let bottom: Vec<usize> = (0..n).filter(|&i| zs[i] < zmin + t).collect();
+    let top: Vec<usize> = (0..n).filter(|&i| zs[i] > zmax - t).collect();
+    let middle: Vec<usize> = (0..n)
+        .filter(|&i| {
+            let f = (zs[i] - zmin) / (zmax - zmin);
+            (1.0 / 3.0..=2.0 / 3.0).contains(&f)
+        })
+        .collect();
+    if bottom.is_empty() || top.is_empty() || middle.is_empty() || zmax - zmin <= 2.0 * t {
+        return Err(InputError::new(
+            "compress.platen_thickness",
+            platen_thickness,
+            "the sample is too thin for two platens and a middle section",
+        )
+        .into());
+    }
+    Ok(Layers {
+        bottom,
+        top,
+        middle,
+    })
+}
+
+/// Mean absolute deviation of the `middle` particles' x and y from their mean \[m\].
+fn middle_width(w: &DemWorld, middle: &[usize]) -> [f64; 2] {
+    let mut out = [0.0; 2];
+    for (a, o) in out.iter_mut().enumerate() {
+        let m = middle
+            .iter()
+            .map(|&i| w.particles.position[i][a])
+            .sum::<f64>()
+            / middle.len() as f64;
+        *o = middle
+            .iter()
+            .map(|&i| (w.particles.position[i][a] - m).abs())
+            .sum::<f64>()
+            / middle.len() as f64;
+    }
+    out
+}
+
+/// Young's modulus and Poisson ratio from the slopes of stress and lateral strain against
+/// the axial strain over `fit_lo..fit_hi` of the peak, before the peak; NaN with fewer than
+/// two points. Returns `(E, ν, points fitted)`.
+fn elastic_fit(
+    series: &[CompressSample],
+    params: &CompressParams,
+    peak: f64,
+    strain_at_peak: f64,
+) -> (f64, f64, usize) {
+    let fit: Vec<&CompressSample> = series
+        .iter()
+        .filter(|s| {
+            s.strain <= strain_at_peak
+                && s.stress_pa >= params.fit_lo * peak
+                && s.stress_pa <= params.fit_hi * peak
+        })
+        .collect();
+    if fit.len() < 2 {
+        return (f64::NAN, f64::NAN, fit.len());
+    }
+    let se: Vec<(f64, f64)> = fit.iter().map(|s| (s.strain, s.stress_pa)).collect();
+    let sl: Vec<(f64, f64)> = fit.iter().map(|s| (s.strain, s.lateral_strain)).collect();
+    (slope(&se), slope(&sl), fit.len())
+}
+
 /// Runs the test on `sample` with the mechanics `dem` (the wall is switched off).
 pub fn compress(
     sample: &Sample,
@@ -309,26 +391,15 @@ pub fn compress(
     let mut w = DemWorld::from_sample(sample, &dem)?;
     let n = w.particles.len();
     let mean_d = 2.0 * w.particles.radius.iter().sum::<f64>() / n as f64;
-    let zs: Vec<f64> = w.particles.position.iter().map(|x| x.z).collect();
-    let zmin = zs.iter().cloned().fold(f64::INFINITY, f64::min);
-    let zmax = zs.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-    let t = params.platen_thickness * mean_d;
-    let bottom: Vec<usize> = (0..n).filter(|&i| zs[i] < zmin + t).collect();
-    let top: Vec<usize> = (0..n).filter(|&i| zs[i] > zmax - t).collect();
-    let middle: Vec<usize> = (0..n)
-        .filter(|&i| {
-            let f = (zs[i] - zmin) / (zmax - zmin);
-            (1.0 / 3.0..=2.0 / 3.0).contains(&f)
-        })
-        .collect();
-    if bottom.is_empty() || top.is_empty() || middle.is_empty() || zmax - zmin <= 2.0 * t {
-        return Err(InputError::new(
-            "compress.platen_thickness",
-            params.platen_thickness,
-            "the sample is too thin for two platens and a middle section",
-        )
-        .into());
-    }
+    let Layers {
+        bottom,
+        top,
+        middle,
+    } = layers(
+        &w,
+        params.platen_thickness * mean_d,
+        params.platen_thickness,
+    )?;
     let mean_z = |idx: &[usize], w: &DemWorld| {
         idx.iter().map(|&i| w.particles.position[i].z).sum::<f64>() / idx.len() as f64
     };
@@ -337,22 +408,7 @@ pub fn compress(
     for &i in bottom.iter().chain(&top) {
         w.particles.driven[i] = true;
     }
-    let width = |w: &DemWorld| -> [f64; 2] {
-        let mut out = [0.0; 2];
-        for (a, o) in out.iter_mut().enumerate() {
-            let m = middle
-                .iter()
-                .map(|&i| w.particles.position[i][a])
-                .sum::<f64>()
-                / middle.len() as f64;
-            *o = middle
-                .iter()
-                .map(|&i| (w.particles.position[i][a] - m).abs())
-                .sum::<f64>()
-                / middle.len() as f64;
-        }
-        out
-    };
+    let width = |w: &DemWorld| middle_width(w, &middle);
     let w0 = width(&w);
     let h0 = height;
     let v_full = params.strain_rate * height;
@@ -395,31 +451,11 @@ pub fn compress(
             break;
         }
     }
-    let fit: Vec<&CompressSample> = series
-        .iter()
-        .filter(|s| {
-            s.strain <= strain_at_peak
-                && s.stress_pa >= params.fit_lo * peak
-                && s.stress_pa <= params.fit_hi * peak
-        })
-        .collect();
-    let (e, nu) = if fit.len() >= 2 {
-        let se: Vec<(f64, f64)> = fit.iter().map(|s| (s.strain, s.stress_pa)).collect();
-        let sl: Vec<(f64, f64)> = fit.iter().map(|s| (s.strain, s.lateral_strain)).collect();
-        (slope(&se), slope(&sl))
-    } else {
-        (f64::NAN, f64::NAN)
-    };
+    let (e, nu, fitted) = elastic_fit(&series, params, peak, strain_at_peak);
     if !e.is_finite() {
-        return Err(fit_failure(
-            params,
-            &series,
-            peak,
-            strain_at_peak,
-            fit.len(),
-            w.bonds.len(),
-        )
-        .into());
+        return Err(
+            fit_failure(params, &series, peak, strain_at_peak, fitted, w.bonds.len()).into(),
+        );
     }
     Ok(CompressResult {
         series,
