@@ -49,19 +49,19 @@ pub struct PhasesArgs {
     #[command(flatten)]
     pub source: SampleSource,
     /// Smallest impact speed [m/s], > 0.
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = PhasesParams::default().v0_min, allow_hyphen_values = true)]
     pub v0_min: f64,
     /// Largest impact speed [m/s], > --v0-min.
-    #[arg(long, default_value_t = 100.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = PhasesParams::default().v0_max, allow_hyphen_values = true)]
     pub v0_max: f64,
     /// Number of log-spaced impact speeds K_v, >= 2.
-    #[arg(long, default_value_t = 16, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = PhasesParams::default().velocities as i64, allow_hyphen_values = true)]
     pub velocities: i64,
     /// Orientations per speed K (uniform on SO(3), one per sample index), >= 1.
-    #[arg(long, default_value_t = 4, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = PhasesParams::default().samples as i64, allow_hyphen_values = true)]
     pub samples: i64,
     /// Relative tolerance of the v_a bisection (hi - lo <= tol * hi), in (0, 1).
-    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = PhasesParams::default().va_tolerance, allow_hyphen_values = true)]
     pub va_tolerance: f64,
     /// Master seed: orientation s is drawn from a seed derived from it and s.
     #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]

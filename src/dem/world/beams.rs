@@ -9,6 +9,7 @@
 //! [`load_ends_avx2`], whose indices are ranks below the frame count by construction.
 
 use super::*;
+use crate::dem::csr::Csr;
 
 /// Beams and particles of one chunk's lanes.
 #[derive(Debug, Clone, Copy, Default)]
@@ -316,18 +317,14 @@ impl DemWorld {
         self.records = vec![[0.0; 9]; nc * LANES];
         self.rank_frames = by_rank.iter().map(|&i| p.frame[i as usize]).collect();
         self.beam_sum = vec![[0.0; 6]; n];
-        let mut sum_offsets = Vec::with_capacity(n + 1);
-        let mut sum_links = Vec::with_capacity(2 * nb);
-        sum_offsets.push(0u32);
-        for &i in &by_rank {
-            for l in bonds.links(i as usize) {
-                let is_j = (l.other < i) as u32;
-                sum_links.push(self.beam_lane[l.bond as usize] * 2 + is_j);
-            }
-            sum_offsets.push(sum_links.len() as u32);
-        }
-        self.sum_offsets = sum_offsets;
-        self.sum_links = sum_links;
+        let lane = &self.beam_lane;
+        let sums = Csr::from_rows(by_rank.iter().map(|&i| {
+            bonds
+                .links(i as usize)
+                .iter()
+                .map(move |l| lane[l.bond as usize] * 2 + (l.other < i) as u32)
+        }));
+        self.sums = sums;
         self.rank = rank;
         self.by_rank = by_rank;
     }

@@ -3,6 +3,7 @@
 //! in a fixed order (the same bytes on any number of threads).
 
 use super::*;
+use crate::dem::csr::Csr;
 
 #[derive(Debug, Clone, Copy, Default)]
 pub(super) struct PairOut {
@@ -41,26 +42,15 @@ impl DemWorld {
             }
         }
         let n = self.particles.len();
-        let mut count = vec![0u32; n + 1];
-        for &k in &self.active {
+        // Per particle, its active pairs in slot order, as (slot, particle is j).
+        let pairs = self.active.iter().enumerate().flat_map(|(slot, &k)| {
             let [i, j] = nl.pairs[k as usize];
-            count[i as usize + 1] += 1;
-            count[j as usize + 1] += 1;
-        }
-        for q in 0..n {
-            count[q + 1] += count[q];
-        }
-        let mut fill = count.clone();
-        let mut links = vec![(0u32, false); 2 * self.active.len()];
-        for (slot, &k) in self.active.iter().enumerate() {
-            let [i, j] = nl.pairs[k as usize];
-            links[fill[i as usize] as usize] = (slot as u32, false);
-            fill[i as usize] += 1;
-            links[fill[j as usize] as usize] = (slot as u32, true);
-            fill[j as usize] += 1;
-        }
-        self.active_offsets = count;
-        self.active_links = links;
+            [
+                (i as usize, (slot as u32, false)),
+                (j as usize, (slot as u32, true)),
+            ]
+        });
+        self.active_pairs = Csr::from_pairs(n, pairs);
         self.active_out
             .resize(self.active.len(), PairOut::default());
     }
@@ -76,13 +66,11 @@ impl DemWorld {
             contact,
             active,
             active_out,
-            active_offsets,
-            active_links,
+            active_pairs,
             params,
             records,
             beam_sum,
-            sum_offsets,
-            sum_links,
+            sums,
             rank,
             ..
         } = self;
@@ -110,13 +98,11 @@ impl DemWorld {
         let wall = params.wall.enabled;
         // Beam sums in rank order: the records a particle reads are near each other.
         let records: &[[f64; 9]] = records;
-        let (sum_offsets, sum_links): (&[u32], &[u32]) = (sum_offsets, sum_links);
-        sum_beam_records(beam_sum, records, sum_offsets, sum_links);
+        sum_beam_records(beam_sum, records, sums.offsets(), sums.entries());
         let beam_sum: &[[f64; 6]] = beam_sum;
         let rank: &[u32] = rank;
         let active_out: &[PairOut] = active_out;
-        let active_offsets: &[u32] = active_offsets;
-        let active_links: &[(u32, bool)] = active_links;
+        let active_pairs: &Csr<(u32, bool)> = active_pairs;
         let ParticleSet {
             position,
             velocity,
@@ -136,9 +122,7 @@ impl DemWorld {
                 let s = &beam_sum[rank[i] as usize];
                 let mut sf = Vec3::new(s[0], s[1], s[2]);
                 let mut st = Vec3::new(s[3], s[4], s[5]);
-                let links =
-                    &active_links[active_offsets[i] as usize..active_offsets[i + 1] as usize];
-                for &(slot, is_j) in links {
+                for &(slot, is_j) in active_pairs.row(i) {
                     let o = &active_out[slot as usize];
                     if is_j {
                         sf += o.force;

@@ -168,8 +168,7 @@ pub struct DemWorld {
     beam_sum: Vec<[f64; 6]>,
     /// Per rank (CSR: offsets, entries): the records of the particle's beams in the order of
     /// [`BondSet::links`], as `record · 2 + (1 if the particle is the beam's j end)`.
-    sum_offsets: Vec<u32>,
-    sum_links: Vec<u32>,
+    sums: crate::dem::csr::Csr<u32>,
     /// Whether every beam has `rel0 = 1` and `d_i = d_j` (what the chunk law assumes).
     uniform_rest: bool,
     /// Broken beams counted when the chunk masks were last synchronised with `bonds`.
@@ -179,8 +178,7 @@ pub struct DemWorld {
     /// Their forces, one slot per entry of `active`.
     active_out: Vec<PairOut>,
     /// Per-particle CSR over `active` slots: offsets and (slot, particle is j).
-    active_offsets: Vec<u32>,
-    active_links: Vec<(u32, bool)>,
+    active_pairs: crate::dem::csr::Csr<(u32, bool)>,
     /// (neighbour builds, broken beams) when `active` was made.
     active_key: (u64, usize),
     contacts: usize,
@@ -303,14 +301,12 @@ impl DemWorld {
             by_rank: Vec::new(),
             rank_frames: Vec::new(),
             beam_sum: Vec::new(),
-            sum_offsets: Vec::new(),
-            sum_links: Vec::new(),
+            sums: Default::default(),
             uniform_rest: false,
             masked_broken: 0,
             active: Vec::new(),
             active_out: Vec::new(),
-            active_offsets: Vec::new(),
-            active_links: Vec::new(),
+            active_pairs: Default::default(),
             active_key: (u64::MAX, usize::MAX),
             contacts: 0,
             wall_contacts: 0,
