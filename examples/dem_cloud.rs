@@ -10,7 +10,7 @@
 use attrition::dem::fragments::{fragment_motions, fragments_of};
 use attrition::dem::impact::{impact_with, ImpactParams};
 use attrition::dem::params::DemParams;
-use attrition::dem::phases::orientation_seed;
+use attrition::dem::phase_sweep::orientation_seed;
 use attrition::dem::sample::Sample;
 use std::path::Path;
 

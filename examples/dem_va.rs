@@ -25,11 +25,11 @@
 //! `DemWorld::step`, no fast-forward) and the breaking rule `(max(ε, 0)/ε_th)² + Θ/Θ_th`
 //! (compression does not break beams); `VA_RULE=signed` runs the same loop with the rule as
 //! written (checked: identical broken beams, masses and steps to `impact_with`).
-use attrition::analysis::phases::ImpactRow;
+use attrition::analysis::phase_diagram::ImpactRow;
 
 use attrition::dem::impact::{impact_with, uniform_rotation, ImpactParams};
 use attrition::dem::params::DemParams;
-use attrition::dem::phases::orientation_seed;
+use attrition::dem::phase_sweep::orientation_seed;
 use attrition::dem::sample::Sample;
 use attrition::dem::world::DemWorld;
 use attrition::io::write_csv;
@@ -583,7 +583,7 @@ struct SetSummary {
     paper_va_over_vf: f64,
 }
 
-use attrition::analysis::phases::{
+use attrition::analysis::phase_diagram::{
     fragmentation_velocity, mean_curve, mean_with_error, ratio_with_error, Estimate,
 };
 use attrition::io::plot::{Figure, Mark, Panel, Series};

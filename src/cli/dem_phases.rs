@@ -23,13 +23,13 @@
 
 use super::dem_impact::{cpu_seconds, SampleSource};
 use anyhow::{bail, Context, Result};
-use attrition::analysis::phases::{
+use attrition::analysis::phase_diagram::{
     fragmentation_velocity, log_histogram, loss_onset, mean_curve, mean_with_error, pool,
     ratio_with_error, Estimate, ImpactRow, Pooled,
 };
 use attrition::dem::impact::ImpactParams;
 use attrition::dem::params::DemParams;
-use attrition::dem::phases::{
+use attrition::dem::phase_sweep::{
     grid_bracket, impact_row, onset_bisection, GridImpact, OnsetRow, PhasesParams,
 };
 use attrition::dem::specimen::{Specimen, TimeStep};
@@ -689,7 +689,7 @@ struct PooledSummary {
     v1pct_over_vf: Option<Pooled>,
     paper_va_over_vf: f64,
     paper_va_over_vf_err: f64,
-    /// How `err` is formed (see `attrition::analysis::phases::Pooled`).
+    /// How `err` is formed (see `attrition::analysis::phase_diagram::Pooled`).
     method: &'static str,
     packings: Vec<PackingRow>,
 }

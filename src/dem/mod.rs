@@ -19,7 +19,7 @@
 //!   [`fragments`]: connected components and their rigid-body kinematics; [`stop`]: the stop
 //!   criterion; [`flight`]: rigid free flight (look-ahead, fast-forward); [`retire`]: retiring
 //!   the fragments that have flown off; [`impact`]: the impact itself;
-//! * **studies** — [`phases`]: the single-impact phase diagram; [`compress`]: the virtual
+//! * **studies** — [`phase_sweep`]: the single-impact phase diagram sweep; [`compress`]: the virtual
 //!   uniaxial compression test (calibration).
 
 pub mod beam_law;
@@ -39,7 +39,7 @@ pub mod neighbor;
 pub mod pack;
 pub mod params;
 pub mod particle;
-pub mod phases;
+pub mod phase_sweep;
 pub mod retire;
 pub mod sample;
 pub mod specimen;

@@ -8,7 +8,7 @@ use super::*;
 ///
 /// Measured, not a residual: the work the dissipative forces do on the discrete trajectory.
 /// Those forces are the normal damping `(f_n − f_e) n` and the friction `f_t` (with its
-/// torques) of every particle–particle and wall contact ([`super::hertz`]), and the axial beam
+/// torques) of every particle–particle and wall contact ([`crate::dem::hertz`]), and the axial beam
 /// damping `−c (n · Δv) n` if `beam.damping_ratio > 0`. The forces of step `n+1` are evaluated
 /// after the drift, at `x_{n+1}` with the half-step velocities `v_{n+1/2}` of velocity Verlet,
 /// and act in two half-kicks, `v_{n+1/2} → v_{n+1}` (this step) and `v_{n+1} → v_{n+3/2}`
@@ -22,7 +22,7 @@ use super::*;
 /// alone (O(dt²), measured in `tests/dem_impact_balance.rs`).
 ///
 /// The simpler quadrature "instantaneous rate `D(x_{n+1}, v_{n+1/2})` × dt per force
-/// evaluation" (the rates of [`super::hertz::ContactForce`]) samples the rate half a step off
+/// evaluation" (the rates of [`crate::dem::hertz::ContactForce`]) samples the rate half a step off
 /// and is only first order: on 300-sphere impacts at 5 m/s it left a balance error of
 /// 2.9e-5 / 1.5e-5 / 7.4e-6 of `E_0` at dt = 0.5 / 0.25 / 0.125 `dt_crit` (0.03 % of the
 /// dissipated energy at the default step).

@@ -10,11 +10,11 @@
 //!
 //! Velocity grid: `v_k = v_min (v_max/v_min)^{k/(K_v−1)}`, `k = 0 … K_v−1`.
 //!
-//! The analysis of the rows (`v_f`, `v_a`, their ratio) lives in [`crate::analysis::phases`].
+//! The analysis of the rows (`v_f`, `v_a`, their ratio) lives in [`crate::analysis::phase_diagram`].
 
 use super::impact::{impact_specimen, ImpactError, ImpactParams};
 use super::specimen::Specimen;
-use crate::analysis::phases::ImpactRow;
+use crate::analysis::phase_diagram::ImpactRow;
 use crate::error::InputError;
 use serde::{Deserialize, Serialize};
 
