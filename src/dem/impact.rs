@@ -71,7 +71,6 @@
 use super::contact::ContactLaw;
 use super::flight::fast_forward;
 use super::fragments::{fragment_motions, fragments_of};
-use super::neighbor::NO_BOND;
 use super::params::DemParams;
 use super::retire::RetireRule;
 use super::retire::Retired;
@@ -397,17 +396,15 @@ pub const MAX_TRAVEL_PER_STEP: f64 = 0.5;
 /// contact an impact at `v0` can make ([`contact_critical_dt`]) when that is below the beam
 /// network's, refuses a given `time.dt` above it, and refuses an impact so fast that a sphere
 /// travels more than [`MAX_TRAVEL_PER_STEP`] of its radius in one step.
-fn limit_step_for_contacts(w: &mut DemWorld, dem: &DemParams, v0: f64) -> Result<(), ImpactError> {
+/// `overlap0` is the largest overlap of unbonded neighbours at rest \[m\]
+/// ([`Specimen::overlap0`]).
+fn limit_step_for_contacts(
+    w: &mut DemWorld,
+    dem: &DemParams,
+    v0: f64,
+    overlap0: f64,
+) -> Result<(), ImpactError> {
     let p = &w.particles;
-    // The largest overlap of unbonded neighbours at rest (the packing's).
-    let n = &w.neighbors;
-    let overlap0 = (0..n.pairs.len())
-        .filter(|&k| n.bond[k] == NO_BOND)
-        .map(|k| {
-            let [i, j] = n.pairs[k].map(|x| x as usize);
-            p.radius[i] + p.radius[j] - (p.position[j] - p.position[i]).norm()
-        })
-        .fold(0.0f64, f64::max);
     let mut limit = f64::INFINITY;
     for i in [p.smallest(), p.largest()] {
         limit = limit.min(
@@ -452,7 +449,7 @@ pub fn impact_world(
 ) -> Result<DemWorld, ImpactError> {
     ip.validate()?;
     let mut w = spec.world()?;
-    limit_step_for_contacts(&mut w, spec.dem, ip.v0)?;
+    limit_step_for_contacts(&mut w, spec.dem, ip.v0, spec.overlap0)?;
     let com = w.particles.centre_of_mass();
     w.particles.rotate_about(com, rot);
     let p = &mut w.particles;

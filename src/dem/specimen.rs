@@ -6,6 +6,7 @@
 //! ([`super::impact::impact_specimen`]) instead of running the Lanczos iteration again.
 //! [`TimeStep`] is the record of the step that runs, written into `params.toml`.
 
+use super::neighbor::NO_BOND;
 use super::params::DemParams;
 use super::sample::Sample;
 use super::timestep::CriticalDtInfo;
@@ -31,6 +32,18 @@ pub struct TimeStep {
     pub eigen_iterations: usize,
 }
 
+/// The largest overlap `r_i + r_j − d` of the candidate pairs without a beam (0 if none) \[m\].
+fn largest_unbonded_overlap(w: &DemWorld) -> f64 {
+    let (p, n) = (&w.particles, &w.neighbors);
+    (0..n.pairs.len())
+        .filter(|&k| n.bond[k] == NO_BOND)
+        .map(|k| {
+            let [i, j] = n.pairs[k].map(|x| x as usize);
+            p.radius[i] + p.radius[j] - (p.position[j] - p.position[i]).norm()
+        })
+        .fold(0.0f64, f64::max)
+}
+
 /// A sample with its parameters and its critical step (estimated once).
 #[derive(Debug, Clone)]
 pub struct Specimen<'a> {
@@ -43,6 +56,9 @@ pub struct Specimen<'a> {
     /// The step its worlds run with (before an impact's contact limit,
     /// [`super::impact::impact_world`]) \[s\].
     pub dt: f64,
+    /// The largest overlap of unbonded neighbours at rest (the packing's), on top of which
+    /// an impact's contacts press \[m\]; a rotation does not change it.
+    pub overlap0: f64,
 }
 
 impl<'a> Specimen<'a> {
@@ -58,6 +74,7 @@ impl<'a> Specimen<'a> {
             dem,
             critical,
             dt: w.dt(),
+            overlap0: largest_unbonded_overlap(&w),
         })
     }
 
