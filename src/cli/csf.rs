@@ -177,15 +177,6 @@ struct SummaryOut<'a> {
     summary: &'a CsfSummary,
 }
 
-/// Renames a library field (`mu_max`) to its flag (`--mu-max`).
-fn flag_error(e: InputError) -> anyhow::Error {
-    let field = match e.field.as_str() {
-        "rect a" | "rect b" => format!("--rect {}", &e.field[5..]),
-        f => format!("--{}", f.replace('_', "-")),
-    };
-    anyhow!(InputError { field, ..e })
-}
-
 fn parse_rect(s: &str) -> Result<(f64, f64)> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     let bad = || {
@@ -310,13 +301,13 @@ fn plan(args: &CsfArgs) -> Result<(InitialShape, CsfParams)> {
         t_max: args.t_max,
         sample_dmu: args.sample_dmu,
     };
-    params.validate().map_err(flag_error)?;
+    params.validate().map_err(super::flag_error::<CsfArgs>)?;
     Ok((shape, params))
 }
 
 fn run_error(e: CsfError, args: &CsfArgs) -> anyhow::Error {
     match e {
-        CsfError::Input(i) => flag_error(i),
+        CsfError::Input(i) => super::flag_error::<CsfArgs>(i),
         CsfError::Polygon(p) => match &args.polygon {
             Some(f) => anyhow!("invalid --polygon {}: {p}", f.display()),
             None => anyhow!("{p}"),

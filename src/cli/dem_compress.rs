@@ -13,6 +13,7 @@ use attrition::dem::compress::{compress, compression_sample, CompressParams, Sam
 use attrition::dem::lattice::{lattice_sample, LatticeParams};
 use attrition::dem::params::DemParams;
 use attrition::dem::sample::Sample;
+use attrition::dem::world::DemError;
 use attrition::error::InputError;
 use attrition::io::plot::{Figure, Mark, Panel, Series};
 use attrition::io::{write_csv, write_json, write_toml, OutLock};
@@ -138,21 +139,6 @@ fn source(args: &CompressArgs) -> Result<Source> {
     Ok(Source::Packed(shape, args.particles as usize))
 }
 
-/// The library's names of the settings that are flags here (`compress.beam_damping` →
-/// `--beam-damping`), so that a message names what the user can change; the other
-/// `compress.*` settings have no flag and keep their names.
-fn flag_names(message: &str) -> String {
-    [
-        ("compress.strain_rate", "--strain-rate"),
-        ("compress.max_strain", "--max-strain"),
-        ("compress.beam_damping", "--beam-damping"),
-    ]
-    .iter()
-    .fold(message.to_string(), |m, (field, flag)| {
-        m.replace(field, flag)
-    })
-}
-
 /// Runs `attrition dem compress`.
 pub fn run(args: &CompressArgs) -> Result<()> {
     let dem = args.dem.dem_params()?;
@@ -162,8 +148,7 @@ pub fn run(args: &CompressArgs) -> Result<()> {
         beam_damping: args.beam_damping,
         ..CompressParams::default()
     };
-    cp.validate()
-        .map_err(|e| anyhow::anyhow!("{}", flag_names(&e.to_string())))?;
+    cp.validate().map_err(super::flag_error::<CompressArgs>)?;
     let src = source(args)?;
     super::configure_threads(args.threads)?;
     let _lock = OutLock::acquire(&args.out)?;
@@ -188,8 +173,10 @@ pub fn run(args: &CompressArgs) -> Result<()> {
             )
         }
     };
-    let r = compress(&sample, &dem, &cp)
-        .map_err(|e| anyhow::anyhow!("{}", flag_names(&e.to_string())))?;
+    let r = compress(&sample, &dem, &cp).map_err(|e| match e {
+        DemError::Input(i) => super::flag_error::<CompressArgs>(i),
+        e => e.into(),
+    })?;
     let summary = Summary {
         youngs_modulus_gpa: r.youngs_modulus / 1e9,
         paper_youngs_modulus_gpa: 7.4,

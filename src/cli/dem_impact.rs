@@ -270,8 +270,7 @@ pub fn run(a: &ImpactArgs) -> Result<()> {
         retire: !(a.no_retire || a.vtk),
         ..ImpactParams::default()
     };
-    ip.validate()
-        .map_err(|e| anyhow::anyhow!("{}", e.to_string().replacen("v0", "--v0", 1)))?;
+    ip.validate().map_err(super::flag_error::<ImpactArgs>)?;
     if a.vtk_every == 0 {
         return Err(InputError::new("--vtk-every", 0, "must be >= 1 step").into());
     }

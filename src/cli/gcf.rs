@@ -196,6 +196,28 @@ pub struct GcfArgs {
     pub mesh_cfl: Option<f64>,
 }
 
+/// The flags' defaults: what `attrition gcf` does with no flag given (the scheme from
+/// `GcfParams::default()`, every scheme-specific setting unset, so its own default applies).
+impl Default for GcfArgs {
+    fn default() -> Self {
+        Self {
+            out: PathBuf::from("out/gcf"),
+            cuboid: None,
+            polytope: None,
+            scheme: SchemeArg::from(defaults().scheme),
+            normals: None,
+            face_share: None,
+            cap_density: None,
+            cap_deg: None,
+            rounding: None,
+            mu_max: None,
+            tol: None,
+            mesh_subdivisions: None,
+            mesh_cfl: None,
+        }
+    }
+}
+
 fn parse_cuboid(s: &str) -> Result<[f64; 3]> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     let bad = || {
@@ -352,35 +374,16 @@ pub fn params(a: &GcfArgs) -> Result<GcfParams> {
         mesh_cfl: a.mesh_cfl.unwrap_or(d.mesh_cfl),
         ..d
     };
-    p.validate().map_err(|e| {
-        // Name the flag as the user wrote it: field `mesh_cfl` is flag `--mesh-cfl`.
-        let flag = if e
-            .field
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '_')
-        {
-            format!("--{}", e.field.replace('_', "-"))
-        } else {
-            e.field.clone()
-        };
-        anyhow::anyhow!("invalid {flag} = {}: {}", e.value, e.allowed)
-    })?;
+    p.validate().map_err(super::flag_error::<GcfArgs>)?;
     Ok(p)
 }
 
 /// Runs the default scene (used by `attrition run`): every flag at its default but `--out`.
 pub fn run_default(out: &Path) -> Result<()> {
-    #[derive(clap::Parser)]
-    struct Defaults {
-        #[command(flatten)]
-        args: GcfArgs,
-    }
-    let d = <Defaults as clap::Parser>::try_parse_from([
-        std::ffi::OsStr::new("gcf"),
-        std::ffi::OsStr::new("--out"),
-        out.as_os_str(),
-    ])?;
-    run(&d.args)
+    run(&GcfArgs {
+        out: out.to_path_buf(),
+        ..GcfArgs::default()
+    })
 }
 
 /// Runs `attrition gcf`.

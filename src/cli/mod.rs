@@ -148,6 +148,38 @@ pub fn error_chain(e: &anyhow::Error) -> String {
     msg
 }
 
+/// The one field-to-flag mapping: names a library field as the flag a user of command `A`
+/// types, so that a message says what can be changed. The last dotted segment, with `_` as `-`
+/// (`compress.beam_damping` → `--beam-damping`, `mu_max` → `--mu-max`, `v0` → `--v0`), becomes
+/// the flag when `A` has a flag of that long name (read from `A`'s clap definition, so there is
+/// no second list); a trailing qualifier is kept (`rect a` → `--rect a`). A field `A` has no flag
+/// for (a parameter-file setting such as `beam.damping_ratio`), or one already named as a flag,
+/// keeps its name.
+pub fn flag_error<A: Args>(e: InputError) -> anyhow::Error {
+    anyhow::anyhow!(InputError {
+        field: flag_name::<A>(&e.field),
+        ..e
+    })
+}
+
+/// The flag of command `A` for library field `field` (see [`flag_error`]), else `field`.
+fn flag_name<A: Args>(field: &str) -> String {
+    if field.starts_with("--") {
+        return field.to_string();
+    }
+    let (head, tail) = field.split_at(field.find(' ').unwrap_or(field.len()));
+    let long = head.rsplit('.').next().unwrap_or(head).replace('_', "-");
+    let cmd = A::augment_args(clap::Command::new("attrition"));
+    if cmd
+        .get_arguments()
+        .any(|a| a.get_long() == Some(long.as_str()))
+    {
+        format!("--{long}{tail}")
+    } else {
+        field.to_string()
+    }
+}
+
 /// Parses the command line and runs the chosen subcommand.
 pub fn run() -> Result<()> {
     let cli = Cli::parse();
@@ -180,6 +212,41 @@ mod tests {
         assert_eq!(error_chain(&e), "in run: cannot write x: File exists");
         let plain = anyhow::anyhow!("root").context("middle").context("top");
         assert_eq!(error_chain(&plain), "top: middle: root");
+    }
+
+    #[test]
+    fn library_fields_are_named_by_the_flags_of_the_command() {
+        let name = flag_name::<dem_compress::CompressArgs>;
+        assert_eq!(name("compress.beam_damping"), "--beam-damping");
+        assert_eq!(name("compress.strain_rate"), "--strain-rate");
+        // No flag of that name: the parameter-file name stays.
+        assert_eq!(name("beam.damping_ratio"), "beam.damping_ratio");
+        assert_eq!(flag_name::<dem_impact::ImpactArgs>("v0"), "--v0");
+        assert_eq!(flag_name::<gcf::GcfArgs>("mesh_cfl"), "--mesh-cfl");
+        assert_eq!(flag_name::<gcf::GcfArgs>("cuboid[0] (A)"), "cuboid[0] (A)");
+        assert_eq!(flag_name::<csf::CsfArgs>("rect a"), "--rect a");
+        assert_eq!(flag_name::<csf::CsfArgs>("--v0-min"), "--v0-min");
+        let e = flag_error::<csf::CsfArgs>(InputError::new("mu_max", 2, "must be in (0, 1)"));
+        assert_eq!(e.to_string(), "invalid --mu-max = 2: must be in (0, 1)");
+    }
+
+    /// The defaults a default scene runs with are the flags' defaults (one source).
+    #[test]
+    fn default_args_are_the_flags_defaults() {
+        #[derive(Debug, Parser)]
+        struct G {
+            #[command(flatten)]
+            a: gcf::GcfArgs,
+        }
+        #[derive(Debug, Parser)]
+        struct C {
+            #[command(flatten)]
+            a: csf::CsfArgs,
+        }
+        let g = G::try_parse_from(["gcf"]).unwrap().a;
+        assert_eq!(format!("{g:?}"), format!("{:?}", gcf::GcfArgs::default()));
+        let c = C::try_parse_from(["csf"]).unwrap().a;
+        assert_eq!(format!("{c:?}"), format!("{:?}", csf::CsfArgs::default()));
     }
 
     #[test]

@@ -491,7 +491,7 @@ pub fn impact_with(
     seed: u64,
     mut observe: impl FnMut(&DemWorld),
 ) -> Result<ImpactResult, ImpactError> {
-    ip.validate()?;
+    // `impact_world` validates `ip`.
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let rot = uniform_rotation(&mut rng);
     let mut w = impact_world(spec, ip, &rot)?;

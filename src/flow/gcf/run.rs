@@ -1,5 +1,5 @@
 //! Running a scheme: [`run`] picks the scheme of the parameters and drives it with
-//! [`super::scheme::drive`] from the initial body to `μ = mu_max`, one [`GcfRow`] per
+//! [`super::scheme::drive`] from the initial body to `μ = mu_max`, one [`GcfRow`](super::GcfRow) per
 //! accepted step.
 //!
 //! * Polytope ([`PolytopeScheme`]): the rounded cuboid (or rounded polytope) of

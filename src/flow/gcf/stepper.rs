@@ -92,7 +92,7 @@ pub struct RejectionCounts {
     /// [`Rejection::Hull`].
     pub hull: usize,
     /// A flat face vanished within a step longer than the event resolution: the step is
-    /// shortened so the extinction lands within `Δμ ≤ EVENT_DMU` (see [`super::run`]).
+    /// shortened so the extinction lands within `Δμ ≤ EVENT_DMU` (see [`super::run()`]).
     pub event: usize,
 }
 
