@@ -46,6 +46,17 @@ pub enum DemCommand {
     /// phases`): v_f, v_a, v_a/v_f and v(1 %) as means over the packings, with errors that
     /// cover the spread between them; writes DIR/phases_pooled.json.
     Pool(super::dem_phases::PoolArgs),
+    /// An impact sequence: the body hit again and again at --v0, its largest fragment (in its
+    /// undeformed reference configuration, broken beams kept broken) re-oriented at random
+    /// and hit again, up to --impacts impacts or until it is a single particle; writes
+    /// sequence.csv (m_r, μ, c/a, b/a, R, S/S0 after every impact), timing.csv,
+    /// sequence_summary.json, sequence.png, params.toml.
+    Sequence(super::dem_sequence::SequenceArgs),
+    /// Impact sequences over speeds (--v0 A,B,… or a log range) x --samples sequences per
+    /// speed, in parallel, resumable and shardable; writes sequences.csv (every row of every
+    /// sequence), timing.csv, sweep_summary.json, sequences.png, params.toml. `attrition
+    /// analyze DIR` fits the scaling laws.
+    Sweep(super::dem_sweep::SweepArgs),
 }
 
 /// `PackParams::default().sides` as the `--sides` flag reads it.
@@ -201,6 +212,8 @@ pub fn run(args: &DemArgs) -> Result<()> {
         DemCommand::Impact(a) => super::dem_impact::run(a),
         DemCommand::Phases(a) => super::dem_phases::run(a),
         DemCommand::Pool(a) => super::dem_phases::run_pool(a),
+        DemCommand::Sequence(a) => super::dem_sequence::run(a),
+        DemCommand::Sweep(a) => super::dem_sweep::run(a),
     }
 }
 

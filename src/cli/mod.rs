@@ -6,6 +6,8 @@ mod dem;
 mod dem_compress;
 mod dem_impact;
 mod dem_phases;
+mod dem_sequence;
+mod dem_sweep;
 mod gcf;
 
 use anyhow::{Context, Result};
@@ -177,6 +179,69 @@ fn flag_name<A: Args>(field: &str) -> String {
         format!("--{long}{tail}")
     } else {
         field.to_string()
+    }
+}
+
+/// Refuses to resume into `out` when its `params.toml` was written with other resolved
+/// parameters than `resolved`, naming every setting that differs (with both values); a
+/// directory without one is new. `what` names what the directory holds ("sweep").
+pub fn check_resume<T: serde::Serialize>(
+    out: &std::path::Path,
+    what: &str,
+    resolved: &T,
+) -> Result<()> {
+    let path = out.join("params.toml");
+    if !path.exists() {
+        return Ok(());
+    }
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    let old: toml::Value = toml::from_str(&text)
+        .with_context(|| format!("{} is not a parameter record", path.display()))?;
+    let new = toml::Value::try_from(resolved).context("cannot record the parameters")?;
+    let mut diffs = Vec::new();
+    toml_diff("", &old, &new, &mut diffs);
+    if diffs.is_empty() {
+        return Ok(());
+    }
+    anyhow::bail!(
+        "invalid --out {}: it holds a {what} made with other parameters ({} differs: {}); \
+         use another --out, or the same flags and sample to resume",
+        out.display(),
+        path.display(),
+        diffs.join("; ")
+    )
+}
+
+/// The dotted keys where `old` and `new` differ, as `key: was A, now B`.
+fn toml_diff(key: &str, old: &toml::Value, new: &toml::Value, out: &mut Vec<String>) {
+    use toml::Value;
+    let join = |k: &str| {
+        if key.is_empty() {
+            k.to_string()
+        } else {
+            format!("{key}.{k}")
+        }
+    };
+    match (old, new) {
+        (Value::Table(a), Value::Table(b)) => {
+            let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            for k in keys {
+                match (a.get(k), b.get(k)) {
+                    (Some(x), Some(y)) => toml_diff(&join(k), x, y, out),
+                    (Some(x), None) => out.push(format!("{}: was {x}, now absent", join(k))),
+                    (None, Some(y)) => out.push(format!("{}: was absent, now {y}", join(k))),
+                    (None, None) => {}
+                }
+            }
+        }
+        (a, b) if a != b => out.push(format!(
+            "{}: was {a}, now {b}",
+            if key.is_empty() { "(all)" } else { key }
+        )),
+        _ => {}
     }
 }
 

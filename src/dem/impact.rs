@@ -489,8 +489,20 @@ pub fn impact_with(
     spec: &Specimen,
     ip: &ImpactParams,
     seed: u64,
-    mut observe: impl FnMut(&DemWorld),
+    observe: impl FnMut(&DemWorld),
 ) -> Result<ImpactResult, ImpactError> {
+    impact_outcome(spec, ip, seed, observe).map(|(r, _)| r)
+}
+
+/// [`impact_with`], also returning the whole body's world at the end (every particle of the
+/// specimen in its order, every beam with its breaking record): what a sequence cuts the next
+/// residue from ([`super::sequence`]).
+pub fn impact_outcome(
+    spec: &Specimen,
+    ip: &ImpactParams,
+    seed: u64,
+    mut observe: impl FnMut(&DemWorld),
+) -> Result<(ImpactResult, DemWorld), ImpactError> {
     // `impact_world` validates `ip`.
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let rot = uniform_rotation(&mut rng);
@@ -591,6 +603,7 @@ pub fn impact_with(
         skipped,
         ff_change,
         particle_steps,
+        broken_before: spec.sample.broken.len(),
     };
     finish(w, ret, &tally, ip, reason, &rot, seed)
 }
@@ -604,6 +617,8 @@ struct Tally {
     skipped: f64,
     ff_change: f64,
     particle_steps: u64,
+    /// Beams of the specimen broken before the impact (a residue's).
+    broken_before: usize,
 }
 
 /// Refuses a run whose kinetic energy exceeds twice the energy it holds (`held`) \[J\].
@@ -632,7 +647,7 @@ fn finish(
     reason: StopReason,
     rot: &Quat,
     seed: u64,
-) -> Result<ImpactResult, ImpactError> {
+) -> Result<(ImpactResult, DemWorld), ImpactError> {
     // The whole body: the simulated world, and what was retired from it.
     let (e, d, retirements, retired_particles, retired_encounters, retired_unwatched) =
         match ret.take() {
@@ -669,13 +684,13 @@ fn finish(
             ),
         });
     }
-    Ok(ImpactResult {
+    let result = ImpactResult {
         v0: ip.v0,
         m_1st: frag.m_1st(),
         m_2nd: frag.m_2nd(),
         n_fragments: frag.count(),
         fragments: frag.mass_fractions,
-        broken_beams: w.bonds.broken_count(),
+        broken_beams: w.bonds.broken_count() - t.broken_before,
         beams: w.bonds.len(),
         particles: w.particles.len(),
         energies: ImpactEnergies {
@@ -706,7 +721,8 @@ fn finish(
         retired_unwatched,
         orientation: [q.w, q.i, q.j, q.k],
         seed,
-    })
+    };
+    Ok((result, w))
 }
 
 /// [`impact_with`] without an observer.

@@ -117,5 +117,6 @@ pub fn lattice_sample(p: &LatticeParams) -> Sample {
         radii,
         beams,
         outer,
+        broken: Vec::new(),
     }
 }

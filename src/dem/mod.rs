@@ -19,6 +19,8 @@
 //!   [`fragments`]: connected components and their rigid-body kinematics; [`stop`]: the stop
 //!   criterion; [`flight`]: rigid free flight (look-ahead, fast-forward); [`retire`]: retiring
 //!   the fragments that have flown off; [`impact`]: the impact itself;
+//! * **sequences** — [`residue`]: the shape descriptors of a residue in its reference frame;
+//!   [`sequence`]: the residue hit again and again;
 //! * **studies** — [`phase_sweep`]: the single-impact phase diagram sweep; [`compress`]: the virtual
 //!   uniaxial compression test (calibration).
 
@@ -40,8 +42,10 @@ pub mod pack;
 pub mod params;
 pub mod particle;
 pub mod phase_sweep;
+pub mod residue;
 pub mod retire;
 pub mod sample;
+pub mod sequence;
 pub mod specimen;
 pub mod stop;
 pub mod timestep;

@@ -51,9 +51,82 @@ pub struct Sample {
     /// Whether each particle belongs to the initial outer layer (centre within one mean
     /// diameter of a face), for the intact surface `S0`.
     pub outer: Vec<bool>,
+    /// Indices into `beams` of the beams already broken (sorted, no repeats): a residue cut
+    /// out of a body hit before ([`Sample::residue`]) keeps its formerly bonded pairs, whose
+    /// contact overlap is measured from `min(r_i + r_j, l0)` (DESIGN.md §4.4), so the residue
+    /// at its reference positions holds no elastic energy. Empty for a packed sample (and
+    /// left out of its file).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub broken: Vec<u32>,
 }
 
 impl Sample {
+    /// The residue of this body (DESIGN.md §4.7): the particles `keep` (indices, ascending)
+    /// at their reference positions, with the beams between two kept particles, and of those
+    /// the ones broken in `broken` (one flag per beam of `self`, e.g. the state after an
+    /// impact) marked broken. Beams with an end outside `keep` are dropped; the outer-layer
+    /// flags travel with their particles. The order of particles and beams is kept, so the
+    /// beams stay sorted.
+    pub fn residue(&self, keep: &[u32], broken: &[bool]) -> Sample {
+        debug_assert!(keep.windows(2).all(|w| w[0] < w[1]));
+        debug_assert_eq!(broken.len(), self.beams.len());
+        let mut new_index = vec![u32::MAX; self.len()];
+        for (k, &i) in keep.iter().enumerate() {
+            new_index[i as usize] = k as u32;
+        }
+        let mut beams = Vec::new();
+        let mut now_broken = Vec::new();
+        for (b, &[i, j]) in self.beams.iter().enumerate() {
+            let (ni, nj) = (new_index[i as usize], new_index[j as usize]);
+            if ni != u32::MAX && nj != u32::MAX {
+                if broken[b] {
+                    now_broken.push(beams.len() as u32);
+                }
+                beams.push([ni, nj]);
+            }
+        }
+        let pick = |k: &u32| *k as usize;
+        Sample {
+            format_version: self.format_version,
+            seed: self.seed,
+            box_sides: self.box_sides,
+            density: self.density,
+            positions: keep.iter().map(|k| self.positions[pick(k)]).collect(),
+            radii: keep.iter().map(|k| self.radii[pick(k)]).collect(),
+            beams,
+            outer: keep.iter().map(|k| self.outer[pick(k)]).collect(),
+            broken: now_broken,
+        }
+    }
+
+    /// A 64-bit fingerprint of the body (every field, bit for bit: FNV-1a over the
+    /// little-endian bytes), as 16 hex digits: two runs made on different samples are told
+    /// apart even when their files have the same name.
+    pub fn fingerprint(&self) -> String {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut eat = |bytes: &[u8]| {
+            for &x in bytes {
+                h = (h ^ x as u64).wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        };
+        eat(&self.format_version.to_le_bytes());
+        eat(&self.seed.to_le_bytes());
+        eat(&self.density.to_le_bytes());
+        for v in self.box_sides.iter().chain(self.positions.iter().flatten()) {
+            eat(&v.to_le_bytes());
+        }
+        for v in &self.radii {
+            eat(&v.to_le_bytes());
+        }
+        for v in self.beams.iter().flatten().chain(&self.broken) {
+            eat(&v.to_le_bytes());
+        }
+        for &o in &self.outer {
+            eat(&[o as u8]);
+        }
+        format!("{h:016x}")
+    }
+
     /// Number of particles.
     pub fn len(&self) -> usize {
         self.positions.len()
@@ -276,6 +349,25 @@ impl Sample {
                 }
             }
             prev = Some(*e);
+        }
+        let nb = self.beams.len();
+        for (k, w) in self.broken.windows(2).enumerate() {
+            if w[0] >= w[1] {
+                return Err(invalid(
+                    format!("broken[{}]", k + 1),
+                    w[1],
+                    "broken beams must be sorted and without repeats",
+                ));
+            }
+        }
+        if let Some(&last) = self.broken.last() {
+            if last as usize >= nb {
+                return Err(invalid(
+                    format!("broken[{}]", self.broken.len() - 1),
+                    last,
+                    &format!("must be a beam index < {nb}"),
+                ));
+            }
         }
         self.check_overlaps()?;
         for (b, &[i, j]) in self.beams.iter().enumerate() {

@@ -78,6 +78,26 @@ impl<'a> Specimen<'a> {
         })
     }
 
+    /// The specimen of a residue cut out of this one's sample ([`Sample::residue`]: a subset
+    /// of its particles at their reference positions and of its beams), estimating nothing
+    /// again: removing particles and beams cannot raise `λ_max` of `M⁻¹K` (the residue's
+    /// matrix is a principal submatrix of the symmetrised `M^{-1/2} K M^{-1/2}` with a
+    /// positive semi-definite part taken away: Cauchy interlacing and Weyl), so this
+    /// critical step and step stay safe, and no pair of the residue overlaps more than the
+    /// whole body's.
+    pub fn part<'b>(&self, sample: &'b Sample) -> Specimen<'b>
+    where
+        'a: 'b,
+    {
+        Specimen {
+            sample,
+            dem: self.dem,
+            critical: self.critical,
+            dt: self.dt,
+            overlap0: self.overlap0,
+        }
+    }
+
     /// A world at rest in the sample's configuration, with the estimate reused.
     pub fn world(&self) -> Result<DemWorld, DemError> {
         DemWorld::from_sample_with_critical(self.sample, self.dem, self.critical)

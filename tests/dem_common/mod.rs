@@ -80,5 +80,6 @@ pub fn spheres(positions: &[[f64; 3]], radii: &[f64]) -> Sample {
         radii: radii.to_vec(),
         beams: Vec::new(),
         outer: vec![false; positions.len()],
+        broken: Vec::new(),
     }
 }

@@ -349,6 +349,7 @@ pub fn pack_sample(params: &PackParams) -> Result<(Sample, SampleReport), PackEr
         radii: packing.radii,
         beams: beam_list,
         outer,
+        broken: Vec::new(),
     };
     Ok((
         sample,

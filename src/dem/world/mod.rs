@@ -229,7 +229,10 @@ impl DemWorld {
         })?;
         let pos: Vec<Vec3> = (0..sample.len()).map(|i| sample.position(i)).collect();
         let particles = ParticleSet::new(&pos, &sample.radii, sample.density);
-        let bonds = BondSet::new(&sample.beams, &particles, &params.beam);
+        let mut bonds = BondSet::new(&sample.beams, &particles, &params.beam);
+        for &b in &sample.broken {
+            bonds.break_bond(BondId(b), 0);
+        }
         let beam_mat = BeamMaterial::new(&params.beam);
         let critical = if known.is_some() {
             known

@@ -1,0 +1,332 @@
+//! `attrition dem sequence`: one impact sequence (DESIGN.md §4.7): the body hit again and again
+//! at `--v0`, its largest fragment carried on as the residue
+//! ([`attrition::dem::sequence`]).
+//!
+//! Writes, once the sequence has ended:
+//!
+//! * `DIR/sequence.csv` — one row per impact (impact 0 = the initial body), columns
+//!   `v0,sample,impact,m_r,mu,c_over_a,b_over_a,R,S_over_S0,n_fragments,broken_beams` then
+//!   `a,b,c` \[m\], `c_over_a_pca,b_over_a_pca` (principal-axis reading), `particles`,
+//!   `beams_intact`, `m_1st` (the impact's largest fragment over the body it hit), `steps`;
+//! * `DIR/timing.csv` — `impact,particles,steps,particle_steps,fast_forward_time,wall_s` (kept
+//!   apart: it depends on the machine, the rows do not);
+//! * `DIR/sequence_summary.json` — why it ended, the final descriptors, `μ*` by the intact
+//!   surface (the first `μ` with `S/S0 = 0`), the step, wall time and impacts per hour;
+//! * `DIR/sequence.png` — `m_r`, `c/a`, `b/a`, `R`, `S/S0` against impact number and against `μ`;
+//! * `DIR/params.toml` — the resolved parameters, seed, sample fingerprint and step;
+//! * with `--vtk`, the residue after every impact in its reference configuration
+//!   (`DIR/vtk/residue_NNNN.vtk`, `DIR/vtk/residue_beams_NNNN.vtk`, intact beams only).
+
+use super::dem_impact::{cpu_seconds, SampleSource};
+use anyhow::{Context, Result};
+use attrition::dem::impact::ImpactParams;
+use attrition::dem::params::DemParams;
+use attrition::dem::sample::Sample;
+use attrition::dem::sequence::{run_sequence, SequenceEnd, SequenceParams, SequenceRow};
+use attrition::dem::specimen::{Specimen, TimeStep};
+use attrition::io::plot::{Figure, Mark, Panel, Series};
+use attrition::io::vtk::{write_vtk_beams, write_vtk_particles, VtkBeams, VtkParticles};
+use attrition::io::{write_csv, write_json, write_toml, OutLock, OutputError};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Options of `attrition dem sequence`.
+#[derive(Debug, Args)]
+pub struct SequenceArgs {
+    #[command(flatten)]
+    pub source: SampleSource,
+    /// Impact speed of every impact [m/s], > 0 (the abrasion phase lies between the onset of
+    /// damage v_a and v_c ≈ 0.22 v_f, about 15–40 m/s for the default solid).
+    #[arg(long, allow_hyphen_values = true)]
+    pub v0: f64,
+    /// Seed of the orientations (impact k is drawn from a seed derived from it and k).
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
+    pub seed: u64,
+    /// Largest number of impacts N_max, >= 1; the sequence ends earlier when the residue is a
+    /// single particle (destroyed).
+    #[arg(long, default_value_t = SequenceParams::default().impacts as i64, allow_hyphen_values = true)]
+    pub impacts: i64,
+    /// Safety cap on the steps of one impact (reaching it is an error).
+    #[arg(long, default_value_t = ImpactParams::default().max_steps)]
+    pub max_steps: u64,
+    /// Write the residue after every impact (reference configuration) as ParaView files
+    /// DIR/vtk/residue_NNNN.vtk and residue_beams_NNNN.vtk.
+    #[arg(long)]
+    pub vtk: bool,
+    /// Worker threads (0 = one per core). Results do not depend on it.
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// Output directory (created if missing).
+    #[arg(long, default_value = "out/dem_sequence")]
+    pub out: PathBuf,
+}
+
+/// The resolved parameters of a sequence or a sweep of them (`params.toml`).
+#[derive(Debug, Serialize, Deserialize, PartialEq)]
+pub struct Resolved {
+    /// Master seed.
+    pub seed: u64,
+    /// Where the sample came from.
+    pub sample: String,
+    /// Its fingerprint ([`Sample::fingerprint`]).
+    pub sample_fingerprint: String,
+    /// Particles of the sample.
+    pub particles: usize,
+    /// The sequence settings.
+    pub sequence: SequenceParams,
+    /// The impact settings (`v0` is the sequence's; a sweep lists its speeds apart).
+    pub impact: ImpactParams,
+    /// The DEM parameters.
+    pub dem: DemParams,
+    /// The step that ran.
+    pub step: TimeStep,
+}
+
+/// `sequence_summary.json`.
+#[derive(Debug, Serialize)]
+struct Summary {
+    v0: f64,
+    seed: u64,
+    end: SequenceEnd,
+    impacts: usize,
+    impacts_planned: usize,
+    particles_initial: usize,
+    final_row: SequenceRow,
+    /// `μ` of the first row with `S/S0 = 0` (μ* by the intact surface), if reached.
+    mu_star_intact: Option<f64>,
+    mean_steps_per_impact: f64,
+    dt: f64,
+    wall_seconds: f64,
+    cpu_seconds: Option<f64>,
+    impacts_per_hour: f64,
+    threads: usize,
+    sample: String,
+}
+
+/// `μ` of the first row whose residue has no particle of the initial outer layer left.
+pub fn mu_star_intact(rows: &[SequenceRow]) -> Option<f64> {
+    rows.iter().find(|r| r.s_over_s0 == 0.0).map(|r| r.mu)
+}
+
+/// The `--impacts` flag as a validated setting.
+pub fn sequence_params(impacts: i64) -> Result<SequenceParams> {
+    let sp = SequenceParams {
+        impacts: usize::try_from(impacts).unwrap_or(0),
+    };
+    sp.validate().map_err(|e| {
+        anyhow::anyhow!(attrition::error::InputError {
+            value: impacts.to_string(),
+            ..e
+        })
+    })?;
+    Ok(sp)
+}
+
+/// A progress bar of `n` impacts.
+pub fn impact_bar(n: u64, what: &str) -> ProgressBar {
+    let pb = ProgressBar::new(n);
+    pb.set_style(
+        ProgressStyle::with_template(&format!(
+            "{what} [{{bar:30}}] {{pos}}/{{len}} impacts, elapsed {{elapsed}} ETA {{eta}}"
+        ))
+        .expect("a valid template")
+        .progress_chars("=> "),
+    );
+    pb
+}
+
+/// Runs `attrition dem sequence`.
+pub fn run(a: &SequenceArgs) -> Result<()> {
+    let sp = sequence_params(a.impacts)?;
+    let ip = ImpactParams {
+        v0: a.v0,
+        max_steps: a.max_steps,
+        ..ImpactParams::default()
+    };
+    ip.validate().map_err(super::flag_error::<SequenceArgs>)?;
+    let dem = a.source.dem_params()?;
+    a.source.check()?;
+    super::configure_threads(a.threads)?;
+    let _lock = OutLock::acquire(&a.out)?;
+    let (sample, desc) = a.source.load()?;
+    let spec = Specimen::new(&sample, &dem)?;
+    let resolved = Resolved {
+        seed: a.seed,
+        sample: desc.clone(),
+        sample_fingerprint: sample.fingerprint(),
+        particles: sample.len(),
+        sequence: sp.clone(),
+        impact: ip.clone(),
+        dem: dem.clone(),
+        step: spec.time_step(),
+    };
+    let t0 = std::time::Instant::now();
+    let c0 = cpu_seconds();
+    let pb = impact_bar(sp.impacts as u64, &format!("v0 = {} m/s", a.v0));
+    let vtk_dir = a.out.join("vtk");
+    let mut vtk_err: Option<OutputError> = None;
+    let result = run_sequence(&spec, &ip, &sp, 0, a.seed, |row, residue| {
+        if row.impact > 0 {
+            pb.inc(1);
+            pb.set_message(format!("m_r = {:.4}", row.m_r));
+        }
+        if a.vtk && vtk_err.is_none() {
+            vtk_err = write_residue(&vtk_dir, row.impact, residue).err();
+        }
+    })
+    .context("the sequence failed; nothing was written but the VTK frames so far")?;
+    pb.finish_and_clear();
+    if let Some(e) = vtk_err {
+        return Err(e.into());
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    let rows = &result.rows;
+    let n = result.costs.len();
+    let summary = Summary {
+        v0: a.v0,
+        seed: a.seed,
+        end: result.end,
+        impacts: n,
+        impacts_planned: sp.impacts,
+        particles_initial: sample.len(),
+        final_row: *rows.last().expect("impact 0 is always recorded"),
+        mu_star_intact: mu_star_intact(rows),
+        mean_steps_per_impact: result.costs.iter().map(|c| c.steps as f64).sum::<f64>()
+            / n.max(1) as f64,
+        dt: spec.dt,
+        wall_seconds: wall,
+        cpu_seconds: cpu_seconds().zip(c0).map(|(b, a)| b - a),
+        impacts_per_hour: n as f64 * 3600.0 / wall.max(1e-9),
+        threads: rayon::current_num_threads(),
+        sample: desc,
+    };
+    write_csv(&a.out.join("sequence.csv"), rows)?;
+    write_csv(&a.out.join("timing.csv"), &result.costs)?;
+    write_json(&a.out.join("sequence_summary.json"), &summary)?;
+    write_toml(&a.out.join("params.toml"), &resolved)?;
+    plot_sequences(
+        rows,
+        &format!("N = {}, v0 = {} m/s", sample.len(), a.v0),
+        &a.out.join("sequence.png"),
+    )?;
+    let f = &summary.final_row;
+    println!(
+        "{} impacts at v0 = {} m/s ({:?}): m_r = {:.4}, c/a = {:.3}, b/a = {:.3}, R = {:.3}, \
+         S/S0 = {:.3}; μ* (S/S0 = 0) = {}; {:.1} s, {:.0} impacts/h; wrote {}",
+        n,
+        a.v0,
+        result.end,
+        f.m_r,
+        f.c_over_a,
+        f.b_over_a,
+        f.r,
+        f.s_over_s0,
+        summary
+            .mu_star_intact
+            .map_or("not reached".into(), |m| format!("{m:.3}")),
+        wall,
+        summary.impacts_per_hour,
+        a.out.display()
+    );
+    Ok(())
+}
+
+/// The residue in its reference configuration as ParaView files.
+fn write_residue(dir: &Path, impact: u32, s: &Sample) -> Result<(), OutputError> {
+    let zeros = vec![[0.0; 3]; s.len()];
+    let ids = vec![0u32; s.len()];
+    write_vtk_particles(
+        &dir.join(format!("residue_{impact:04}.vtk")),
+        &VtkParticles {
+            positions: &s.positions,
+            radii: &s.radii,
+            velocities: &zeros,
+            fragment_id: &ids,
+            outer_layer: &s.outer,
+        },
+    )?;
+    let mut broken = vec![false; s.beams.len()];
+    for &b in &s.broken {
+        broken[b as usize] = true;
+    }
+    let intact: Vec<[u32; 2]> = s
+        .beams
+        .iter()
+        .zip(&broken)
+        .filter(|(_, b)| !**b)
+        .map(|(p, _)| *p)
+        .collect();
+    write_vtk_beams(
+        &dir.join(format!("residue_beams_{impact:04}.vtk")),
+        &VtkBeams {
+            positions: &s.positions,
+            beams: &intact,
+            load_ratio: &vec![0.0; intact.len()],
+        },
+    )
+}
+
+/// `sequence.png`: `m_r`, `c/a`, `b/a`, `R`, `S/S0` of every sequence in `rows` (one colour per
+/// speed) against the impact number and against `μ`.
+pub fn plot_sequences(rows: &[SequenceRow], title: &str, path: &Path) -> Result<()> {
+    let mut speeds: Vec<f64> = rows.iter().map(|r| r.v0).collect();
+    speeds.sort_by(f64::total_cmp);
+    speeds.dedup();
+    type Get = fn(&SequenceRow) -> f64;
+    let quantities: [(&str, Get); 5] = [
+        ("m_r", |r| r.m_r),
+        ("c/a", |r| r.c_over_a),
+        ("b/a", |r| r.b_over_a),
+        ("R", |r| r.r),
+        ("S/S0", |r| r.s_over_s0),
+    ];
+    let curves = |x: fn(&SequenceRow) -> f64, y: Get| -> Vec<Series> {
+        let mut out = Vec::new();
+        for (k, &v0) in speeds.iter().enumerate() {
+            let mut samples: Vec<u32> = rows
+                .iter()
+                .filter(|r| r.v0 == v0)
+                .map(|r| r.sample)
+                .collect();
+            samples.sort_unstable();
+            samples.dedup();
+            for (j, &s) in samples.iter().enumerate() {
+                let pts = rows
+                    .iter()
+                    .filter(|r| r.v0 == v0 && r.sample == s)
+                    .map(|r| (x(r), y(r)))
+                    .collect();
+                let label = if j == 0 {
+                    format!("v0 = {v0} m/s")
+                } else {
+                    String::new()
+                };
+                out.push(Series::line(label, pts, k).with_mark(Mark::Line));
+            }
+        }
+        out
+    };
+    let mut panels = Vec::new();
+    for (name, y) in quantities {
+        panels.push(Panel {
+            title: format!("{title}: {name} against impacts"),
+            x_label: "impact number N".into(),
+            y_label: name.into(),
+            series: curves(|r| r.impact as f64, y),
+            ..Panel::default()
+        });
+    }
+    for (name, y) in quantities.into_iter().skip(1) {
+        panels.push(Panel {
+            title: format!("{name} against μ"),
+            x_label: "relative abraded mass μ = 1 − m_r".into(),
+            y_label: name.into(),
+            series: curves(|r| r.mu, y),
+            ..Panel::default()
+        });
+    }
+    Figure::new(panels, 3).write_png(path)?;
+    Ok(())
+}

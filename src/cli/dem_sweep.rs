@@ -1,0 +1,387 @@
+//! `attrition dem sweep`: impact sequences over a list of speeds × `K` sequences per speed
+//! (DESIGN.md §4.7–4.8), the data of the scaling laws (`attrition analyze`).
+//!
+//! A resumable, shardable sweep ([`attrition::sweep`]): sequence `s` at speed `v0` is one task
+//! (`DIR/tasks/v0_<v0>_s<s>.json`, written atomically when it ends), its seed derived from the
+//! master `--seed` and the task's index, so every sequence is the same whatever the thread
+//! count, the shard split or the order tasks run in. A killed sweep loses only the sequences
+//! in flight; rerunning the same command resumes, rerunning without `--shard` into the
+//! directory of finished shards merges. A directory made with other parameters or another
+//! sample is refused, naming what differs. When every task is there it writes
+//!
+//! * `DIR/sequences.csv` — every row of every sequence (the columns of `sequence.csv`), by
+//!   speed, then sequence, then impact;
+//! * `DIR/timing.csv` — `v0,sample,impact,particles,steps,particle_steps,fast_forward_time,wall_s`;
+//! * `DIR/sweep_summary.json` — per speed: sequences, how many were destroyed, mean final
+//!   `m_r`, `c/a`, `b/a`, mean steps and wall time per impact; in all: impacts, wall time,
+//!   impacts per hour;
+//! * `DIR/sequences.png` — every sequence, one colour per speed;
+//! * `DIR/params.toml` — the resolved parameters and the speeds.
+
+use super::dem_impact::{cpu_seconds, SampleSource};
+use super::dem_sequence::{impact_bar, plot_sequences, sequence_params, Resolved};
+use anyhow::{Context, Result};
+use attrition::dem::impact::ImpactParams;
+use attrition::dem::sequence::{run_sequence, SequenceEnd, SequenceResult, SequenceRow};
+use attrition::dem::specimen::Specimen;
+use attrition::error::InputError;
+use attrition::io::{write_csv, write_json, write_toml, OutLock};
+use attrition::sweep::{self, Shard, Task};
+use clap::Args;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Options of `attrition dem sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub source: SampleSource,
+    /// Impact speeds as a list A,B,… [m/s], each > 0; instead of --v0-min/--v0-max/--velocities.
+    #[arg(long, value_name = "A,B,…", conflicts_with_all = ["v0_min", "v0_max", "velocities"])]
+    pub v0: Option<String>,
+    /// Smallest speed of a log-spaced range [m/s], > 0.
+    #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]
+    pub v0_min: f64,
+    /// Largest speed of the range [m/s], > --v0-min.
+    #[arg(long, default_value_t = 100.0, allow_hyphen_values = true)]
+    pub v0_max: f64,
+    /// Number of log-spaced speeds, >= 2 (or 1 with --v0-min = --v0-max).
+    #[arg(long, default_value_t = 5, allow_hyphen_values = true)]
+    pub velocities: i64,
+    /// Sequences per speed K (independent orientation streams of the sample), >= 1.
+    #[arg(long, default_value_t = 4, allow_hyphen_values = true)]
+    pub samples: i64,
+    /// Largest number of impacts per sequence N_max, >= 1.
+    #[arg(long, default_value_t = 400, allow_hyphen_values = true)]
+    pub impacts: i64,
+    /// Master seed: sequence s at speed k is drawn from a seed derived from it and the task index.
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
+    pub seed: u64,
+    /// Safety cap on the steps of one impact (reaching it is an error).
+    #[arg(long, default_value_t = ImpactParams::default().max_steps)]
+    pub max_steps: u64,
+    /// Worker threads (0 = one per core); sequences run in parallel. Results do not depend on it.
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// Run only the tasks i mod n (cluster job array); merge by rerunning without --shard.
+    #[arg(long, default_value = "0/1")]
+    pub shard: String,
+    /// Output directory (created if missing); rerunning into it resumes.
+    #[arg(long, default_value = "out/dem_sweep")]
+    pub out: PathBuf,
+}
+
+/// The parameter record of a sweep: a sequence's, plus the speeds and sequences per speed.
+#[derive(Debug, Serialize, Deserialize, PartialEq)]
+struct SweepResolved {
+    speeds: Vec<f64>,
+    samples: usize,
+    #[serde(flatten)]
+    base: Resolved,
+}
+
+struct SeqTask {
+    v0: f64,
+    s: u32,
+}
+
+impl Task for SeqTask {
+    fn key(&self) -> String {
+        format!("v0_{:.6e}_s{:03}", self.v0, self.s)
+    }
+}
+
+/// Per-speed lines of `sweep_summary.json`.
+#[derive(Debug, Serialize)]
+struct SpeedSummary {
+    v0: f64,
+    sequences: usize,
+    destroyed: usize,
+    mean_impacts: f64,
+    mean_final_m_r: f64,
+    mean_final_c_over_a: f64,
+    mean_final_b_over_a: f64,
+    mean_steps_per_impact: f64,
+    mean_wall_per_impact_s: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct Summary {
+    speeds: Vec<SpeedSummary>,
+    sequences: usize,
+    impacts: usize,
+    particles: usize,
+    dt: f64,
+    /// Wall time of the sequences run by this invocation (resumed ones excluded) \[s\].
+    wall_seconds: f64,
+    cpu_seconds: Option<f64>,
+    impacts_run: u64,
+    impacts_per_hour: Option<f64>,
+    threads: usize,
+    sample: String,
+}
+
+/// One row of `timing.csv`.
+#[derive(Debug, Serialize)]
+struct TimingRow {
+    v0: f64,
+    sample: u32,
+    impact: u32,
+    particles: u32,
+    steps: u64,
+    particle_steps: u64,
+    fast_forward_time: f64,
+    wall_s: f64,
+}
+
+/// The speeds the flags ask for, validated.
+fn speeds(a: &SweepArgs) -> Result<Vec<f64>, InputError> {
+    if let Some(list) = &a.v0 {
+        let v: Vec<f64> = list
+            .split(',')
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+            .map(|s| {
+                s.parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite() && *v > 0.0)
+                    .ok_or_else(|| {
+                        InputError::new("--v0", s, "every speed must be a finite number > 0 [m/s]")
+                    })
+            })
+            .collect::<Result<_, _>>()?;
+        if v.is_empty() {
+            return Err(InputError::new(
+                "--v0",
+                format!("'{list}'"),
+                "give at least one speed, e.g. --v0 20,30,40",
+            ));
+        }
+        let mut sorted = v.clone();
+        sorted.sort_by(f64::total_cmp);
+        sorted.dedup();
+        if sorted.len() != v.len() {
+            return Err(InputError::new("--v0", list, "every speed at most once"));
+        }
+        return Ok(v);
+    }
+    if !(a.v0_min.is_finite() && a.v0_min > 0.0) {
+        return Err(InputError::new(
+            "--v0-min",
+            a.v0_min,
+            "must be a finite speed > 0 [m/s]",
+        ));
+    }
+    if a.velocities == 1 && a.v0_max == a.v0_min {
+        return Ok(vec![a.v0_min]);
+    }
+    if !(a.v0_max.is_finite() && a.v0_max > a.v0_min) {
+        return Err(InputError::new(
+            "--v0-max",
+            a.v0_max,
+            format!("must be finite and > --v0-min = {}", a.v0_min),
+        ));
+    }
+    if a.velocities < 2 {
+        return Err(InputError::new(
+            "--velocities",
+            a.velocities,
+            "must be >= 2 log-spaced speeds (or use --v0 A,B,…)",
+        ));
+    }
+    let n = a.velocities as usize;
+    Ok((0..n)
+        .map(|k| a.v0_min * (a.v0_max / a.v0_min).powf(k as f64 / (n - 1) as f64))
+        .collect())
+}
+
+/// Runs `attrition dem sweep`.
+pub fn run(a: &SweepArgs) -> Result<()> {
+    let speeds = speeds(a)?;
+    if a.samples < 1 {
+        return Err(
+            InputError::new("--samples", a.samples, "must be >= 1 sequence per speed").into(),
+        );
+    }
+    let samples = a.samples as usize;
+    let sp = sequence_params(a.impacts)?;
+    let shard: Shard = a.shard.parse()?;
+    let ip = ImpactParams {
+        max_steps: a.max_steps,
+        ..ImpactParams::default()
+    };
+    for &v0 in &speeds {
+        ImpactParams { v0, ..ip.clone() }
+            .validate()
+            .map_err(super::flag_error::<SweepArgs>)?;
+    }
+    let dem = a.source.dem_params()?;
+    a.source.check()?;
+    super::configure_threads(a.threads)?;
+    let _lock = OutLock::acquire_shard(&a.out, shard.part, shard.count)?;
+    let (sample, desc) = a.source.load()?;
+    let spec = Specimen::new(&sample, &dem)?;
+    let resolved = SweepResolved {
+        speeds: speeds.clone(),
+        samples,
+        base: Resolved {
+            seed: a.seed,
+            sample: desc.clone(),
+            sample_fingerprint: sample.fingerprint(),
+            particles: sample.len(),
+            sequence: sp.clone(),
+            impact: ip.clone(),
+            dem: dem.clone(),
+            step: spec.time_step(),
+        },
+    };
+    super::check_resume(&a.out, "sweep", &resolved)?;
+    write_toml(&a.out.join("params.toml"), &resolved)?;
+
+    let tasks: Vec<SeqTask> = speeds
+        .iter()
+        .flat_map(|&v0| (0..samples as u32).map(move |s| SeqTask { v0, s }))
+        .collect();
+    let todo = (0..tasks.len())
+        .filter(|&i| shard.owns(i) && !sweep::task_path(&a.out, &tasks[i].key()).exists())
+        .count();
+    let pb = impact_bar((todo * sp.impacts) as u64, "sequences");
+    let impacts_run = AtomicU64::new(0);
+    let t0 = std::time::Instant::now();
+    let c0 = cpu_seconds();
+    let info = sweep::run(
+        &a.out,
+        &tasks,
+        a.seed,
+        shard,
+        |_, t, seed| {
+            let ip = ImpactParams {
+                v0: t.v0,
+                ..ip.clone()
+            };
+            let r = run_sequence(&spec, &ip, &sp, t.s, seed, |row, _| {
+                if row.impact > 0 {
+                    pb.inc(1);
+                    impacts_run.fetch_add(1, Ordering::Relaxed);
+                }
+            })?;
+            // A destroyed sequence plans no more impacts.
+            pb.inc((sp.impacts - r.costs.len()) as u64);
+            Ok::<_, attrition::dem::sequence::SequenceError>(r)
+        },
+        |_| {},
+    )
+    .context("the sweep stopped; finished sequences are kept in DIR/tasks and a rerun resumes")?;
+    pb.finish_and_clear();
+    let wall = t0.elapsed().as_secs_f64();
+    let all: Vec<Option<SequenceResult>> = sweep::collect(&a.out, &tasks)?;
+    let missing = all.iter().filter(|r| r.is_none()).count();
+    if missing > 0 {
+        println!(
+            "shard {}/{}: {} sequences run, {} resumed; {missing} of {} sequences belong to other \
+             shards or are missing: rerun without --shard into {} to merge",
+            shard.part,
+            shard.count,
+            info.ran,
+            info.resumed,
+            tasks.len(),
+            a.out.display()
+        );
+        return Ok(());
+    }
+    let results: Vec<SequenceResult> = all.into_iter().flatten().collect();
+    let rows: Vec<SequenceRow> = results
+        .iter()
+        .flat_map(|r| r.rows.iter().copied())
+        .collect();
+    let timing: Vec<TimingRow> = results
+        .iter()
+        .flat_map(|r| {
+            r.costs.iter().map(move |c| TimingRow {
+                v0: r.v0,
+                sample: r.sample,
+                impact: c.impact,
+                particles: c.particles,
+                steps: c.steps,
+                particle_steps: c.particle_steps,
+                fast_forward_time: c.fast_forward_time,
+                wall_s: c.wall_s,
+            })
+        })
+        .collect();
+    let n_run = impacts_run.load(Ordering::Relaxed);
+    let summary = Summary {
+        speeds: speeds
+            .iter()
+            .map(|&v0| speed_summary(v0, &results))
+            .collect(),
+        sequences: results.len(),
+        impacts: timing.len(),
+        particles: sample.len(),
+        dt: spec.dt,
+        wall_seconds: wall,
+        cpu_seconds: cpu_seconds().zip(c0).map(|(b, a)| b - a),
+        impacts_run: n_run,
+        impacts_per_hour: (n_run > 0).then(|| n_run as f64 * 3600.0 / wall.max(1e-9)),
+        threads: rayon::current_num_threads(),
+        sample: desc,
+    };
+    write_csv(&a.out.join("sequences.csv"), &rows)?;
+    write_csv(&a.out.join("timing.csv"), &timing)?;
+    write_json(&a.out.join("sweep_summary.json"), &summary)?;
+    plot_sequences(
+        &rows,
+        &format!("N = {}", sample.len()),
+        &a.out.join("sequences.png"),
+    )?;
+    for s in &summary.speeds {
+        println!(
+            "v0 = {:>7.2} m/s: {} sequences ({} destroyed), mean {:.0} impacts, final m_r = {:.4}, c/a = {:.3}, b/a = {:.3}, {:.2} s/impact",
+            s.v0, s.sequences, s.destroyed, s.mean_impacts, s.mean_final_m_r, s.mean_final_c_over_a, s.mean_final_b_over_a, s.mean_wall_per_impact_s
+        );
+    }
+    println!(
+        "{} sequences, {} impacts ({} run now in {:.0} s); wrote {}",
+        summary.sequences,
+        summary.impacts,
+        n_run,
+        wall,
+        a.out.display()
+    );
+    Ok(())
+}
+
+fn speed_summary(v0: f64, results: &[SequenceResult]) -> SpeedSummary {
+    let rs: Vec<&SequenceResult> = results.iter().filter(|r| r.v0 == v0).collect();
+    let n = rs.len().max(1) as f64;
+    let last = |f: fn(&SequenceRow) -> f64| {
+        rs.iter()
+            .map(|r| f(r.rows.last().expect("impact 0")))
+            .sum::<f64>()
+            / n
+    };
+    let impacts: usize = rs.iter().map(|r| r.costs.len()).sum();
+    let steps: u64 = rs
+        .iter()
+        .flat_map(|r| r.costs.iter().map(|c| c.steps))
+        .sum();
+    let wall: f64 = rs
+        .iter()
+        .flat_map(|r| r.costs.iter().map(|c| c.wall_s))
+        .sum();
+    SpeedSummary {
+        v0,
+        sequences: rs.len(),
+        destroyed: rs
+            .iter()
+            .filter(|r| r.end == SequenceEnd::Destroyed)
+            .count(),
+        mean_impacts: impacts as f64 / n,
+        mean_final_m_r: last(|r| r.m_r),
+        mean_final_c_over_a: last(|r| r.c_over_a),
+        mean_final_b_over_a: last(|r| r.b_over_a),
+        mean_steps_per_impact: steps as f64 / impacts.max(1) as f64,
+        mean_wall_per_impact_s: wall / impacts.max(1) as f64,
+    }
+}
