@@ -1,6 +1,7 @@
 //! Raw flags → validated run plans → models → files. The only place that knows about files,
 //! flags and exit codes; the library below it only returns series.
 
+mod analyze;
 mod csf;
 mod dem;
 mod dem_compress;
@@ -44,6 +45,11 @@ enum Command {
     /// Bonded-particle DEM: `dem pack` makes a sample (spheres + beams), `dem check` reads one,
     /// `dem compress` runs the calibration test.
     Dem(dem::DemArgs),
+    /// The scaling laws of a `dem sweep` of impact sequences: asymptotic residual mass
+    /// m_r^a(v0), v_c and β (m_r^a = A (v_c − v0)^β), the collapse exponents α (mass, N v0^α)
+    /// and γ (c/a, b/a), saturated axis ratios, with bootstrap errors; writes scaling.json,
+    /// mass_curves.csv, scaling_mass.png, scaling_asymptote.png, scaling_shape.png.
+    Analyze(analyze::AnalyzeArgs),
 }
 
 /// Options of `attrition run`.
@@ -257,6 +263,7 @@ pub fn run() -> Result<()> {
         Command::Csf(a) => csf::run(&a),
         Command::Gcf(a) => gcf::run(&a),
         Command::Dem(a) => dem::run(&a),
+        Command::Analyze(a) => analyze::run(&a),
     }
 }
 

@@ -1,0 +1,584 @@
+//! The scaling laws of impact sequences (DESIGN.md §5; Pál, Domokos, Kun 2021,
+//! `paper.toml [scaling]`), from the rows of a sweep of sequences ([`SequenceRow`]).
+//!
+//! * **Mean curves.** `⟨m_r⟩(N)` per speed: the mean over its sequences at every impact
+//!   number `N = 0 … N_max`; a destroyed sequence keeps its last residual mass (one particle)
+//!   from then on. The shape curves `⟨c/a⟩(N)`, `⟨b/a⟩(N)` average the sequences still alive.
+//! * **Asymptotic residual mass** ([`fit_asymptote`]): least squares of
+//!   `m_r = m_a + (1 − m_a) e^{−N/N_c}` on `⟨m_r⟩(N)`; for a fixed `N_c` the best `m_a ∈ [0, 1]`
+//!   is linear, so only `ln N_c` is searched (a scan of 200 values in `[ln 0.1, ln 10⁵]`, then
+//!   golden section). `m_a` is an extrapolation unless the sequence is several `N_c` long:
+//!   [`Asymptote::reached`] says whether `N_max ≥ 3 N_c`.
+//! * **`v_c`, `β`** ([`fit_critical`]): `m_a = A (v_c − v0)^β` on the speeds with
+//!   `m_a > M_FLOOR`; for a fixed `v_c`, `ln m_a` is linear in `ln(v_c − v0)`, so only `v_c` is
+//!   searched, between the fastest speed used and the first slower-than-floor speed above it
+//!   (else twice the fastest).
+//! * **Collapse exponents** ([`best_collapse`]): the exponent `α` that makes the curves
+//!   `y(N, v0)` of all speeds one curve of `x = N (v0/v_ref)^α`. The dispersion `D(α)` is the
+//!   mean square difference between every point of every curve and every other curve
+//!   interpolated (linearly in `ln x`) at its `x`, over the overlapping ranges only; an `α` at
+//!   which the curves overlap on less than a quarter of the points they share at `α = 0` is
+//!   not considered (curves pushed apart have no dispersion to measure). `D` is scanned on a
+//!   grid and refined by golden section; a `D` that varies by less than 5 % over the range
+//!   determines nothing (`None`). For the mass, the curves are the normalised
+//!   `(⟨m_r⟩ − m_a)/(1 − m_a)` (so that the abrasion phase's plateau does not hide the
+//!   collapse); `α` also follows from the lifetimes, `N_c ∝ v0^{−α}` ([`lifetime_exponent`]).
+//!   For the shape (`γ`), the curves are `⟨c/a⟩` and `⟨b/a⟩` of the abrasion-phase speeds,
+//!   both in one dispersion.
+//! * **Errors**: bootstrap over sequences (resampled with replacement within every speed).
+
+use super::golden::golden_section;
+use super::phase_diagram::{std_dev, Estimate};
+use crate::dem::sequence::SequenceRow;
+use rand::{RngExt, SeedableRng};
+use serde::{Deserialize, Serialize};
+
+/// Asymptotic residual masses at or below this are too close to destruction to enter the
+/// power-law fit of `v_c` (their logarithm would dominate it).
+pub const M_FLOOR: f64 = 0.02;
+
+/// An asymptotic residual mass at or below this is a destroyed body (a 2,000-particle body's
+/// single particle is 5e-4): `v_c` is at or below the slowest speed that gives it.
+pub const M_ZERO: f64 = 1e-3;
+
+/// The sequences of one speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedGroup {
+    /// Impact speed \[m/s\].
+    pub v0: f64,
+    /// Its sequences, each in impact order (impact 0 first).
+    pub sequences: Vec<Vec<SequenceRow>>,
+}
+
+/// Groups rows by speed (ascending) and sequence (ascending sample index).
+pub fn group(rows: &[SequenceRow]) -> Vec<SpeedGroup> {
+    let mut speeds: Vec<f64> = rows.iter().map(|r| r.v0).collect();
+    speeds.sort_by(f64::total_cmp);
+    speeds.dedup();
+    speeds
+        .into_iter()
+        .map(|v0| {
+            let mut samples: Vec<u32> = rows
+                .iter()
+                .filter(|r| r.v0 == v0)
+                .map(|r| r.sample)
+                .collect();
+            samples.sort_unstable();
+            samples.dedup();
+            let sequences = samples
+                .iter()
+                .map(|&s| {
+                    let mut seq: Vec<SequenceRow> = rows
+                        .iter()
+                        .filter(|r| r.v0 == v0 && r.sample == s)
+                        .copied()
+                        .collect();
+                    seq.sort_by_key(|r| r.impact);
+                    seq
+                })
+                .collect();
+            SpeedGroup { v0, sequences }
+        })
+        .collect()
+}
+
+/// A curve `(N, y)` of one speed.
+pub type Curve = Vec<(f64, f64)>;
+
+/// The mean over `sequences` of `get(row)` at every impact `0 ..= n_max`. With `carry`, a
+/// sequence that ended keeps its last value; without, it leaves the mean (an impact number no
+/// sequence reaches has no point).
+pub fn mean_curve(
+    sequences: &[&[SequenceRow]],
+    n_max: usize,
+    get: fn(&SequenceRow) -> f64,
+    carry: bool,
+) -> Curve {
+    (0..=n_max)
+        .filter_map(|n| {
+            let vals: Vec<f64> = sequences
+                .iter()
+                .filter_map(|s| match s.get(n) {
+                    Some(r) => Some(get(r)),
+                    None if carry => s.last().map(get),
+                    None => None,
+                })
+                .collect();
+            (!vals.is_empty()).then(|| (n as f64, vals.iter().sum::<f64>() / vals.len() as f64))
+        })
+        .collect()
+}
+
+/// The fit `m_r = m_a + (1 − m_a) e^{−N/N_c}` of one speed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Asymptote {
+    /// Asymptotic residual mass `m_a`.
+    pub m_a: f64,
+    /// Lifetime `N_c` (impacts).
+    pub n_c: f64,
+    /// Root-mean-square residual of the fit.
+    pub rms: f64,
+    /// Whether the data reach the plateau: `N_max ≥ 3 N_c`.
+    pub reached: bool,
+}
+
+fn best_m_a(curve: &[(f64, f64)], n_c: f64) -> (f64, f64) {
+    let (mut num, mut den) = (0.0, 0.0);
+    for &(n, m) in curve {
+        let e = (-n / n_c).exp();
+        num += (1.0 - e) * (m - e);
+        den += (1.0 - e) * (1.0 - e);
+    }
+    let m_a = if den > 0.0 {
+        (num / den).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let sse = curve
+        .iter()
+        .map(|&(n, m)| {
+            let e = (-n / n_c).exp();
+            (m - m_a - (1.0 - m_a) * e).powi(2)
+        })
+        .sum();
+    (m_a, sse)
+}
+
+/// Least-squares fit of the asymptotic residual mass to a mean mass curve.
+pub fn fit_asymptote(curve: &[(f64, f64)]) -> Asymptote {
+    let (lo, hi) = (0.1f64.ln(), 1e5f64.ln());
+    let sse = |l: f64| best_m_a(curve, l.exp()).1;
+    let k = 200;
+    let grid: Vec<f64> = (0..=k)
+        .map(|i| lo + (hi - lo) * i as f64 / k as f64)
+        .collect();
+    let i = (0..=k)
+        .min_by(|&a, &b| sse(grid[a]).total_cmp(&sse(grid[b])))
+        .unwrap_or(0);
+    let l = golden_section(sse, grid[i.saturating_sub(1)], grid[(i + 1).min(k)], 60);
+    let n_c = l.exp();
+    let (m_a, s) = best_m_a(curve, n_c);
+    let n_max = curve.last().map_or(0.0, |p| p.0);
+    Asymptote {
+        m_a,
+        n_c,
+        rms: (s / curve.len().max(1) as f64).sqrt(),
+        reached: n_max >= 3.0 * n_c,
+    }
+}
+
+/// The fit `m_a = A (v_c − v0)^β`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Critical {
+    /// `v_c` \[m/s\].
+    pub v_c: f64,
+    /// `β`.
+    pub beta: f64,
+    /// `A`.
+    pub a: f64,
+    /// Speeds used.
+    pub points: usize,
+}
+
+fn regress(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxx: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let slope = sxy / sxx;
+    let icpt = my - slope * mx;
+    let sse = x
+        .iter()
+        .zip(y)
+        .map(|(a, b)| (b - icpt - slope * a).powi(2))
+        .sum();
+    (slope, icpt, sse)
+}
+
+/// Fits `v_c` and `β` to `(v0, m_a)` pairs (ascending `v0`) on the speeds with
+/// `m_a > M_FLOOR`; `v_c` lies above the fastest speed that kept a residue (`m_a > M_ZERO`)
+/// and, if a faster speed destroyed it (`m_a ≤ M_ZERO`), at or below the first such speed
+/// (else below three times the fastest kept). `None` with fewer than three speeds to fit.
+pub fn fit_critical(points: &[(f64, f64)]) -> Option<Critical> {
+    let used: Vec<(f64, f64)> = points.iter().copied().filter(|p| p.1 > M_FLOOR).collect();
+    if used.len() < 3 {
+        return None;
+    }
+    let v_kept = points
+        .iter()
+        .filter(|p| p.1 > M_ZERO)
+        .map(|p| p.0)
+        .fold(0.0, f64::max);
+    let upper = points
+        .iter()
+        .filter(|p| p.0 > v_kept && p.1 <= M_ZERO)
+        .map(|p| p.0)
+        .fold(f64::INFINITY, f64::min);
+    let upper = if upper.is_finite() {
+        upper
+    } else {
+        3.0 * v_kept
+    };
+    let y: Vec<f64> = used.iter().map(|p| p.1.ln()).collect();
+    let sse = |v_c: f64| {
+        let x: Vec<f64> = used.iter().map(|p| (v_c - p.0).ln()).collect();
+        regress(&x, &y).2
+    };
+    let lo = v_kept * (1.0 + 1e-6);
+    let v_c = golden_section(sse, lo, upper, 80);
+    let x: Vec<f64> = used.iter().map(|p| (v_c - p.0).ln()).collect();
+    let (beta, icpt, _) = regress(&x, &y);
+    Some(Critical {
+        v_c,
+        beta,
+        a: icpt.exp(),
+        points: used.len(),
+    })
+}
+
+/// `α` from the lifetimes: the slope of `ln N_c` against `ln v0`, negated.
+pub fn lifetime_exponent(points: &[(f64, f64)]) -> Option<f64> {
+    (points.len() >= 2).then(|| {
+        let x: Vec<f64> = points.iter().map(|p| p.0.ln()).collect();
+        let y: Vec<f64> = points.iter().map(|p| p.1.ln()).collect();
+        -regress(&x, &y).0
+    })
+}
+
+/// The interpolation of `c` (ascending in `x`) at `x`, if `x` lies in its range.
+fn interp(c: &[(f64, f64)], x: f64) -> Option<f64> {
+    let (first, last) = (c.first()?, c.last()?);
+    if x < first.0 || x > last.0 {
+        return None;
+    }
+    let k = c.partition_point(|p| p.0 < x);
+    if k == 0 {
+        return Some(c[0].1);
+    }
+    let (a, b) = (c[k - 1], c[k]);
+    Some(if b.0 > a.0 {
+        a.1 + (b.1 - a.1) * (x - a.0) / (b.0 - a.0)
+    } else {
+        b.1
+    })
+}
+
+/// Dispersion `D` of the curves `(v0, [(N, y)])` against `ln x = ln N + α ln(v0/v_ref)`, and
+/// the number of overlapping point pairs it was measured on (points with `N ≥ 1` only).
+pub fn collapse_dispersion(curves: &[(f64, Curve)], alpha: f64, v_ref: f64) -> (f64, usize) {
+    let moved: Vec<Curve> = curves
+        .iter()
+        .map(|(v0, c)| {
+            let s = alpha * (v0 / v_ref).ln();
+            c.iter()
+                .filter(|p| p.0 >= 1.0)
+                .map(|p| (p.0.ln() + s, p.1))
+                .collect()
+        })
+        .collect();
+    let (mut sum, mut count) = (0.0, 0usize);
+    for (i, ci) in moved.iter().enumerate() {
+        for (j, cj) in moved.iter().enumerate() {
+            if i == j {
+                continue;
+            }
+            for &(x, y) in ci {
+                if let Some(yj) = interp(cj, x) {
+                    sum += (y - yj).powi(2);
+                    count += 1;
+                }
+            }
+        }
+    }
+    (
+        if count > 0 {
+            sum / count as f64
+        } else {
+            f64::INFINITY
+        },
+        count,
+    )
+}
+
+/// A collapse exponent and its dispersion.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Collapse {
+    /// The exponent.
+    pub exponent: f64,
+    /// `D` at it.
+    pub dispersion: f64,
+    /// `D` without rescaling (exponent 0), for scale.
+    pub dispersion_unscaled: f64,
+}
+
+/// The exponent in `[lo, hi]` that minimises the summed [`collapse_dispersion`] of the
+/// `families` (each a set of curves of one quantity, one per speed); `None` with fewer than
+/// two curves in every family, or when `D` varies by less than 5 % over the admissible range.
+pub fn best_collapse(families: &[Vec<(f64, Curve)>], lo: f64, hi: f64) -> Option<Collapse> {
+    let families: Vec<&Vec<(f64, Curve)>> = families.iter().filter(|f| f.len() >= 2).collect();
+    if families.is_empty() {
+        return None;
+    }
+    let all: Vec<f64> = families
+        .iter()
+        .flat_map(|f| f.iter().map(|c| c.0.ln()))
+        .collect();
+    let v_ref = (all.iter().sum::<f64>() / all.len() as f64).exp();
+    let base: Vec<usize> = families
+        .iter()
+        .map(|f| collapse_dispersion(f, 0.0, v_ref).1)
+        .collect();
+    let d = |a: f64| {
+        let mut sum = 0.0;
+        for (f, &n0) in families.iter().zip(&base) {
+            let (d, n) = collapse_dispersion(f, a, v_ref);
+            if 4 * n < n0 {
+                return f64::INFINITY;
+            }
+            sum += d;
+        }
+        sum
+    };
+    let d0 = d(0.0);
+    let k = 60;
+    let grid: Vec<(f64, f64)> = (0..=k)
+        .map(|i| lo + (hi - lo) * i as f64 / k as f64)
+        .map(|a| (a, d(a)))
+        .collect();
+    let finite: Vec<f64> = grid.iter().map(|g| g.1).filter(|v| v.is_finite()).collect();
+    let (mn, mx) = finite
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
+    if finite.len() < 3 || mx - mn < 0.05 * mn.max(1e-300) {
+        return None;
+    }
+    let i = (0..=k).min_by(|&a, &b| grid[a].1.total_cmp(&grid[b].1))?;
+    let a = golden_section(d, grid[i.saturating_sub(1)].0, grid[(i + 1).min(k)].0, 50);
+    Some(Collapse {
+        exponent: a,
+        dispersion: d(a),
+        dispersion_unscaled: d0,
+    })
+}
+
+/// Every law of a sweep at once (point estimates; [`scaling_laws_with_errors`] adds the
+/// bootstrap).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Laws {
+    /// Impacts per sequence `N_max` (the longest sequence).
+    pub n_max: usize,
+    /// The asymptote of every speed, ascending.
+    pub asymptotes: Vec<(f64, Asymptote)>,
+    /// `v_c`, `β`.
+    pub critical: Option<Critical>,
+    /// The speeds of the abrasion phase: below `v_c` (without a `v_c`: those with
+    /// `m_a > M_FLOOR`).
+    pub abrasion: Vec<f64>,
+    /// `α` by the collapse of the normalised mass curves of every speed.
+    pub alpha: Option<Collapse>,
+    /// `α` by the lifetimes `N_c ∝ v0^{−α}` of every speed.
+    pub alpha_lifetime: Option<f64>,
+    /// `γ` by the collapse of `c/a` and `b/a` of the abrasion speeds (body-axis bounding box).
+    pub gamma: Option<Collapse>,
+    /// `γ` from the principal-axis ratios.
+    pub gamma_pca: Option<Collapse>,
+    /// `⟨c/a⟩` over the last tenth of the abrasion-phase sequences.
+    pub saturated_c_over_a: Option<f64>,
+    /// `⟨b/a⟩` likewise.
+    pub saturated_b_over_a: Option<f64>,
+}
+
+fn seqs(g: &SpeedGroup) -> Vec<&[SequenceRow]> {
+    g.sequences.iter().map(|s| s.as_slice()).collect()
+}
+
+/// The point estimates of every law from grouped sequences.
+pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
+    let n_max = groups
+        .iter()
+        .flat_map(|g| g.sequences.iter().map(|s| s.len().saturating_sub(1)))
+        .max()
+        .unwrap_or(0);
+
+    let mass: Vec<(f64, Curve)> = groups
+        .iter()
+        .map(|g| (g.v0, mean_curve(&seqs(g), n_max, |r| r.m_r, true)))
+        .collect();
+    let asymptotes: Vec<(f64, Asymptote)> =
+        mass.iter().map(|(v, c)| (*v, fit_asymptote(c))).collect();
+    let critical = fit_critical(
+        &asymptotes
+            .iter()
+            .map(|(v, a)| (*v, a.m_a))
+            .collect::<Vec<_>>(),
+    );
+    let abrasion: Vec<f64> = asymptotes
+        .iter()
+        .filter(|(v, a)| match critical {
+            Some(c) => *v < c.v_c,
+            None => a.m_a > M_FLOOR,
+        })
+        .map(|p| p.0)
+        .collect();
+    let normalised: Vec<(f64, Curve)> = mass
+        .iter()
+        .zip(&asymptotes)
+        .map(|((v, c), (_, a))| {
+            let s = (1.0 - a.m_a).max(1e-12);
+            (*v, c.iter().map(|&(n, m)| (n, (m - a.m_a) / s)).collect())
+        })
+        .collect();
+    let alpha = best_collapse(&[normalised], 0.0, 8.0);
+    let alpha_lifetime = lifetime_exponent(
+        &asymptotes
+            .iter()
+            .map(|(v, a)| (*v, a.n_c))
+            .collect::<Vec<_>>(),
+    );
+    let ab: Vec<&SpeedGroup> = groups.iter().filter(|g| abrasion.contains(&g.v0)).collect();
+    let shape = |get: fn(&SequenceRow) -> f64| -> Vec<(f64, Curve)> {
+        ab.iter()
+            .map(|g| (g.v0, mean_curve(&seqs(g), n_max, get, false)))
+            .collect()
+    };
+    let gamma = best_collapse(&[shape(|r| r.c_over_a), shape(|r| r.b_over_a)], 0.0, 8.0);
+    let gamma_pca = best_collapse(
+        &[shape(|r| r.c_over_a_pca), shape(|r| r.b_over_a_pca)],
+        0.0,
+        8.0,
+    );
+    let late = |get: fn(&SequenceRow) -> f64| -> Option<f64> {
+        let from = (0.9 * n_max as f64).ceil() as u32;
+        let per: Vec<f64> = ab
+            .iter()
+            .flat_map(|g| g.sequences.iter())
+            .filter_map(|s| {
+                let v: Vec<f64> = s.iter().filter(|r| r.impact >= from).map(get).collect();
+                (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+            })
+            .collect();
+        (!per.is_empty()).then(|| per.iter().sum::<f64>() / per.len() as f64)
+    };
+    Laws {
+        n_max,
+        asymptotes,
+        critical,
+        abrasion,
+        alpha,
+        alpha_lifetime,
+        gamma,
+        gamma_pca,
+        saturated_c_over_a: late(|r| r.c_over_a),
+        saturated_b_over_a: late(|r| r.b_over_a),
+    }
+}
+
+/// The laws and their bootstrap replicates (`b` resamplings of the sequences within every
+/// speed, ChaCha8 from `seed`), in parallel; the replicates depend on the seed only.
+pub fn scaling_laws_with_errors(groups: &[SpeedGroup], b: usize, seed: u64) -> (Laws, Vec<Laws>) {
+    use rayon::prelude::*;
+    let laws = scaling_laws(groups);
+    let reps = (0..b)
+        .into_par_iter()
+        .map(|k| scaling_laws(&resample(groups, crate::sweep::task_seed(seed, k as u64))))
+        .collect();
+    (laws, reps)
+}
+
+/// Standard deviation of the finite replicates of a bootstrap (0 with fewer than two).
+pub fn bootstrap_err(values: &[f64]) -> f64 {
+    let v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+    std_dev(&v)
+}
+
+/// Resamples the sequences of every speed with replacement (ChaCha8 from `seed`).
+pub fn resample(groups: &[SpeedGroup], seed: u64) -> Vec<SpeedGroup> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    groups
+        .iter()
+        .map(|g| SpeedGroup {
+            v0: g.v0,
+            sequences: (0..g.sequences.len())
+                .map(|_| g.sequences[rng.random_range(0..g.sequences.len())].clone())
+                .collect(),
+        })
+        .collect()
+}
+
+/// `value ± err` of a point estimate and its bootstrap replicates.
+pub fn estimate(value: f64, replicates: &[f64]) -> Estimate {
+    Estimate {
+        value,
+        err: bootstrap_err(replicates),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_asymptote_of_an_exact_curve_is_found() {
+        let c: Curve = (0..=400)
+            .map(|n| (n as f64, 0.3 + 0.7 * (-(n as f64) / 40.0).exp()))
+            .collect();
+        let f = fit_asymptote(&c);
+        assert!(
+            (f.m_a - 0.3).abs() < 1e-6 && (f.n_c - 40.0).abs() < 1e-3,
+            "{f:?}"
+        );
+        assert!(f.reached);
+    }
+
+    #[test]
+    fn the_critical_speed_and_exponent_of_an_exact_law_are_found() {
+        let pts: Vec<(f64, f64)> = [10.0, 15.0, 20.0, 25.0, 30.0, 45.0]
+            .iter()
+            .map(|&v: &f64| {
+                (
+                    v,
+                    if v < 35.0 {
+                        2e-6 * (35.0 - v).powf(4.2)
+                    } else {
+                        0.0
+                    },
+                )
+            })
+            .collect();
+        let c = fit_critical(&pts).unwrap();
+        assert!(
+            (c.v_c - 35.0).abs() < 1e-3 && (c.beta - 4.2).abs() < 1e-3,
+            "{c:?}"
+        );
+    }
+
+    #[test]
+    fn curves_of_one_law_collapse_at_its_exponent() {
+        // y = exp(−N v0^2.1 / 5000): lifetimes N_c = 5000 v0^−2.1.
+        let curves: Vec<(f64, Curve)> = [20.0, 30.0, 45.0]
+            .iter()
+            .map(|&v: &f64| {
+                (
+                    v,
+                    (0..=400)
+                        .map(|n| (n as f64, (-(n as f64) * v.powf(2.1) / 5000.0).exp()))
+                        .collect(),
+                )
+            })
+            .collect();
+        let c = best_collapse(&[curves.clone()], 0.0, 5.0).unwrap();
+        assert!((c.exponent - 2.1).abs() < 0.02, "{c:?}");
+        assert!(c.dispersion < 1e-3 * c.dispersion_unscaled);
+        let lifetimes: Vec<(f64, f64)> = curves
+            .iter()
+            .map(|(v, c)| (*v, fit_asymptote(c).n_c))
+            .collect();
+        assert!((lifetime_exponent(&lifetimes).unwrap() - 2.1).abs() < 1e-3);
+        // Flat curves determine nothing.
+        let flat: Vec<(f64, Curve)> = [20.0, 30.0]
+            .iter()
+            .map(|&v| (v, vec![(1.0, 0.7), (400.0, 0.7)]))
+            .collect();
+        assert!(best_collapse(&[flat], 0.0, 5.0).is_none());
+    }
+}

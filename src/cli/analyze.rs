@@ -1,0 +1,461 @@
+//! `attrition analyze SWEEP_DIR`: the scaling laws of a sweep of impact sequences (DESIGN.md
+//! §5, [`attrition::analysis::scaling`]) — the asymptotic residual mass `m_r^a(v0)`, `v_c` and
+//! `β`, the collapse exponents `α` (mass) and `γ` (shape), the saturated axis ratios — with
+//! bootstrap errors over sequences. Simulates nothing: it reads `SWEEP_DIR/sequences.csv`
+//! (or, with `--partial`, the finished sequences in `SWEEP_DIR/tasks/`) and writes into
+//! `--out` (default `SWEEP_DIR`):
+//!
+//! * `scaling.json` — `v_c`, `vc_over_vf`, `alpha`, `beta`, `gamma`, `saturated_c_over_a`,
+//!   `saturated_b_over_a` (each `{value, err}`, `null` when the data do not determine it),
+//!   `m_r_asymptotic` per speed (`v0`, `value`, `err`, `n_c`, `reached`), `alpha_lifetime`
+//!   (`N_c ∝ v0^−α`), `gamma_pca`, the collapse dispersions, the abrasion-phase speeds, the
+//!   paper's values beside them;
+//! * `mass_curves.csv` — `v0,impact,m_r_mean,m_r_err,sequences`;
+//! * `scaling_mass.png` (`m_r` against `N`, raw and collapsed), `scaling_asymptote.png`
+//!   (`m_r^a` against `v0` with the power law), `scaling_shape.png` (`c/a`, `b/a` against `N`,
+//!   raw and collapsed).
+
+use anyhow::{bail, Context, Result};
+use attrition::analysis::phase_diagram::{ratio_with_error, std_dev, Estimate};
+use attrition::analysis::scaling::{
+    estimate, group, mean_curve, scaling_laws_with_errors, Laws, SpeedGroup,
+};
+use attrition::dem::sequence::{SequenceResult, SequenceRow};
+use attrition::io::plot::{Figure, Mark, Panel, Series};
+use attrition::io::{read_csv, write_csv, write_json, OutLock};
+use clap::Args;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Options of `attrition analyze`.
+#[derive(Debug, Args)]
+pub struct AnalyzeArgs {
+    /// A directory written by `attrition dem sweep`.
+    pub sweep: PathBuf,
+    /// The phase diagram of the same sample (`phases_summary.json` of `dem phases`), for v_f
+    /// and v_c/v_f.
+    #[arg(long)]
+    pub phases: Option<PathBuf>,
+    /// Bootstrap resamplings of the sequences (for the errors), >= 2.
+    #[arg(long, default_value_t = 200)]
+    pub bootstrap: usize,
+    /// Seed of the bootstrap.
+    #[arg(long, default_value_t = 1, value_parser = super::parse_seed)]
+    pub seed: u64,
+    /// Read the sequences finished so far from SWEEP_DIR/tasks (a sweep still running).
+    #[arg(long)]
+    pub partial: bool,
+    /// Worker threads (0 = one per core). Results do not depend on it.
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// Output directory (default: SWEEP_DIR).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Debug, Serialize)]
+struct SpeedOut {
+    v0: f64,
+    value: f64,
+    err: f64,
+    n_c: Estimate,
+    /// Whether the sequences reach the plateau (N_max >= 3 N_c); else m_r^a is extrapolated.
+    reached: bool,
+    sequences: usize,
+    destroyed: usize,
+}
+
+#[derive(Debug, Serialize)]
+struct Dispersions {
+    alpha: Option<[f64; 2]>,
+    gamma: Option<[f64; 2]>,
+    gamma_pca: Option<[f64; 2]>,
+}
+
+#[derive(Debug, Serialize)]
+struct ScalingJson {
+    v_c: Option<Estimate>,
+    v_f: Option<Estimate>,
+    vc_over_vf: Option<Estimate>,
+    alpha: Option<Estimate>,
+    alpha_lifetime: Option<Estimate>,
+    beta: Option<Estimate>,
+    gamma: Option<Estimate>,
+    gamma_pca: Option<Estimate>,
+    m_r_asymptotic: Vec<SpeedOut>,
+    saturated_c_over_a: Option<Estimate>,
+    saturated_b_over_a: Option<Estimate>,
+    /// `[D at the exponent, D unscaled]` of every collapse.
+    collapse_dispersion: Dispersions,
+    abrasion_speeds: Vec<f64>,
+    n_max: usize,
+    sequences: usize,
+    bootstrap: usize,
+    partial: bool,
+    paper: Paper,
+}
+
+#[derive(Debug, Serialize)]
+struct Paper {
+    vc_over_vf: [f64; 2],
+    alpha: [f64; 2],
+    beta: [f64; 2],
+    gamma: [f64; 2],
+    saturated_c_over_a: f64,
+    saturated_b_over_a: f64,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+struct MassRow {
+    v0: f64,
+    impact: u32,
+    m_r_mean: f64,
+    m_r_err: f64,
+    sequences: usize,
+}
+
+fn read_rows(a: &AnalyzeArgs) -> Result<Vec<SequenceRow>> {
+    let csv = a.sweep.join("sequences.csv");
+    if !a.partial {
+        if !csv.exists() {
+            bail!(
+                "invalid SWEEP_DIR = {}: no sequences.csv (the sweep is unfinished or this is not \
+                 a `dem sweep` directory); finish it, or pass --partial to read DIR/tasks",
+                a.sweep.display()
+            );
+        }
+        return Ok(read_csv(&csv)?);
+    }
+    let dir = a.sweep.join("tasks");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .with_context(|| {
+            format!(
+                "invalid SWEEP_DIR = {}: no tasks/ directory",
+                a.sweep.display()
+            )
+        })?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    let mut rows = Vec::new();
+    for f in files {
+        let text =
+            std::fs::read_to_string(&f).with_context(|| format!("cannot read {}", f.display()))?;
+        let r: SequenceResult = serde_json::from_str(&text)
+            .with_context(|| format!("{} is not a sequence", f.display()))?;
+        rows.extend(r.rows);
+    }
+    Ok(rows)
+}
+
+fn read_vf(path: &Path) -> Result<Estimate> {
+    #[derive(Deserialize)]
+    struct S {
+        v_f: Estimate,
+    }
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read --phases {}", path.display()))?;
+    let s: S = serde_json::from_str(&text).with_context(|| {
+        format!(
+            "invalid --phases = {}: not a phases_summary.json (no v_f)",
+            path.display()
+        )
+    })?;
+    Ok(s.v_f)
+}
+
+/// Runs `attrition analyze`.
+pub fn run(a: &AnalyzeArgs) -> Result<()> {
+    if a.bootstrap < 2 {
+        bail!(attrition::error::InputError::new(
+            "--bootstrap",
+            a.bootstrap,
+            "must be >= 2 resamplings"
+        ));
+    }
+    let v_f = a.phases.as_deref().map(read_vf).transpose()?;
+    super::configure_threads(a.threads)?;
+    let rows = read_rows(a)?;
+    if rows.is_empty() {
+        bail!(
+            "invalid SWEEP_DIR = {}: it holds no sequence yet",
+            a.sweep.display()
+        );
+    }
+    let out = a.out.clone().unwrap_or_else(|| a.sweep.clone());
+    let _lock = OutLock::acquire(&out)?;
+    let groups = group(&rows);
+    let (laws, reps) = scaling_laws_with_errors(&groups, a.bootstrap, a.seed);
+    let json = summarise(&laws, &reps, &groups, v_f, a);
+    write_json(&out.join("scaling.json"), &json)?;
+    write_csv(
+        &out.join("mass_curves.csv"),
+        &mass_rows(&groups, laws.n_max),
+    )?;
+    plots(&out, &groups, &laws)?;
+    print(&json, &out);
+    Ok(())
+}
+
+fn summarise(
+    laws: &Laws,
+    reps: &[Laws],
+    groups: &[SpeedGroup],
+    v_f: Option<Estimate>,
+    a: &AnalyzeArgs,
+) -> ScalingJson {
+    let rep =
+        |f: &dyn Fn(&Laws) -> Option<f64>| -> Vec<f64> { reps.iter().filter_map(f).collect() };
+    let est = |f: &dyn Fn(&Laws) -> Option<f64>| f(laws).map(|v| estimate(v, &rep(f)));
+    let v_c = est(&|l| l.critical.map(|c| c.v_c));
+    let m_r_asymptotic = laws
+        .asymptotes
+        .iter()
+        .enumerate()
+        .map(|(k, (v0, asy))| {
+            let g = &groups[k];
+            SpeedOut {
+                v0: *v0,
+                value: asy.m_a,
+                err: estimate(asy.m_a, &rep(&|l| l.asymptotes.get(k).map(|p| p.1.m_a))).err,
+                n_c: estimate(asy.n_c, &rep(&|l| l.asymptotes.get(k).map(|p| p.1.n_c))),
+                reached: asy.reached,
+                sequences: g.sequences.len(),
+                destroyed: g
+                    .sequences
+                    .iter()
+                    .filter(|s| s.last().is_some_and(|r| r.particles <= 1))
+                    .count(),
+            }
+        })
+        .collect();
+    let pair = |c: Option<attrition::analysis::scaling::Collapse>| {
+        c.map(|c| [c.dispersion, c.dispersion_unscaled])
+    };
+    ScalingJson {
+        v_c,
+        v_f,
+        vc_over_vf: v_c.zip(v_f).map(|(c, f)| ratio_with_error(c, f)),
+        alpha: est(&|l| l.alpha.map(|c| c.exponent)),
+        alpha_lifetime: est(&|l| l.alpha_lifetime),
+        beta: est(&|l| l.critical.map(|c| c.beta)),
+        gamma: est(&|l| l.gamma.map(|c| c.exponent)),
+        gamma_pca: est(&|l| l.gamma_pca.map(|c| c.exponent)),
+        m_r_asymptotic,
+        saturated_c_over_a: est(&|l| l.saturated_c_over_a),
+        saturated_b_over_a: est(&|l| l.saturated_b_over_a),
+        collapse_dispersion: Dispersions {
+            alpha: pair(laws.alpha),
+            gamma: pair(laws.gamma),
+            gamma_pca: pair(laws.gamma_pca),
+        },
+        abrasion_speeds: laws.abrasion.clone(),
+        n_max: laws.n_max,
+        sequences: groups.iter().map(|g| g.sequences.len()).sum(),
+        bootstrap: a.bootstrap,
+        partial: a.partial,
+        paper: Paper {
+            vc_over_vf: [0.224, 0.005],
+            alpha: [2.1, 0.15],
+            beta: [4.2, 0.2],
+            gamma: [3.0, 0.07],
+            saturated_c_over_a: 0.865,
+            saturated_b_over_a: 0.925,
+        },
+    }
+}
+
+fn mass_rows(groups: &[SpeedGroup], n_max: usize) -> Vec<MassRow> {
+    let mut out = Vec::new();
+    for g in groups {
+        for n in 0..=n_max {
+            let v: Vec<f64> = g
+                .sequences
+                .iter()
+                .filter_map(|s| s.get(n).or(s.last()).map(|r| r.m_r))
+                .collect();
+            out.push(MassRow {
+                v0: g.v0,
+                impact: n as u32,
+                m_r_mean: v.iter().sum::<f64>() / v.len() as f64,
+                m_r_err: std_dev(&v) / (v.len() as f64).sqrt(),
+                sequences: v.len(),
+            });
+        }
+    }
+    out
+}
+
+fn fmt(e: Option<Estimate>) -> String {
+    e.map_or("not determined".into(), |e| {
+        format!("{:.3} ± {:.3}", e.value, e.err)
+    })
+}
+
+fn print(j: &ScalingJson, out: &Path) {
+    for s in &j.m_r_asymptotic {
+        println!(
+            "v0 = {:>7.2} m/s: m_r^a = {:.4} ± {:.4}, N_c = {:.1} ± {:.1}{} ({} sequences, {} destroyed)",
+            s.v0,
+            s.value,
+            s.err,
+            s.n_c.value,
+            s.n_c.err,
+            if s.reached { "" } else { " (plateau not reached: extrapolated)" },
+            s.sequences,
+            s.destroyed
+        );
+    }
+    println!(
+        "v_c = {} m/s, v_c/v_f = {} (paper 0.224 ± 0.005)",
+        fmt(j.v_c),
+        fmt(j.vc_over_vf)
+    );
+    println!("beta = {} (paper 4.2 ± 0.2)", fmt(j.beta));
+    println!(
+        "alpha = {} by collapse, {} by lifetimes (paper 2.1 ± 0.15)",
+        fmt(j.alpha),
+        fmt(j.alpha_lifetime)
+    );
+    println!(
+        "gamma = {} (bounding box), {} (principal axes) (paper 3.0 ± 0.07)",
+        fmt(j.gamma),
+        fmt(j.gamma_pca)
+    );
+    println!(
+        "saturated c/a = {}, b/a = {} (paper 0.865, 0.925); wrote {}",
+        fmt(j.saturated_c_over_a),
+        fmt(j.saturated_b_over_a),
+        out.display()
+    );
+}
+
+fn plots(out: &Path, groups: &[SpeedGroup], laws: &Laws) -> Result<()> {
+    let n_max = laws.n_max;
+    let v_ref = (groups.iter().map(|g| g.v0.ln()).sum::<f64>() / groups.len() as f64).exp();
+    let seqs = |g: &SpeedGroup| -> Vec<Vec<SequenceRow>> { g.sequences.clone() };
+    let curve = |g: &SpeedGroup, get: fn(&SequenceRow) -> f64, carry: bool| {
+        let s = seqs(g);
+        let refs: Vec<&[SequenceRow]> = s.iter().map(|x| x.as_slice()).collect();
+        mean_curve(&refs, n_max, get, carry)
+    };
+    let series = |gs: &[&SpeedGroup],
+                  get: fn(&SequenceRow) -> f64,
+                  carry: bool,
+                  expo: Option<f64>,
+                  norm: bool| {
+        gs.iter()
+            .enumerate()
+            .map(|(k, g)| {
+                let m_a = laws
+                    .asymptotes
+                    .iter()
+                    .find(|p| p.0 == g.v0)
+                    .map_or(0.0, |p| p.1.m_a);
+                let pts = curve(g, get, carry)
+                    .into_iter()
+                    .filter(|p| expo.is_none() || p.0 >= 1.0)
+                    .map(|(n, y)| {
+                        let x = expo.map_or(n, |e| n * (g.v0 / v_ref).powf(e));
+                        let y = if norm {
+                            (y - m_a) / (1.0 - m_a).max(1e-12)
+                        } else {
+                            y
+                        };
+                        (x, y)
+                    })
+                    .collect();
+                Series::line(format!("v0 = {:.1} m/s", g.v0), pts, k).with_mark(Mark::Line)
+            })
+            .collect::<Vec<_>>()
+    };
+    let all: Vec<&SpeedGroup> = groups.iter().collect();
+    let alpha = laws.alpha.map(|c| c.exponent);
+    let mut panels = vec![Panel {
+        title: "mean residual mass against impacts".into(),
+        x_label: "impact number N".into(),
+        y_label: "<m_r>".into(),
+        series: series(&all, |r| r.m_r, true, None, false),
+        y_range: Some((0.0, 1.05)),
+        ..Panel::default()
+    }];
+    if let Some(e) = alpha {
+        panels.push(Panel {
+            title: format!("collapsed: alpha = {e:.2}"),
+            x_label: format!("N (v0/{v_ref:.1} m/s)^alpha"),
+            y_label: "(<m_r> - m_r^a)/(1 - m_r^a)".into(),
+            series: series(&all, |r| r.m_r, true, Some(e), true),
+            log_x: true,
+            y_range: Some((-0.05, 1.05)),
+            ..Panel::default()
+        });
+    }
+    Figure::new(panels, 2).write_png(&out.join("scaling_mass.png"))?;
+    plot_asymptote(out, laws)?;
+    let ab: Vec<&SpeedGroup> = groups
+        .iter()
+        .filter(|g| laws.abrasion.contains(&g.v0))
+        .collect();
+    let gamma = laws.gamma.map(|c| c.exponent);
+    let mut panels = Vec::new();
+    for (name, get) in [
+        (
+            "c/a",
+            (|r: &SequenceRow| r.c_over_a) as fn(&SequenceRow) -> f64,
+        ),
+        ("b/a", |r| r.b_over_a),
+    ] {
+        panels.push(Panel {
+            title: format!("{name} against impacts (abrasion phase)"),
+            x_label: "impact number N".into(),
+            y_label: name.into(),
+            series: series(&ab, get, false, None, false),
+            y_range: Some((0.6, 1.0)),
+            ..Panel::default()
+        });
+        panels.push(Panel {
+            title: gamma.map_or(format!("{name}: gamma not determined"), |e| {
+                format!("{name} collapsed: gamma = {e:.2}")
+            }),
+            x_label: format!("N (v0/{v_ref:.1} m/s)^gamma"),
+            y_label: name.into(),
+            series: series(&ab, get, false, Some(gamma.unwrap_or(0.0)), false),
+            log_x: true,
+            y_range: Some((0.6, 1.0)),
+            ..Panel::default()
+        });
+    }
+    Figure::new(panels, 2).write_png(&out.join("scaling_shape.png"))?;
+    Ok(())
+}
+
+fn plot_asymptote(out: &Path, laws: &Laws) -> Result<()> {
+    let pts: Vec<(f64, f64)> = laws.asymptotes.iter().map(|(v, a)| (*v, a.m_a)).collect();
+    let mut series = vec![Series::points("m_r^a (fit)", pts.clone(), 0)];
+    let mut vlines = Vec::new();
+    if let Some(c) = laws.critical {
+        let lo = pts.first().map_or(0.0, |p| p.0);
+        let line: Vec<(f64, f64)> = (0..=100)
+            .map(|k| lo + (c.v_c - lo) * k as f64 / 100.0)
+            .map(|v| (v, c.a * (c.v_c - v).max(0.0).powf(c.beta)))
+            .collect();
+        series.push(Series::line(
+            format!("A (v_c - v0)^beta, beta = {:.2}", c.beta),
+            line,
+            1,
+        ));
+        vlines.push((c.v_c, format!("v_c = {:.1}", c.v_c)));
+    }
+    let panel = Panel {
+        title: "asymptotic residual mass".into(),
+        x_label: "impact speed v0 [m/s]".into(),
+        y_label: "m_r^a".into(),
+        series,
+        vlines,
+        y_range: Some((0.0, 1.05)),
+        ..Panel::default()
+    };
+    Figure::new(vec![panel], 1).write_png(&out.join("scaling_asymptote.png"))?;
+    Ok(())
+}

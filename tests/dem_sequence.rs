@@ -1,0 +1,202 @@
+//! Impact sequences (DESIGN.md §4.7): the residue is cut in its reference configuration with
+//! exactly its intact beams, starts at rest without elastic energy and breaks nothing when
+//! left alone; `m_r` and `S/S0` never increase and `μ = 1 − m_r`; a destroyed residue ends the
+//! sequence by name; a gentle sequence keeps the initial cuboid's descriptors.
+
+mod dem_common;
+
+use attrition::dem::fragments::fragments_of;
+use attrition::dem::impact::{impact_outcome, ImpactParams};
+use attrition::dem::params::DemParams;
+use attrition::dem::sequence::{run_sequence, SequenceEnd, SequenceParams};
+use attrition::dem::specimen::Specimen;
+use attrition::dem::world::DemWorld;
+use std::collections::BTreeSet;
+
+/// One impact that breaks beams, and the residue cut from it with the world it came from.
+fn hit(
+    sample: &attrition::dem::sample::Sample,
+    dem: &DemParams,
+    v0: f64,
+) -> (attrition::dem::sample::Sample, DemWorld) {
+    let spec = Specimen::new(sample, dem).unwrap();
+    let ip = ImpactParams {
+        v0,
+        ..ImpactParams::default()
+    };
+    let (r, w) = impact_outcome(&spec, &ip, 3, |_| {}).unwrap();
+    assert!(
+        r.broken_beams > 0 && r.n_fragments > 1,
+        "the impact must break: {r:?}"
+    );
+    let keep = fragments_of(&w).largest();
+    (sample.residue(&keep, &w.bonds.broken), w)
+}
+
+#[test]
+fn the_residue_keeps_exactly_its_intact_beams_and_rests_without_energy() {
+    let sample = dem_common::packed(400, 5);
+    let dem = DemParams::default();
+    let (res, w) = hit(&sample, &dem, 80.0);
+    let keep = fragments_of(&w).largest();
+    // Its beams: exactly those of the world between two kept particles, renumbered; the
+    // broken ones among them marked broken, the intact ones exactly the world's intact ones.
+    let pos: std::collections::HashMap<u32, u32> = keep
+        .iter()
+        .enumerate()
+        .map(|(k, &i)| (i, k as u32))
+        .collect();
+    let mut intact_world = BTreeSet::new();
+    let mut broken_world = BTreeSet::new();
+    for (b, &[i, j]) in w.bonds.pairs.iter().enumerate() {
+        if let (Some(&a), Some(&c)) = (pos.get(&i), pos.get(&j)) {
+            if w.bonds.broken[b] {
+                broken_world.insert([a, c]);
+            } else {
+                intact_world.insert([a, c]);
+            }
+        }
+        // No intact beam leaves the largest fragment (it is a connected component).
+        if !w.bonds.broken[b] {
+            assert_eq!(pos.contains_key(&i), pos.contains_key(&j));
+        }
+    }
+    let broken_res: BTreeSet<[u32; 2]> =
+        res.broken.iter().map(|&b| res.beams[b as usize]).collect();
+    let intact_res: BTreeSet<[u32; 2]> = res
+        .beams
+        .iter()
+        .enumerate()
+        .filter(|(b, _)| !res.broken.contains(&(*b as u32)))
+        .map(|(_, p)| *p)
+        .collect();
+    assert_eq!(intact_res, intact_world);
+    assert_eq!(broken_res, broken_world);
+    assert!(
+        !res.broken.is_empty(),
+        "some beams inside the residue broke"
+    );
+    // Reference positions: the initial sample's.
+    for (k, &i) in keep.iter().enumerate() {
+        assert_eq!(res.positions[k], sample.positions[i as usize]);
+        assert_eq!(res.radii[k], sample.radii[i as usize]);
+        assert_eq!(res.outer[k], sample.outer[i as usize]);
+    }
+    // At rest, no elastic energy beyond what the packing itself holds at rest (the Hertz energy
+    // of its few unbonded overlapping pairs), and it breaks nothing when left alone.
+    let mut free = dem.clone();
+    free.wall.enabled = false;
+    let e_pack = DemWorld::from_sample(&sample, &free).unwrap().energies();
+    let mut rw = DemWorld::from_sample(&res, &free).unwrap();
+    let e = rw.energies();
+    assert_eq!(e.kinetic_translational + e.kinetic_rotational, 0.0);
+    // Energy of the impact that made it, for scale: ½ M v0².
+    let e_impact = 0.5 * sample.total_mass() * 80.0f64.powi(2);
+    // The beams at their rest state: zero to the rounding of the rest lengths and frames.
+    assert!(
+        e.beam < 1e-20 * e_impact,
+        "{} J in the beams at rest",
+        e.beam
+    );
+    assert!(
+        e.contact <= e_pack.contact * (1.0 + 1e-12),
+        "{} vs {}",
+        e.contact,
+        e_pack.contact
+    );
+    assert!(e.contact < 1e-9 * e_impact, "{} J at rest", e.contact);
+    let broken0 = rw.bonds.broken_count();
+    assert_eq!(broken0, res.broken.len());
+    for _ in 0..2000 {
+        rw.step();
+    }
+    assert_eq!(
+        rw.bonds.broken_count(),
+        broken0,
+        "the residue broke a beam at rest"
+    );
+    let k = rw.energies();
+    assert!(
+        k.kinetic_translational + k.kinetic_rotational < 1e-9 * e_impact,
+        "the residue at rest moved: {k:?}"
+    );
+}
+
+#[test]
+fn mass_and_intact_surface_never_increase_and_mu_is_one_minus_m_r() {
+    let sample = dem_common::packed(300, 2);
+    let dem = DemParams::default();
+    let spec = Specimen::new(&sample, &dem).unwrap();
+    let ip = ImpactParams {
+        v0: 60.0,
+        ..ImpactParams::default()
+    };
+    let r = run_sequence(&spec, &ip, &SequenceParams { impacts: 12 }, 0, 7, |_, _| {}).unwrap();
+    let rows = &r.rows;
+    assert_eq!(rows[0].impact, 0);
+    assert_eq!((rows[0].m_r, rows[0].s_over_s0), (1.0, 1.0));
+    assert!(
+        rows.last().unwrap().m_r < 0.95,
+        "60 m/s abrades: {:?}",
+        rows.last()
+    );
+    for w in rows.windows(2) {
+        assert!(w[1].m_r <= w[0].m_r && w[1].s_over_s0 <= w[0].s_over_s0);
+        assert!(w[1].particles <= w[0].particles);
+        assert_eq!(w[1].impact, w[0].impact + 1);
+    }
+    for row in rows {
+        assert_eq!(row.mu, 1.0 - row.m_r);
+        assert!(row.c_over_a <= row.b_over_a && row.b_over_a <= 1.0);
+    }
+    assert_eq!(r.costs.len(), rows.len() - 1);
+}
+
+#[test]
+fn a_residue_of_one_particle_ends_the_sequence_as_destroyed() {
+    // A 2 x 2 x 3 block hit far above its fragmentation speed falls apart at once.
+    let sample = dem_common::block(2, 2, 3, 1);
+    let dem = DemParams::default();
+    let spec = Specimen::new(&sample, &dem).unwrap();
+    let ip = ImpactParams {
+        v0: 400.0,
+        ..ImpactParams::default()
+    };
+    let r = run_sequence(&spec, &ip, &SequenceParams { impacts: 50 }, 0, 1, |_, _| {}).unwrap();
+    assert_eq!(r.end, SequenceEnd::Destroyed);
+    let last = r.rows.last().unwrap();
+    assert_eq!(last.particles, 1);
+    assert!(r.rows.len() < 51);
+}
+
+#[test]
+fn a_gentle_sequence_keeps_the_initial_cuboid() {
+    // Below the onset of damage (v_a ≈ 15 m/s at 2,000 particles) nothing breaks: the
+    // descriptors stay at the packed cuboid's, which are the box's 1 : 1.2/1.4 : 1/1.4 to the
+    // packing's resolution (a particle diameter over the box).
+    let sample = dem_common::packed(400, 4);
+    let dem = DemParams::default();
+    let spec = Specimen::new(&sample, &dem).unwrap();
+    let ip = ImpactParams {
+        v0: 2.0,
+        ..ImpactParams::default()
+    };
+    let r = run_sequence(&spec, &ip, &SequenceParams { impacts: 5 }, 0, 11, |_, _| {}).unwrap();
+    assert_eq!(r.end, SequenceEnd::Completed);
+    let d = sample.mean_diameter();
+    let a0 = sample.box_sides[0];
+    for row in &r.rows {
+        assert_eq!((row.m_r, row.s_over_s0, row.broken_beams), (1.0, 1.0, 0));
+        assert_eq!(row.c_over_a, r.rows[0].c_over_a);
+        assert!(
+            (row.c_over_a - 1.0 / 1.4).abs() < 2.0 * d / a0,
+            "{}",
+            row.c_over_a
+        );
+        assert!(
+            (row.b_over_a - 1.2 / 1.4).abs() < 2.0 * d / a0,
+            "{}",
+            row.b_over_a
+        );
+    }
+}

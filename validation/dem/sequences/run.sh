@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Impact sequences on the default DEM parameters (validation/dem/sequences/RESULTS.md):
+#   n2000   the committed 2,000-particle packing 1 (validation/dem/phases/n2000/sample, whose
+#           phase diagram gives v_f = 175 m/s), 8 log-spaced speeds 17.4-104.2 m/s
+#           (0.1-0.6 v_f, abrasion and cleavage phases) x 8 sequences x N_max = 400 impacts;
+#   n12000  the 12,000-particle sample (pack seed 1, packed into out/, not committed),
+#           3 speeds x 2 sequences x N_max = 400.
+# Every sweep is resumable: rerun the same stage after a kill (finished sequences are kept in
+# DIR/tasks). Then `attrition analyze DIR` fits the scaling laws.
+# Usage: validation/dem/sequences/run.sh [n2000|n12000] [BIN]
+set -euo pipefail
+STAGE=${1:-n2000}
+BIN=${2:-target/release/attrition}
+P=validation/dem/sequences
+case "$STAGE" in
+  n2000)
+    mkdir -p "$P/n2000"
+    /usr/bin/time -v "$BIN" dem sweep --sample validation/dem/phases/n2000/sample/sample.json \
+      --v0-min 17.37 --v0-max 104.2 --velocities 8 --samples 8 --impacts 400 --seed 1 \
+      --threads 2 --out "$P/n2000/run" 2> "$P/n2000/time.txt"
+    ;;
+  n12000)
+    SAMPLE=out/sample_n12000
+    [ -f "$SAMPLE/sample.json" ] || "$BIN" dem pack --particles 12000 --seed 1 --out "$SAMPLE" --threads 2
+    mkdir -p "$P/n12000"
+    /usr/bin/time -v "$BIN" dem sweep --sample "$SAMPLE/sample.json" --v0 22.4,29.0,48.4 \
+      --samples 2 --impacts 400 --seed 1 --threads 2 --out "$P/n12000/run" 2> "$P/n12000/time.txt"
+    ;;
+  *) echo "unknown stage $STAGE (n2000|n12000)" >&2; exit 2 ;;
+esac
