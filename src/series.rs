@@ -5,13 +5,15 @@
 //! * `csf` (2D): [`ShapeSeries::from_csf`] from the [`CsfRow`]s of a run; there is no third
 //!   axis, so `c_over_a` is `None`, and the intact surface is the flat fraction of the sides.
 //! * `gcf` (3D): [`ShapeSeries::from_gcf`] from the [`GcfRow`]s of a run.
-//! * `dem`: the coming impact sequences (DESIGN §4.7) will record one [`ShapeRow`] per impact
-//!   (the residue's descriptors, `μ = 1 − M_residue/M_0`) into the same type, so `compare`
+//! * `dem`: [`ShapeSeries::from_sequence`] from the [`SequenceRow`]s of one impact sequence
+//!   (DESIGN §4.7): one row per impact, the residue's descriptors in its reference frame,
+//!   `μ = 1 − M_residue/M_0`; no face pairs (the outer layer is counted as one). So `compare`
 //!   reads all three models alike and aligns them on `μ`.
 //!
 //! The model-specific rows ([`CsfRow`], [`GcfRow`]) stay the columns of `csf.csv` and
 //! `gcf.csv`; this type is what they have in common.
 
+use crate::dem::sequence::SequenceRow;
 use crate::flow::csf::CsfRow;
 use crate::flow::gcf::GcfRow;
 use serde::{Deserialize, Serialize};
@@ -83,7 +85,29 @@ impl From<&GcfRow> for ShapeRow {
     }
 }
 
+impl From<&SequenceRow> for ShapeRow {
+    fn from(s: &SequenceRow) -> Self {
+        Self {
+            mu: s.mu,
+            c_over_a: Some(s.c_over_a),
+            b_over_a: s.b_over_a,
+            r: s.r,
+            s_over_s0: s.s_over_s0,
+            s_pairs: None,
+        }
+    }
+}
+
 impl ShapeSeries {
+    /// The series of one impact sequence (model `dem`), rows in impact order.
+    pub fn from_sequence(variant: impl Into<String>, rows: &[SequenceRow]) -> Self {
+        Self {
+            model: "dem".into(),
+            variant: variant.into(),
+            rows: rows.iter().map(ShapeRow::from).collect(),
+        }
+    }
+
     /// The series of the rows of a curve-shortening-flow run (model `csf`).
     pub fn from_csf(variant: impl Into<String>, rows: &[CsfRow]) -> Self {
         Self {

@@ -150,6 +150,15 @@ fn mass_and_intact_surface_never_increase_and_mu_is_one_minus_m_r() {
         assert!(row.c_over_a <= row.b_over_a && row.b_over_a <= 1.0);
     }
     assert_eq!(r.costs.len(), rows.len() - 1);
+    // The comparator's one series type reads the same rows.
+    let s = attrition::series::ShapeSeries::from_sequence("v0=60", rows);
+    assert_eq!((s.model.as_str(), s.rows.len()), ("dem", rows.len()));
+    for (a, b) in s.rows.iter().zip(rows) {
+        assert_eq!(
+            (a.mu, a.c_over_a, a.b_over_a, a.r, a.s_over_s0),
+            (b.mu, Some(b.c_over_a), b.b_over_a, b.r, b.s_over_s0)
+        );
+    }
 }
 
 #[test]

@@ -275,12 +275,14 @@ pub fn plot_sequences(rows: &[SequenceRow], title: &str, path: &Path) -> Result<
     speeds.sort_by(f64::total_cmp);
     speeds.dedup();
     type Get = fn(&SequenceRow) -> f64;
-    let quantities: [(&str, Get); 5] = [
-        ("m_r", |r| r.m_r),
-        ("c/a", |r| r.c_over_a),
-        ("b/a", |r| r.b_over_a),
-        ("R", |r| r.r),
-        ("S/S0", |r| r.s_over_s0),
+    // Fixed ranges: the axis ratios and R of a cuboid worn round lie in [0.6, 1] (the initial
+    // 1.4 : 1.2 : 1 box has c/a = 0.71, b/a = 0.86, R = 0.78).
+    let quantities: [(&str, Get, (f64, f64)); 5] = [
+        ("m_r", |r| r.m_r, (0.0, 1.02)),
+        ("c/a", |r| r.c_over_a, (0.6, 1.0)),
+        ("b/a", |r| r.b_over_a, (0.6, 1.0)),
+        ("R", |r| r.r, (0.6, 1.0)),
+        ("S/S0", |r| r.s_over_s0, (0.0, 1.02)),
     ];
     let curves = |x: fn(&SequenceRow) -> f64, y: Get| -> Vec<Series> {
         let mut out = Vec::new();
@@ -309,21 +311,24 @@ pub fn plot_sequences(rows: &[SequenceRow], title: &str, path: &Path) -> Result<
         out
     };
     let mut panels = Vec::new();
-    for (name, y) in quantities {
+    for (name, y, range) in quantities {
         panels.push(Panel {
             title: format!("{title}: {name} against impacts"),
             x_label: "impact number N".into(),
             y_label: name.into(),
             series: curves(|r| r.impact as f64, y),
+            y_range: Some(range),
             ..Panel::default()
         });
     }
-    for (name, y) in quantities.into_iter().skip(1) {
+    for (name, y, range) in quantities.into_iter().skip(1) {
         panels.push(Panel {
             title: format!("{name} against μ"),
             x_label: "relative abraded mass μ = 1 − m_r".into(),
             y_label: name.into(),
             series: curves(|r| r.mu, y),
+            x_range: Some((0.0, 1.0)),
+            y_range: Some(range),
             ..Panel::default()
         });
     }

@@ -4,7 +4,7 @@
 #           phase diagram gives v_f = 175 m/s), 8 log-spaced speeds 17.4-104.2 m/s
 #           (0.1-0.6 v_f, abrasion and cleavage phases) x 8 sequences x N_max = 400 impacts;
 #   n12000  the 12,000-particle sample (pack seed 1, packed into out/, not committed),
-#           3 speeds x 2 sequences x N_max = 400.
+#           3 speeds of the n2000 grid (22.4, 37.4, 62.5 m/s) x 2 sequences x N_max = 400.
 # Every sweep is resumable: rerun the same stage after a kill (finished sequences are kept in
 # DIR/tasks). Then `attrition analyze DIR` fits the scaling laws.
 # Usage: validation/dem/sequences/run.sh [n2000|n12000] [BIN]
@@ -20,10 +20,10 @@ case "$STAGE" in
       --threads 2 --out "$P/n2000/run" 2> "$P/n2000/time.txt"
     ;;
   n12000)
-    SAMPLE=out/sample_n12000
+    SAMPLE=out/n12000/sample
     [ -f "$SAMPLE/sample.json" ] || "$BIN" dem pack --particles 12000 --seed 1 --out "$SAMPLE" --threads 2
     mkdir -p "$P/n12000"
-    /usr/bin/time -v "$BIN" dem sweep --sample "$SAMPLE/sample.json" --v0 22.4,29.0,48.4 \
+    /usr/bin/time -v "$BIN" dem sweep --sample "$SAMPLE/sample.json" --v0 22.43635875231176,37.433246153532224,62.45433731293654 \
       --samples 2 --impacts 400 --seed 1 --threads 2 --out "$P/n12000/run" 2> "$P/n12000/time.txt"
     ;;
   *) echo "unknown stage $STAGE (n2000|n12000)" >&2; exit 2 ;;
