@@ -566,7 +566,7 @@ mod tests {
                 )
             })
             .collect();
-        let c = best_collapse(&[curves.clone()], 0.0, 5.0).unwrap();
+        let c = best_collapse(std::slice::from_ref(&curves), 0.0, 5.0).unwrap();
         assert!((c.exponent - 2.1).abs() < 0.02, "{c:?}");
         assert!(c.dispersion < 1e-3 * c.dispersion_unscaled);
         let lifetimes: Vec<(f64, f64)> = curves
