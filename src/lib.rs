@@ -4,9 +4,11 @@
 //!
 //! * **mean field** ([`flow`]): curvature-driven flows — the curve-shortening flow `V = κ` on
 //!   polygons (2D) and the Gauss curvature flow `V = K` on convex polytopes (3D);
-//! * **microscopic** (`dem`): a bonded-particle discrete element model;
+//! * **microscopic** ([`dem`]): a bonded-particle discrete element model, single impacts and
+//!   impact sequences;
 //! * shared **shape descriptors** ([`shape`]) so that both are measured the same way on the
-//!   relative abraded mass `μ = 1 − m_r`.
+//!   relative abraded mass `μ = 1 − m_r`, one recorded-series type ([`series`]) and the
+//!   **comparator** ([`compare`]) that aligns every model on `μ` and finds `μ*` both ways.
 //!
 //! Data flows one way: scene → model → time series → analysis → CSV/PNG ([`io`]).
 //! Models never write files; they return series.
@@ -15,6 +17,7 @@
 //! under impacts", *Sci. Rep.* 11 (2021), doi:10.1038/s41598-021-00030-1.
 
 pub mod analysis;
+pub mod compare;
 pub mod dem;
 pub mod error;
 pub mod flow;

@@ -1,0 +1,210 @@
+//! The comparator (DESIGN.md §1, §5, §6): every model's recorded series on one axis, the
+//! relative abraded mass `μ`, and the transition `μ*` of each by both definitions of §5.
+//!
+//! * **Alignment.** A series is read at the points of a common `μ` grid by linear
+//!   interpolation in `μ` between its rows ([`value_at`]); a grid point outside the series'
+//!   range of `μ` has no value (nothing is extrapolated). A DEM variant is an ensemble of
+//!   sequences: at every grid point, the mean over the sequences that reach it and its standard
+//!   error ([`ensemble`]); a flow is one series, its error 0 (its resolution error is measured
+//!   in the flows' validation, not here).
+//! * **`μ*` (A), intact surface** ([`mu_star_intact`]): the `μ` of the first row with
+//!   `S/S0 = 0` (DEM: no particle of the initial outer layer left; GCF: the last face pair
+//!   gone). A series whose intact surface never vanishes has none.
+//! * **`μ*` (B), bilinear** ([`mu_star_bilinear`]): the break of the constant-then-rising fit
+//!   of `b/a(μ)` ([`crate::analysis::bilinear`]) on the window `0 ≤ μ ≤ hi`, reported only
+//!   where the data have the shape of the model ([`resolved_break`]); for an ensemble, the fit
+//!   of the mean curve on the grid.
+
+use crate::analysis::bilinear::{resolved_break, BilinearFit, NoBreak};
+use crate::series::{ShapeRow, ShapeSeries};
+use serde::{Deserialize, Serialize};
+
+/// A descriptor the comparison reads (the `quantity` column of `compare.csv`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Quantity {
+    /// `c/a` (3D models only).
+    #[serde(rename = "c_over_a")]
+    COverA,
+    /// `b/a`.
+    #[serde(rename = "b_over_a")]
+    BOverA,
+    /// Circularity `R`.
+    #[serde(rename = "R")]
+    R,
+    /// Intact surface ratio `S/S0`.
+    #[serde(rename = "S_over_S0")]
+    SOverS0,
+}
+
+impl Quantity {
+    /// Every quantity, in the order of `compare.csv`.
+    pub const ALL: [Quantity; 4] = [
+        Quantity::COverA,
+        Quantity::BOverA,
+        Quantity::R,
+        Quantity::SOverS0,
+    ];
+
+    /// The column name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Quantity::COverA => "c_over_a",
+            Quantity::BOverA => "b_over_a",
+            Quantity::R => "R",
+            Quantity::SOverS0 => "S_over_S0",
+        }
+    }
+
+    /// Its value in a row, if the model defines it.
+    pub fn of(self, r: &ShapeRow) -> Option<f64> {
+        match self {
+            Quantity::COverA => r.c_over_a,
+            Quantity::BOverA => Some(r.b_over_a),
+            Quantity::R => Some(r.r),
+            Quantity::SOverS0 => Some(r.s_over_s0),
+        }
+    }
+}
+
+/// The value of `q` of `s` at `mu`, linearly interpolated between the rows that bracket it;
+/// `None` outside the series' range of `μ` or where `q` is undefined. Rows with the same `μ`
+/// (DEM impacts that removed nothing) count as one: the last of them.
+pub fn value_at(s: &ShapeSeries, q: Quantity, mu: f64) -> Option<f64> {
+    let rows = &s.rows;
+    let (first, last) = (rows.first()?, rows.last()?);
+    if mu < first.mu || mu > last.mu {
+        return None;
+    }
+    // First row with μ > mu: the bracket is the row before it (the last with μ ≤ mu) and it.
+    let k = rows.partition_point(|r| r.mu <= mu);
+    let lo = &rows[k - 1];
+    let Some(hi) = rows.get(k) else {
+        return q.of(lo);
+    };
+    let (a, b) = (q.of(lo)?, q.of(hi)?);
+    Some(a + (b - a) * (mu - lo.mu) / (hi.mu - lo.mu))
+}
+
+/// A uniform grid `0, d, 2d, … ≤ mu_max`.
+pub fn grid(d: f64, mu_max: f64) -> Vec<f64> {
+    let n = (mu_max / d + 1e-9).floor() as usize;
+    (0..=n).map(|k| k as f64 * d).collect()
+}
+
+/// One value of the comparison: a row of `compare.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Point {
+    /// `csf`, `gcf` or `dem`.
+    pub model: String,
+    /// Scheme, speed or pooled set.
+    pub variant: String,
+    /// Grid `μ`.
+    pub mu: f64,
+    /// The descriptor.
+    pub quantity: Quantity,
+    /// Its value (DEM: the mean over sequences).
+    pub value: f64,
+    /// Standard error (DEM: over sequences; flows: 0).
+    pub err: f64,
+    /// Sequences that reach this `μ` (1 for a flow).
+    pub n: usize,
+}
+
+/// Mean ± standard error of `q` over the series of an ensemble at every grid point reached by
+/// at least `min_n` of them. `model` and `variant` label the points.
+pub fn ensemble(
+    model: &str,
+    variant: &str,
+    series: &[ShapeSeries],
+    q: Quantity,
+    grid: &[f64],
+    min_n: usize,
+) -> Vec<Point> {
+    grid.iter()
+        .filter_map(|&mu| {
+            let v: Vec<f64> = series.iter().filter_map(|s| value_at(s, q, mu)).collect();
+            if v.len() < min_n.max(1) {
+                return None;
+            }
+            let n = v.len() as f64;
+            let mean = v.iter().sum::<f64>() / n;
+            let err = if v.len() > 1 {
+                (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt()
+            } else {
+                0.0
+            };
+            Some(Point {
+                model: model.into(),
+                variant: variant.into(),
+                mu,
+                quantity: q,
+                value: mean,
+                err,
+                n: v.len(),
+            })
+        })
+        .collect()
+}
+
+/// `μ*` (A): `μ` of the first row with `S/S0 = 0`.
+pub fn mu_star_intact(s: &ShapeSeries) -> Option<f64> {
+    s.rows.iter().find(|r| r.s_over_s0 <= 0.0).map(|r| r.mu)
+}
+
+/// `μ*` (B): the resolved bilinear break of `(μ, b/a)` points on `[0, hi]`.
+pub fn mu_star_bilinear(points: &[(f64, f64)], hi: f64) -> Result<BilinearFit, NoBreak> {
+    let x: Vec<f64> = points.iter().map(|p| p.0).collect();
+    let y: Vec<f64> = points.iter().map(|p| p.1).collect();
+    resolved_break(&x, &y, 0.0, hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn series(rows: &[(f64, f64, f64)]) -> ShapeSeries {
+        ShapeSeries {
+            model: "dem".into(),
+            variant: "t".into(),
+            rows: rows
+                .iter()
+                .map(|&(mu, b, s)| ShapeRow {
+                    mu,
+                    c_over_a: Some(0.7),
+                    b_over_a: b,
+                    r: 0.8,
+                    s_over_s0: s,
+                    s_pairs: None,
+                })
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn values_are_interpolated_within_the_range_only() {
+        let s = series(&[
+            (0.0, 0.8, 1.0),
+            (0.1, 0.8, 0.5),
+            (0.1, 0.8, 0.4),
+            (0.3, 1.0, 0.0),
+        ]);
+        assert_eq!(value_at(&s, Quantity::BOverA, 0.2), Some(0.9));
+        // Repeated μ: the last row at it.
+        assert_eq!(value_at(&s, Quantity::SOverS0, 0.1), Some(0.4));
+        assert!((value_at(&s, Quantity::SOverS0, 0.2).unwrap() - 0.2).abs() < 1e-12);
+        assert_eq!(value_at(&s, Quantity::BOverA, 0.31), None);
+        assert_eq!(value_at(&s, Quantity::BOverA, 0.3), Some(1.0));
+        assert_eq!(mu_star_intact(&s), Some(0.3));
+    }
+
+    #[test]
+    fn an_ensemble_averages_the_sequences_that_reach_each_point() {
+        let a = series(&[(0.0, 0.8, 1.0), (0.4, 0.8, 0.0)]);
+        let b = series(&[(0.0, 0.9, 1.0), (0.2, 0.9, 0.5)]);
+        let p = ensemble("dem", "v", &[a, b], Quantity::BOverA, &grid(0.1, 0.4), 1);
+        assert_eq!(p.len(), 5);
+        assert!((p[1].value - 0.85).abs() < 1e-12 && p[1].n == 2);
+        assert!((p[1].err - 0.05).abs() < 1e-12);
+        assert_eq!((p[4].value, p[4].n, p[4].err), (0.8, 1, 0.0));
+    }
+}
