@@ -158,6 +158,152 @@ pub fn mu_star_bilinear(points: &[(f64, f64)], hi: f64) -> Result<BilinearFit, N
     resolved_break(&x, &y, 0.0, hi)
 }
 
+/// A `μ*` with its error and what the error covers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MuStar {
+    /// The value.
+    pub value: f64,
+    /// Its error (one standard deviation, or the stated resolution).
+    pub err: f64,
+    /// What `err` is.
+    pub err_is: String,
+}
+
+/// `b/a` of `series` on `grid` (mean over the series that reach each point, all of them at
+/// least `min_n`).
+pub fn mean_b_over_a(series: &[ShapeSeries], grid: &[f64], min_n: usize) -> Vec<(f64, f64)> {
+    ensemble("", "", series, Quantity::BOverA, grid, min_n)
+        .into_iter()
+        .map(|p| (p.mu, p.value))
+        .collect()
+}
+
+/// `μ*` (B) on `[0, hi]` and the window's share of its error: the largest change of the break
+/// when the window's end moves to `hi ± dw` (ends where no break resolves are skipped).
+pub fn bilinear_with_window(
+    points: &[(f64, f64)],
+    hi: f64,
+    dw: f64,
+) -> Result<(f64, f64), NoBreak> {
+    let at = mu_star_bilinear(points, hi)?.mu_star;
+    let moved = [hi - dw, hi + dw]
+        .iter()
+        .filter_map(|&h| mu_star_bilinear(points, h).ok())
+        .map(|f| (f.mu_star - at).abs())
+        .fold(0.0, f64::max);
+    Ok((at, moved))
+}
+
+/// `μ*` (A) of an ensemble: the mean ± standard error over the series whose intact surface
+/// vanishes, and how many do not (`None` if none does).
+pub fn ensemble_mu_star_intact(series: &[ShapeSeries]) -> (Option<MuStar>, usize) {
+    let v: Vec<f64> = series.iter().filter_map(mu_star_intact).collect();
+    let missing = series.len() - v.len();
+    if v.is_empty() {
+        return (None, missing);
+    }
+    let n = v.len() as f64;
+    let mean = v.iter().sum::<f64>() / n;
+    let err = if v.len() > 1 {
+        (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt()
+    } else {
+        0.0
+    };
+    let m = MuStar {
+        value: mean,
+        err,
+        err_is: format!("standard error over {} sequences", v.len()),
+    };
+    (Some(m), missing)
+}
+
+/// `μ*` (B) of an ensemble on `grid`: the break of the mean `b/a` curve on `[0, hi]` (none
+/// when the mean curve — the points reached by half the series — stops short of `hi`); the
+/// error combines the bootstrap over the series (`b` resamplings, ChaCha8 from `seed`) and
+/// the window's share ([`bilinear_with_window`]) in quadrature.
+pub fn ensemble_mu_star_bilinear(
+    series: &[ShapeSeries],
+    grid: &[f64],
+    hi: f64,
+    dw: f64,
+    b: usize,
+    seed: u64,
+) -> Result<MuStar, String> {
+    use rand::{RngExt, SeedableRng};
+    let min_n = (series.len() / 2).max(1);
+    let mean = mean_b_over_a(series, grid, min_n);
+    let reach = mean.last().map_or(0.0, |p| p.0);
+    if reach < hi {
+        return Err(format!(
+            "the sequences reach μ = {reach:.3} only (half of them at least), short of the window end {hi}: no break on it"
+        ));
+    }
+    let (value, window) = bilinear_with_window(&mean, hi, dw).map_err(|e| e.to_string())?;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let reps: Vec<f64> = (0..b)
+        .filter_map(|_| {
+            let pick: Vec<ShapeSeries> = (0..series.len())
+                .map(|_| series[rng.random_range(0..series.len())].clone())
+                .collect();
+            mu_star_bilinear(&mean_b_over_a(&pick, grid, min_n), hi)
+                .ok()
+                .map(|f| f.mu_star)
+        })
+        .collect();
+    let boot = crate::analysis::scaling::bootstrap_err(&reps);
+    Ok(MuStar {
+        value,
+        err: (boot * boot + window * window).sqrt(),
+        err_is: format!(
+            "bootstrap over {} sequences ({} of {b} resamplings resolved a break, sd {boot:.4}) and the window end {hi} ± {dw} ({window:.4}), in quadrature",
+            series.len(),
+            reps.len()
+        ),
+    })
+}
+
+/// How far per-speed mean curves lie from the pooled one, over the grid points where a speed
+/// has at least two sequences.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Spread {
+    /// Root-mean-square of `y_v(μ) − ȳ(μ)`.
+    pub rms_deviation: f64,
+    /// Largest `|y_v(μ) − ȳ(μ)|`.
+    pub max_deviation: f64,
+    /// `μ` of the largest deviation.
+    pub max_at_mu: f64,
+    /// Mean standard error of the per-speed means, for scale.
+    pub mean_err: f64,
+    /// Points compared.
+    pub points: usize,
+}
+
+/// The [`Spread`] of `per_speed` curves around `pooled`; `None` with nothing to compare.
+pub fn speed_independence(per_speed: &[Vec<Point>], pooled: &[Point]) -> Option<Spread> {
+    let (mut ss, mut max, mut at, mut err, mut n) = (0.0, 0.0f64, 0.0, 0.0, 0usize);
+    for curve in per_speed {
+        for p in curve.iter().filter(|p| p.n >= 2) {
+            if let Some(q) = pooled.iter().find(|q| q.mu == p.mu) {
+                let d = p.value - q.value;
+                ss += d * d;
+                if d.abs() > max {
+                    max = d.abs();
+                    at = p.mu;
+                }
+                err += p.err;
+                n += 1;
+            }
+        }
+    }
+    (n > 0).then(|| Spread {
+        rms_deviation: (ss / n as f64).sqrt(),
+        max_deviation: max,
+        max_at_mu: at,
+        mean_err: err / n as f64,
+        points: n,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

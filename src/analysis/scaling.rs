@@ -33,6 +33,10 @@ use crate::dem::sequence::SequenceRow;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
+/// Without a located `v_c`, a speed belongs to the abrasion phase when its mean residual mass
+/// after the last impact is at least this (the residue is still a body, not debris).
+pub const M_ABRASION: f64 = 0.1;
+
 /// Asymptotic residual masses at or below this are too close to destruction to enter the
 /// power-law fit of `v_c` (their logarithm would dominate it).
 pub const M_FLOOR: f64 = 0.02;
@@ -178,6 +182,11 @@ pub struct Critical {
     pub a: f64,
     /// Speeds used.
     pub points: usize,
+    /// The search bracket of `v_c` \[m/s\].
+    pub bracket: [f64; 2],
+    /// Whether the best `v_c` lies at an end of its bracket (within 0.1 % of its width): then
+    /// the data do not locate it, and it is only a bound.
+    pub at_bound: bool,
 }
 
 fn regress(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
@@ -228,11 +237,14 @@ pub fn fit_critical(points: &[(f64, f64)]) -> Option<Critical> {
     let v_c = golden_section(sse, lo, upper, 80);
     let x: Vec<f64> = used.iter().map(|p| (v_c - p.0).ln()).collect();
     let (beta, icpt, _) = regress(&x, &y);
+    let tol = 1e-3 * (upper - lo);
     Some(Critical {
         v_c,
         beta,
         a: icpt.exp(),
         points: used.len(),
+        bracket: [v_kept, upper],
+        at_bound: v_c - lo < tol || upper - v_c < tol,
     })
 }
 
@@ -371,9 +383,13 @@ pub struct Laws {
     pub asymptotes: Vec<(f64, Asymptote)>,
     /// `v_c`, `β`.
     pub critical: Option<Critical>,
-    /// The speeds of the abrasion phase: below `v_c` (without a `v_c`: those with
-    /// `m_a > M_FLOOR`).
+    /// The speeds of the abrasion phase: below `v_c` when the fit locates it (not
+    /// [`Critical::at_bound`]); else those whose mean residual mass after the last impact is at
+    /// least [`M_ABRASION`].
     pub abrasion: Vec<f64>,
+    /// `⟨c/a⟩`, `⟨b/a⟩` over the last tenth of the sequences of every speed (ascending), for
+    /// the sequences still alive there.
+    pub late_ratios: Vec<(f64, Option<f64>, Option<f64>)>,
     /// `α` by the collapse of the normalised mass curves of every speed.
     pub alpha: Option<Collapse>,
     /// `α` by the lifetimes `N_c ∝ v0^{−α}` of every speed.
@@ -412,11 +428,11 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
             .map(|(v, a)| (*v, a.m_a))
             .collect::<Vec<_>>(),
     );
-    let abrasion: Vec<f64> = asymptotes
+    let abrasion: Vec<f64> = mass
         .iter()
-        .filter(|(v, a)| match critical {
-            Some(c) => *v < c.v_c,
-            None => a.m_a > M_FLOOR,
+        .filter(|(v, c)| match critical {
+            Some(cr) if !cr.at_bound => *v < cr.v_c,
+            _ => c.last().is_some_and(|p| p.1 >= M_ABRASION),
         })
         .map(|p| p.0)
         .collect();
@@ -447,9 +463,9 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
         0.0,
         8.0,
     );
-    let late = |get: fn(&SequenceRow) -> f64| -> Option<f64> {
-        let from = (0.9 * n_max as f64).ceil() as u32;
-        let per: Vec<f64> = ab
+    let from = (0.9 * n_max as f64).ceil() as u32;
+    let late_of = |gs: &[&SpeedGroup], get: fn(&SequenceRow) -> f64| -> Option<f64> {
+        let per: Vec<f64> = gs
             .iter()
             .flat_map(|g| g.sequences.iter())
             .filter_map(|s| {
@@ -459,11 +475,23 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
             .collect();
         (!per.is_empty()).then(|| per.iter().sum::<f64>() / per.len() as f64)
     };
+    let late = |get: fn(&SequenceRow) -> f64| late_of(&ab, get);
+    let late_ratios = groups
+        .iter()
+        .map(|g| {
+            (
+                g.v0,
+                late_of(&[g], |r| r.c_over_a),
+                late_of(&[g], |r| r.b_over_a),
+            )
+        })
+        .collect();
     Laws {
         n_max,
         asymptotes,
         critical,
         abrasion,
+        late_ratios,
         alpha,
         alpha_lifetime,
         gamma,

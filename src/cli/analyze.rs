@@ -63,6 +63,9 @@ struct SpeedOut {
     reached: bool,
     sequences: usize,
     destroyed: usize,
+    /// `⟨c/a⟩`, `⟨b/a⟩` over the last tenth of the sequences (those still alive there).
+    late_c_over_a: Option<f64>,
+    late_b_over_a: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]
@@ -75,6 +78,12 @@ struct Dispersions {
 #[derive(Debug, Serialize)]
 struct ScalingJson {
     v_c: Option<Estimate>,
+    /// Whether the fitted v_c lies at an end of its search bracket (then it is only a bound,
+    /// and beta with it is not determined by the data).
+    v_c_at_bound: Option<bool>,
+    /// The bracket v_c was searched in \[m/s\]: above the fastest speed that kept a residue,
+    /// at or below the first faster one that destroyed it.
+    v_c_bracket: Option<[f64; 2]>,
     v_f: Option<Estimate>,
     vc_over_vf: Option<Estimate>,
     alpha: Option<Estimate>,
@@ -227,6 +236,8 @@ fn summarise(
                     .iter()
                     .filter(|s| s.last().is_some_and(|r| r.particles <= 1))
                     .count(),
+                late_c_over_a: laws.late_ratios.get(k).and_then(|p| p.1),
+                late_b_over_a: laws.late_ratios.get(k).and_then(|p| p.2),
             }
         })
         .collect();
@@ -235,6 +246,8 @@ fn summarise(
     };
     ScalingJson {
         v_c,
+        v_c_at_bound: laws.critical.map(|c| c.at_bound),
+        v_c_bracket: laws.critical.map(|c| c.bracket),
         v_f,
         vc_over_vf: v_c.zip(v_f).map(|(c, f)| ratio_with_error(c, f)),
         alpha: est(&|l| l.alpha.map(|c| c.exponent)),
@@ -296,7 +309,7 @@ fn fmt(e: Option<Estimate>) -> String {
 fn print(j: &ScalingJson, out: &Path) {
     for s in &j.m_r_asymptotic {
         println!(
-            "v0 = {:>7.2} m/s: m_r^a = {:.4} ± {:.4}, N_c = {:.1} ± {:.1}{} ({} sequences, {} destroyed)",
+            "v0 = {:>7.2} m/s: m_r^a = {:.4} ± {:.4}, N_c = {:.1} ± {:.1}{} ({} sequences, {} destroyed); late c/a = {}, b/a = {}",
             s.v0,
             s.value,
             s.err,
@@ -304,11 +317,19 @@ fn print(j: &ScalingJson, out: &Path) {
             s.n_c.err,
             if s.reached { "" } else { " (plateau not reached: extrapolated)" },
             s.sequences,
-            s.destroyed
+            s.destroyed,
+            s.late_c_over_a.map_or("-".into(), |v| format!("{v:.3}")),
+            s.late_b_over_a.map_or("-".into(), |v| format!("{v:.3}"))
         );
     }
+    let bound = if j.v_c_at_bound == Some(true) {
+        " — at an end of its bracket: the data do not locate v_c, it is only a bound"
+    } else {
+        ""
+    };
+    println!("abrasion-phase speeds: {:?} m/s", j.abrasion_speeds);
     println!(
-        "v_c = {} m/s, v_c/v_f = {} (paper 0.224 ± 0.005)",
+        "v_c = {} m/s, v_c/v_f = {} (paper 0.224 ± 0.005){bound}",
         fmt(j.v_c),
         fmt(j.vc_over_vf)
     );

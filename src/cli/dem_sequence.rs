@@ -170,7 +170,17 @@ pub fn run(a: &SequenceArgs) -> Result<()> {
     let result = run_sequence(&spec, &ip, &sp, 0, a.seed, |row, residue| {
         if row.impact > 0 {
             pb.inc(1);
-            pb.set_message(format!("m_r = {:.4}", row.m_r));
+            if pb.is_hidden() && row.impact % (sp.impacts as u32 / 10).max(1) == 0 {
+                // No terminal (a batch job's log): a line every tenth of the sequence.
+                eprintln!(
+                    "impact {}/{}: m_r = {:.4}, S/S0 = {:.3}, {:.0} s elapsed",
+                    row.impact,
+                    sp.impacts,
+                    row.m_r,
+                    row.s_over_s0,
+                    t0.elapsed().as_secs_f64()
+                );
+            }
         }
         if a.vtk && vtk_err.is_none() {
             vtk_err = write_residue(&vtk_dir, row.impact, residue).err();
@@ -301,7 +311,7 @@ pub fn plot_sequences(rows: &[SequenceRow], title: &str, path: &Path) -> Result<
                     .map(|r| (x(r), y(r)))
                     .collect();
                 let label = if j == 0 {
-                    format!("v0 = {v0} m/s")
+                    format!("v0 = {v0:.1} m/s")
                 } else {
                     String::new()
                 };

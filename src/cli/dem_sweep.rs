@@ -115,6 +115,9 @@ struct Summary {
     dt: f64,
     /// Wall time of the sequences run by this invocation (resumed ones excluded) \[s\].
     wall_seconds: f64,
+    /// Sum of the wall times of every impact of every sequence, whichever invocation ran it
+    /// (one core each: the cost of the sweep on one core) \[s\].
+    impact_seconds_total: f64,
     cpu_seconds: Option<f64>,
     impacts_run: u64,
     impacts_per_hour: Option<f64>,
@@ -268,6 +271,21 @@ pub fn run(a: &SweepArgs) -> Result<()> {
             })?;
             // A destroyed sequence plans no more impacts.
             pb.inc((sp.impacts - r.costs.len()) as u64);
+            if pb.is_hidden() {
+                // No terminal (a batch job's log): one line per finished sequence.
+                let last = r.rows.last().expect("impact 0");
+                eprintln!(
+                    "sequence v0 = {} m/s, s = {}: {:?} after {} impacts, m_r = {:.4}; {} of {} impacts done, {:.0} s elapsed",
+                    t.v0,
+                    t.s,
+                    r.end,
+                    r.costs.len(),
+                    last.m_r,
+                    pb.position(),
+                    pb.length().unwrap_or(0),
+                    t0.elapsed().as_secs_f64()
+                );
+            }
             Ok::<_, attrition::dem::sequence::SequenceError>(r)
         },
         |_| {},
@@ -321,6 +339,7 @@ pub fn run(a: &SweepArgs) -> Result<()> {
         particles: sample.len(),
         dt: spec.dt,
         wall_seconds: wall,
+        impact_seconds_total: timing.iter().map(|t| t.wall_s).sum(),
         cpu_seconds: cpu_seconds().zip(c0).map(|(b, a)| b - a),
         impacts_run: n_run,
         impacts_per_hour: (n_run > 0).then(|| n_run as f64 * 3600.0 / wall.max(1e-9)),

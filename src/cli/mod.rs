@@ -2,6 +2,7 @@
 //! flags and exit codes; the library below it only returns series.
 
 mod analyze;
+mod compare;
 mod csf;
 mod dem;
 mod dem_compress;
@@ -50,6 +51,11 @@ enum Command {
     /// and γ (c/a, b/a), saturated axis ratios, with bootstrap errors; writes scaling.json,
     /// mass_curves.csv, scaling_mass.png, scaling_asymptote.png, scaling_shape.png.
     Analyze(analyze::AnalyzeArgs),
+    /// The flows and the DEM sequences side by side on μ: c/a, b/a, R, S/S0 of every model on
+    /// one μ grid (the DEM per speed and pooled over the abrasion phase, mean ± standard
+    /// error), μ* of every model by both definitions (S/S0 = 0; the bilinear break of b/a)
+    /// with errors; writes compare.csv, compare_summary.json, compare.png, params.toml.
+    Compare(compare::CompareArgs),
 }
 
 /// Options of `attrition run`.
@@ -264,6 +270,7 @@ pub fn run() -> Result<()> {
         Command::Gcf(a) => gcf::run(&a),
         Command::Dem(a) => dem::run(&a),
         Command::Analyze(a) => analyze::run(&a),
+        Command::Compare(a) => compare::run(&a),
     }
 }
 

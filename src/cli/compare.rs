@@ -1,0 +1,442 @@
+//! `attrition compare`: the curvature flows and the DEM sequences side by side on the relative
+//! abraded mass `μ` ([`attrition::compare`], DESIGN.md §1, §5, §6).
+//!
+//! Reads a CSF run (`--csf DIR`: `csf.csv`), a GCF run (`--gcf DIR`: `gcf.csv`) and a DEM sweep
+//! (`--dem DIR`: `sequences.csv`); a flow that is not given is run on its default scene into
+//! `OUT/csf` or `OUT/gcf` (seconds). The DEM speeds are split into the abrasion phase and the
+//! cleavage phase as `attrition analyze` does ([`attrition::analysis::scaling::Laws::abrasion`]).
+//! Writes into `--out`:
+//!
+//! * `compare.csv` — `model,variant,mu,quantity,value,err,n` on the common grid `0, d, 2d, …`
+//!   (`--grid-step`): the flows (`err` 0), every DEM speed (`v0=…`, mean ± standard error over
+//!   its sequences) and the abrasion speeds pooled (`abrasion`);
+//! * `compare_summary.json` — `mu_star.<model>.{intact,bilinear}` as `{value, err}` for
+//!   `csf`, `gcf`, `dem` (the DEM's from the pooled abrasion sequences), per DEM speed as well,
+//!   what each error covers, the window, whether the abrasion-phase shape evolution depends on
+//!   the speed (`χ²` per degree of freedom of the per-speed curves around the pooled one);
+//! * `compare.png` — `b/a`, `R`, `c/a`, `S/S0` against `μ`, every model in each panel, `μ*`
+//!   marked; `params.toml`.
+
+use anyhow::{bail, Context, Result};
+use attrition::analysis::scaling::{group, scaling_laws};
+use attrition::compare::{
+    bilinear_with_window, ensemble, ensemble_mu_star_bilinear, ensemble_mu_star_intact, grid,
+    mu_star_intact, speed_independence, MuStar, Point, Quantity, Spread,
+};
+use attrition::dem::sequence::SequenceRow;
+use attrition::flow::csf::CsfRow;
+use attrition::flow::gcf::GcfRow;
+use attrition::io::plot::{Figure, Mark, Panel, Series};
+use attrition::io::{read_csv, write_csv, write_json, write_toml, OutLock};
+use attrition::series::ShapeSeries;
+use clap::Args;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Options of `attrition compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// A `csf` run directory (csf.csv); without it the default CSF scene runs into OUT/csf.
+    #[arg(long)]
+    pub csf: Option<PathBuf>,
+    /// A `gcf` run directory (gcf.csv); without it the default GCF scene runs into OUT/gcf.
+    #[arg(long)]
+    pub gcf: Option<PathBuf>,
+    /// A `dem sweep` directory (sequences.csv).
+    #[arg(long)]
+    pub dem: PathBuf,
+    /// Step d of the common μ grid 0, d, 2d, …, in (0, 0.1].
+    #[arg(long, default_value_t = 0.01)]
+    pub grid_step: f64,
+    /// Upper end of the window 0 ≤ μ ≤ hi of the bilinear fit of b/a(μ) (μ* (B)), in (0.1, 1);
+    /// its error includes the change of the break when the end moves by ± 0.1.
+    #[arg(long, default_value_t = 0.5)]
+    pub window: f64,
+    /// Bootstrap resamplings of the DEM sequences, >= 2.
+    #[arg(long, default_value_t = 200)]
+    pub bootstrap: usize,
+    /// Seed of the bootstrap.
+    #[arg(long, default_value_t = 1, value_parser = super::parse_seed)]
+    pub seed: u64,
+    /// Output directory.
+    #[arg(long, default_value = "out/compare")]
+    pub out: PathBuf,
+}
+
+/// How far the window end moves for the window's share of the bilinear error.
+const WINDOW_MOVE: f64 = 0.1;
+
+#[derive(Debug, Serialize)]
+struct Resolved<'a> {
+    csf: String,
+    gcf: String,
+    dem: String,
+    grid_step: f64,
+    window: f64,
+    window_move: f64,
+    bootstrap: usize,
+    seed: u64,
+    abrasion_speeds: &'a [f64],
+}
+
+/// `μ*` of one model or variant by both definitions; `None` with the reason when it has none.
+#[derive(Debug, Serialize, Default)]
+struct BothWays {
+    intact: Option<MuStar>,
+    intact_none: Option<String>,
+    bilinear: Option<MuStar>,
+    bilinear_none: Option<String>,
+}
+
+#[derive(Debug, Serialize)]
+struct Summary {
+    /// `csf`, `gcf`, `dem` (the pooled abrasion sequences).
+    mu_star: BTreeMap<String, BothWays>,
+    /// Every DEM speed on its own.
+    mu_star_dem_speeds: BTreeMap<String, BothWays>,
+    abrasion_speeds: Vec<f64>,
+    cleavage_speeds: Vec<f64>,
+    /// How far the abrasion speeds' curves lie from the pooled one, per quantity.
+    speed_independence: BTreeMap<String, Option<Spread>>,
+    paper_mu_star: f64,
+    window: [f64; 2],
+    grid_step: f64,
+}
+
+fn flow_series(a: &CompareArgs, which: &str) -> Result<(ShapeSeries, String)> {
+    let given = if which == "csf" { &a.csf } else { &a.gcf };
+    let dir = match given {
+        Some(d) => d.clone(),
+        None => {
+            let d = a.out.join(which);
+            if which == "csf" {
+                super::csf::run_default(&d)?
+            } else {
+                super::gcf::run_default(&d)?
+            }
+            d
+        }
+    };
+    let path = dir.join(format!("{which}.csv"));
+    if !path.exists() {
+        bail!("invalid --{which} = {}: no {which}.csv in it (a directory written by `attrition {which}`)", dir.display());
+    }
+    let s = if which == "csf" {
+        ShapeSeries::from_csf("default", &read_csv::<CsfRow>(&path)?)
+    } else {
+        ShapeSeries::from_gcf("default", &read_csv::<GcfRow>(&path)?)
+    };
+    Ok((s, dir.display().to_string()))
+}
+
+fn flow_mu_star(s: &ShapeSeries, g: &[f64], hi: f64) -> BothWays {
+    let mut b = BothWays::default();
+    match mu_star_intact(s) {
+        Some(m) => {
+            // The resolution: the μ step to the row before.
+            let k = s.rows.iter().position(|r| r.mu == m).unwrap_or(0);
+            let step = if k > 0 { m - s.rows[k - 1].mu } else { 0.0 };
+            b.intact = Some(MuStar {
+                value: m,
+                err: step,
+                err_is: "the recorded μ step at the vanishing".into(),
+            });
+        }
+        None => b.intact_none = Some("S/S0 never reaches 0 in the run".into()),
+    }
+    let pts: Vec<(f64, f64)> = ensemble("", "", std::slice::from_ref(s), Quantity::BOverA, g, 1)
+        .into_iter()
+        .map(|p| (p.mu, p.value))
+        .collect();
+    match bilinear_with_window(&pts, hi, WINDOW_MOVE) {
+        Ok((v, w)) => {
+            b.bilinear = Some(MuStar {
+                value: v,
+                err: w,
+                err_is: format!(
+                    "the change of the break when the window end {hi} moves by ± {WINDOW_MOVE}"
+                ),
+            })
+        }
+        Err(e) => b.bilinear_none = Some(e.to_string()),
+    }
+    b
+}
+
+fn dem_mu_star(series: &[ShapeSeries], g: &[f64], a: &CompareArgs) -> BothWays {
+    let mut b = BothWays::default();
+    let (intact, missing) = ensemble_mu_star_intact(series);
+    match intact {
+        Some(mut m) => {
+            if missing > 0 {
+                m.err_is = format!(
+                    "{} ({missing} sequences never lost their intact surface)",
+                    m.err_is
+                );
+            }
+            b.intact = Some(m)
+        }
+        None => {
+            b.intact_none = Some(format!(
+                "no sequence lost all of its intact surface ({missing})"
+            ))
+        }
+    }
+    match ensemble_mu_star_bilinear(series, g, a.window, WINDOW_MOVE, a.bootstrap, a.seed) {
+        Ok(m) => b.bilinear = Some(m),
+        Err(e) => b.bilinear_none = Some(e),
+    }
+    b
+}
+
+/// Runs `attrition compare`.
+pub fn run(a: &CompareArgs) -> Result<()> {
+    if !(a.grid_step > 0.0 && a.grid_step <= 0.1) {
+        bail!(attrition::error::InputError::new(
+            "--grid-step",
+            a.grid_step,
+            "must be in (0, 0.1]"
+        ));
+    }
+    if !(a.window > 0.1 && a.window < 1.0) {
+        bail!(attrition::error::InputError::new(
+            "--window",
+            a.window,
+            "must be in (0.1, 1)"
+        ));
+    }
+    if a.bootstrap < 2 {
+        bail!(attrition::error::InputError::new(
+            "--bootstrap",
+            a.bootstrap,
+            "must be >= 2 resamplings"
+        ));
+    }
+    let dem_csv = a.dem.join("sequences.csv");
+    if !dem_csv.exists() {
+        bail!(
+            "invalid --dem = {}: no sequences.csv (a finished `attrition dem sweep` directory)",
+            a.dem.display()
+        );
+    }
+    let _lock = OutLock::acquire(&a.out)?;
+    let rows: Vec<SequenceRow> = read_csv(&dem_csv)?;
+    let groups = group(&rows);
+    let abrasion = scaling_laws(&groups).abrasion;
+    let (csf, csf_dir) = flow_series(a, "csf")?;
+    let (gcf, gcf_dir) = flow_series(a, "gcf")?;
+    let g = grid(a.grid_step, 1.0);
+    let mut points: Vec<Point> = Vec::new();
+    for q in Quantity::ALL {
+        points.extend(ensemble(
+            "csf",
+            "default",
+            std::slice::from_ref(&csf),
+            q,
+            &g,
+            1,
+        ));
+        points.extend(ensemble(
+            "gcf",
+            "default",
+            std::slice::from_ref(&gcf),
+            q,
+            &g,
+            1,
+        ));
+    }
+    let mut summary = Summary {
+        mu_star: BTreeMap::new(),
+        mu_star_dem_speeds: BTreeMap::new(),
+        abrasion_speeds: abrasion.clone(),
+        cleavage_speeds: groups
+            .iter()
+            .map(|g| g.v0)
+            .filter(|v| !abrasion.contains(v))
+            .collect(),
+        speed_independence: BTreeMap::new(),
+        paper_mu_star: 0.34,
+        window: [0.0, a.window],
+        grid_step: a.grid_step,
+    };
+    summary
+        .mu_star
+        .insert("csf".into(), flow_mu_star(&csf, &g, a.window));
+    summary
+        .mu_star
+        .insert("gcf".into(), flow_mu_star(&gcf, &g, a.window));
+    let mut pooled_series = Vec::new();
+    let mut per_speed_points: BTreeMap<usize, Vec<Vec<Point>>> = BTreeMap::new();
+    for gr in &groups {
+        let label = format!("v0={:.2}", gr.v0);
+        let series: Vec<ShapeSeries> = gr
+            .sequences
+            .iter()
+            .map(|s| ShapeSeries::from_sequence(&label, s))
+            .collect();
+        let min_n = (series.len() / 2).max(1);
+        for (k, q) in Quantity::ALL.iter().enumerate() {
+            let p = ensemble("dem", &label, &series, *q, &g, min_n);
+            if abrasion.contains(&gr.v0) {
+                per_speed_points.entry(k).or_default().push(p.clone());
+            }
+            points.extend(p);
+        }
+        summary
+            .mu_star_dem_speeds
+            .insert(label, dem_mu_star(&series, &g, a));
+        if abrasion.contains(&gr.v0) {
+            pooled_series.extend(series);
+        }
+    }
+    if pooled_series.is_empty() {
+        bail!(
+            "invalid --dem = {}: no speed of the sweep is in the abrasion phase",
+            a.dem.display()
+        );
+    }
+    let min_n = (pooled_series.len() / 2).max(1);
+    for (k, q) in Quantity::ALL.iter().enumerate() {
+        let pooled = ensemble("dem", "abrasion", &pooled_series, *q, &g, min_n);
+        let per = per_speed_points.get(&k).cloned().unwrap_or_default();
+        summary
+            .speed_independence
+            .insert(q.name().into(), speed_independence(&per, &pooled));
+        points.extend(pooled);
+    }
+    summary
+        .mu_star
+        .insert("dem".into(), dem_mu_star(&pooled_series, &g, a));
+    write_csv(&a.out.join("compare.csv"), &points)?;
+    write_json(&a.out.join("compare_summary.json"), &summary)?;
+    write_toml(
+        &a.out.join("params.toml"),
+        &Resolved {
+            csf: csf_dir,
+            gcf: gcf_dir,
+            dem: a.dem.display().to_string(),
+            grid_step: a.grid_step,
+            window: a.window,
+            window_move: WINDOW_MOVE,
+            bootstrap: a.bootstrap,
+            seed: a.seed,
+            abrasion_speeds: &abrasion,
+        },
+    )?;
+    plot(&a.out.join("compare.png"), &points, &summary).context("cannot draw compare.png")?;
+    print(&summary, &a.out);
+    Ok(())
+}
+
+fn fmt(m: &Option<MuStar>, none: &Option<String>) -> String {
+    match m {
+        Some(m) => format!("{:.3} ± {:.3}", m.value, m.err),
+        None => format!("none ({})", none.as_deref().unwrap_or("")),
+    }
+}
+
+fn print(s: &Summary, out: &Path) {
+    println!("μ* (paper: 0.34 for the DEM and the flows alike)");
+    println!(
+        "model | intact surface S/S0 = 0 | bilinear break of b/a on [0, {}]",
+        s.window[1]
+    );
+    for (m, b) in &s.mu_star {
+        println!(
+            "{m} | {} | {}",
+            fmt(&b.intact, &b.intact_none),
+            fmt(&b.bilinear, &b.bilinear_none)
+        );
+    }
+    for (m, b) in &s.mu_star_dem_speeds {
+        println!(
+            "dem {m} | {} | {}",
+            fmt(&b.intact, &b.intact_none),
+            fmt(&b.bilinear, &b.bilinear_none)
+        );
+    }
+    for (q, c) in &s.speed_independence {
+        if let Some(c) = c {
+            println!(
+                "abrasion speeds against their pooled curve, {q}: rms deviation {:.4}, largest {:.4} at μ = {:.2} (mean standard error {:.4}, {} points)",
+                c.rms_deviation, c.max_deviation, c.max_at_mu, c.mean_err, c.points
+            );
+        }
+    }
+    println!("wrote {}", out.display());
+}
+
+fn plot(path: &Path, points: &[Point], s: &Summary) -> Result<()> {
+    let mut variants: Vec<(String, String)> = points
+        .iter()
+        .map(|p| (p.model.clone(), p.variant.clone()))
+        .collect();
+    variants.sort();
+    variants.dedup();
+    let mut panels = Vec::new();
+    for q in [
+        Quantity::BOverA,
+        Quantity::R,
+        Quantity::COverA,
+        Quantity::SOverS0,
+    ] {
+        let mut series = Vec::new();
+        for (k, (m, v)) in variants.iter().enumerate() {
+            let pts: Vec<&Point> = points
+                .iter()
+                .filter(|p| &p.model == m && &p.variant == v && p.quantity == q)
+                .collect();
+            if pts.is_empty() {
+                continue;
+            }
+            let line: Vec<(f64, f64)> = pts.iter().map(|p| (p.mu, p.value)).collect();
+            let main = m != "dem" || v == "abrasion";
+            let label = if main {
+                format!("{m} {v}")
+            } else if v.starts_with("v0=") {
+                format!("dem {v} m/s")
+            } else {
+                String::new()
+            };
+            let mark = if main { Mark::LinePoints } else { Mark::Dashed };
+            series.push(Series::line(label, line, k).with_mark(mark));
+            if m == "dem" && v == "abrasion" {
+                for sign in [-1.0, 1.0] {
+                    let band: Vec<(f64, f64)> =
+                        pts.iter().map(|p| (p.mu, p.value + sign * p.err)).collect();
+                    series.push(Series::line("", band, k).with_mark(Mark::Line));
+                }
+            }
+        }
+        let vlines = s
+            .mu_star
+            .iter()
+            .filter_map(|(m, b)| {
+                let which = if q == Quantity::SOverS0 {
+                    &b.intact
+                } else {
+                    &b.bilinear
+                };
+                which.as_ref().map(|x| (x.value, format!("{m} μ*")))
+            })
+            .chain(std::iter::once((0.34, "paper 0.34".to_string())))
+            .collect();
+        panels.push(Panel {
+            title: format!("{} against μ", q.name()),
+            x_label: "relative abraded mass μ = 1 − m_r".into(),
+            y_label: q.name().into(),
+            series,
+            x_range: Some((0.0, 1.0)),
+            y_range: Some(if q == Quantity::SOverS0 {
+                (0.0, 1.02)
+            } else {
+                (0.5, 1.05)
+            }),
+            vlines,
+            ..Panel::default()
+        });
+    }
+    Figure::new(panels, 2).write_png(path)?;
+    Ok(())
+}
