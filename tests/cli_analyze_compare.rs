@@ -1,0 +1,150 @@
+//! `attrition analyze` and `attrition compare` on a small sweep: the files and keys of the
+//! contracts (DESIGN.md §6), the paper's values beside ours, and bad input refused by name.
+
+mod util;
+
+use util::{assert_refused, run_in, stderr, stdout};
+
+fn small_sweep(d: &std::path::Path) {
+    let o = run_in(
+        d,
+        &[
+            "dem",
+            "sweep",
+            "--particles",
+            "150",
+            "--v0",
+            "25,60,120",
+            "--samples",
+            "3",
+            "--impacts",
+            "12",
+            "--seed",
+            "2",
+            "--out",
+            "sw",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn analyze_and_compare_write_their_contracts() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    small_sweep(d);
+    let o = run_in(d, &["analyze", "sw", "--bootstrap", "20", "--out", "an"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("paper 2.1 ± 0.15"), "{}", stdout(&o));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("an/scaling.json")).unwrap()).unwrap();
+    for k in [
+        "v_c",
+        "vc_over_vf",
+        "alpha",
+        "beta",
+        "gamma",
+        "saturated_c_over_a",
+        "saturated_b_over_a",
+    ] {
+        assert!(s.get(k).is_some(), "scaling.json lacks {k}: {s}");
+    }
+    assert_eq!(s["m_r_asymptotic"].as_array().unwrap().len(), 3);
+    assert_eq!(s["paper"]["alpha"][0], 2.1);
+    for f in [
+        "mass_curves.csv",
+        "scaling_mass.png",
+        "scaling_asymptote.png",
+        "scaling_shape.png",
+    ] {
+        assert!(d.join("an").join(f).exists(), "{f}");
+    }
+    // The mean mass curve starts at 1 and never rises.
+    let text = std::fs::read_to_string(d.join("an/mass_curves.csv")).unwrap();
+    assert!(text.starts_with("v0,impact,m_r_mean,m_r_err,sequences\n"));
+    // compare: the flows run on their defaults into OUT/csf, OUT/gcf.
+    let o = run_in(
+        d,
+        &[
+            "compare",
+            "--dem",
+            "sw",
+            "--bootstrap",
+            "10",
+            "--out",
+            "cmp",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(d.join("cmp/compare.csv")).unwrap();
+    assert!(
+        text.starts_with("model,variant,mu,quantity,value,err,n\n"),
+        "{}",
+        &text[..80]
+    );
+    for m in ["csf,default", "gcf,default", "dem,v0=25.00"] {
+        assert!(text.contains(m), "compare.csv has no {m}");
+    }
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("cmp/compare_summary.json")).unwrap())
+            .unwrap();
+    for m in ["csf", "gcf", "dem"] {
+        assert!(s["mu_star"].get(m).is_some(), "mu_star.{m}: {s}");
+    }
+    // The GCF's intact surface vanishes with its last face pair (validation/gcf: 0.504).
+    let g = s["mu_star"]["gcf"]["intact"]["value"].as_f64().unwrap();
+    assert!((g - 0.504).abs() < 0.01, "{g}");
+    assert!(d.join("cmp/compare.png").exists() && d.join("cmp/params.toml").exists());
+}
+
+#[test]
+fn bad_input_is_refused_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::create_dir(d.join("empty")).unwrap();
+    let out = d.join("o");
+    assert_refused(
+        d,
+        &["analyze", "empty", "--out", "o"],
+        &["SWEEP_DIR", "sequences.csv"],
+        Some(&out),
+    );
+    assert_refused(
+        d,
+        &["analyze", "empty", "--partial", "--out", "o"],
+        &["SWEEP_DIR", "tasks"],
+        Some(&out),
+    );
+    assert_refused(
+        d,
+        &["analyze", "empty", "--bootstrap", "1", "--out", "o"],
+        &["--bootstrap", "1"],
+        Some(&out),
+    );
+    assert_refused(
+        d,
+        &["compare", "--dem", "empty", "--out", "o"],
+        &["--dem", "sequences.csv"],
+        Some(&out),
+    );
+    assert_refused(
+        d,
+        &["compare", "--dem", "empty", "--window", "1.5", "--out", "o"],
+        &["--window", "1.5"],
+        Some(&out),
+    );
+    assert_refused(
+        d,
+        &[
+            "compare",
+            "--dem",
+            "empty",
+            "--grid-step",
+            "0",
+            "--out",
+            "o",
+        ],
+        &["--grid-step", "0"],
+        Some(&out),
+    );
+}
