@@ -92,6 +92,9 @@ impl Task for SeqTask {
     }
 }
 
+/// Seconds between two heartbeat lines of a sweep without a terminal.
+const HEARTBEAT_SECONDS: u64 = 60;
+
 /// Per-speed lines of `sweep_summary.json`.
 #[derive(Debug, Serialize)]
 struct SpeedSummary {
@@ -251,6 +254,7 @@ pub fn run(a: &SweepArgs) -> Result<()> {
         .count();
     let pb = impact_bar((todo * sp.impacts) as u64, "sequences");
     let impacts_run = AtomicU64::new(0);
+    let last_beat = AtomicU64::new(0);
     let t0 = std::time::Instant::now();
     let c0 = cpu_seconds();
     let info = sweep::run(
@@ -267,6 +271,20 @@ pub fn run(a: &SweepArgs) -> Result<()> {
                 if row.impact > 0 {
                     pb.inc(1);
                     impacts_run.fetch_add(1, Ordering::Relaxed);
+                    // No terminal: a heartbeat line at most every HEARTBEAT_SECONDS.
+                    let now = t0.elapsed().as_secs();
+                    if pb.is_hidden() && now >= last_beat.load(Ordering::Relaxed) + HEARTBEAT_SECONDS {
+                        last_beat.store(now, Ordering::Relaxed);
+                        eprintln!(
+                            "{} of {} impacts done, {now} s elapsed (v0 = {} m/s, s = {}: impact {}, m_r = {:.4})",
+                            pb.position(),
+                            pb.length().unwrap_or(0),
+                            t.v0,
+                            t.s,
+                            row.impact,
+                            row.m_r
+                        );
+                    }
                 }
             })?;
             // A destroyed sequence plans no more impacts.
