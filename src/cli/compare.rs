@@ -190,6 +190,58 @@ fn dem_mu_star(series: &[ShapeSeries], g: &[f64], a: &CompareArgs) -> BothWays {
     b
 }
 
+/// The DEM's points: every speed, and the abrasion speeds pooled; their `μ*` and the spread of
+/// the abrasion speeds around the pooled curves go into `summary`. Returns the pooled series.
+fn dem_part(
+    a: &CompareArgs,
+    groups: &[attrition::analysis::scaling::SpeedGroup],
+    abrasion: &[f64],
+    g: &[f64],
+    points: &mut Vec<Point>,
+    summary: &mut Summary,
+) -> Result<Vec<ShapeSeries>> {
+    let mut pooled_series = Vec::new();
+    let mut per_speed_points: BTreeMap<usize, Vec<Vec<Point>>> = BTreeMap::new();
+    for gr in groups {
+        let label = format!("v0={:.2}", gr.v0);
+        let series: Vec<ShapeSeries> = gr
+            .sequences
+            .iter()
+            .map(|s| ShapeSeries::from_sequence(&label, s))
+            .collect();
+        let min_n = (series.len() / 2).max(1);
+        for (k, q) in Quantity::ALL.iter().enumerate() {
+            let p = ensemble("dem", &label, &series, *q, g, min_n);
+            if abrasion.contains(&gr.v0) {
+                per_speed_points.entry(k).or_default().push(p.clone());
+            }
+            points.extend(p);
+        }
+        summary
+            .mu_star_dem_speeds
+            .insert(label, dem_mu_star(&series, g, a));
+        if abrasion.contains(&gr.v0) {
+            pooled_series.extend(series);
+        }
+    }
+    if pooled_series.is_empty() {
+        bail!(
+            "invalid --dem = {}: no speed of the sweep is in the abrasion phase",
+            a.dem.display()
+        );
+    }
+    let min_n = (pooled_series.len() / 2).max(1);
+    for (k, q) in Quantity::ALL.iter().enumerate() {
+        let pooled = ensemble("dem", "abrasion", &pooled_series, *q, g, min_n);
+        let per = per_speed_points.get(&k).cloned().unwrap_or_default();
+        summary
+            .speed_independence
+            .insert(q.name().into(), speed_independence(&per, &pooled));
+        points.extend(pooled);
+    }
+    Ok(pooled_series)
+}
+
 /// Runs `attrition compare`.
 pub fn run(a: &CompareArgs) -> Result<()> {
     if !(a.grid_step > 0.0 && a.grid_step <= 0.1) {
@@ -266,45 +318,7 @@ pub fn run(a: &CompareArgs) -> Result<()> {
     summary
         .mu_star
         .insert("gcf".into(), flow_mu_star(&gcf, &g, a.window));
-    let mut pooled_series = Vec::new();
-    let mut per_speed_points: BTreeMap<usize, Vec<Vec<Point>>> = BTreeMap::new();
-    for gr in &groups {
-        let label = format!("v0={:.2}", gr.v0);
-        let series: Vec<ShapeSeries> = gr
-            .sequences
-            .iter()
-            .map(|s| ShapeSeries::from_sequence(&label, s))
-            .collect();
-        let min_n = (series.len() / 2).max(1);
-        for (k, q) in Quantity::ALL.iter().enumerate() {
-            let p = ensemble("dem", &label, &series, *q, &g, min_n);
-            if abrasion.contains(&gr.v0) {
-                per_speed_points.entry(k).or_default().push(p.clone());
-            }
-            points.extend(p);
-        }
-        summary
-            .mu_star_dem_speeds
-            .insert(label, dem_mu_star(&series, &g, a));
-        if abrasion.contains(&gr.v0) {
-            pooled_series.extend(series);
-        }
-    }
-    if pooled_series.is_empty() {
-        bail!(
-            "invalid --dem = {}: no speed of the sweep is in the abrasion phase",
-            a.dem.display()
-        );
-    }
-    let min_n = (pooled_series.len() / 2).max(1);
-    for (k, q) in Quantity::ALL.iter().enumerate() {
-        let pooled = ensemble("dem", "abrasion", &pooled_series, *q, &g, min_n);
-        let per = per_speed_points.get(&k).cloned().unwrap_or_default();
-        summary
-            .speed_independence
-            .insert(q.name().into(), speed_independence(&per, &pooled));
-        points.extend(pooled);
-    }
+    let pooled_series = dem_part(a, &groups, &abrasion, &g, &mut points, &mut summary)?;
     summary
         .mu_star
         .insert("dem".into(), dem_mu_star(&pooled_series, &g, a));

@@ -28,6 +28,7 @@ use attrition::error::InputError;
 use attrition::io::{write_csv, write_json, write_toml, OutLock};
 use attrition::sweep::{self, Shard, Task};
 use clap::Args;
+use indicatif::ProgressBar;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -252,10 +253,7 @@ pub fn run(a: &SweepArgs) -> Result<()> {
     let todo = (0..tasks.len())
         .filter(|&i| shard.owns(i) && !sweep::task_path(&a.out, &tasks[i].key()).exists())
         .count();
-    let pb = impact_bar((todo * sp.impacts) as u64, "sequences");
-    let impacts_run = AtomicU64::new(0);
-    let last_beat = AtomicU64::new(0);
-    let t0 = std::time::Instant::now();
+    let progress = Progress::new(impact_bar((todo * sp.impacts) as u64, "sequences"));
     let c0 = cpu_seconds();
     let info = sweep::run(
         &a.out,
@@ -267,50 +265,14 @@ pub fn run(a: &SweepArgs) -> Result<()> {
                 v0: t.v0,
                 ..ip.clone()
             };
-            let r = run_sequence(&spec, &ip, &sp, t.s, seed, |row, _| {
-                if row.impact > 0 {
-                    pb.inc(1);
-                    impacts_run.fetch_add(1, Ordering::Relaxed);
-                    // No terminal: a heartbeat line at most every HEARTBEAT_SECONDS.
-                    let now = t0.elapsed().as_secs();
-                    if pb.is_hidden() && now >= last_beat.load(Ordering::Relaxed) + HEARTBEAT_SECONDS {
-                        last_beat.store(now, Ordering::Relaxed);
-                        eprintln!(
-                            "{} of {} impacts done, {now} s elapsed (v0 = {} m/s, s = {}: impact {}, m_r = {:.4})",
-                            pb.position(),
-                            pb.length().unwrap_or(0),
-                            t.v0,
-                            t.s,
-                            row.impact,
-                            row.m_r
-                        );
-                    }
-                }
-            })?;
-            // A destroyed sequence plans no more impacts.
-            pb.inc((sp.impacts - r.costs.len()) as u64);
-            if pb.is_hidden() {
-                // No terminal (a batch job's log): one line per finished sequence.
-                let last = r.rows.last().expect("impact 0");
-                eprintln!(
-                    "sequence v0 = {} m/s, s = {}: {:?} after {} impacts, m_r = {:.4}; {} of {} impacts done, {:.0} s elapsed",
-                    t.v0,
-                    t.s,
-                    r.end,
-                    r.costs.len(),
-                    last.m_r,
-                    pb.position(),
-                    pb.length().unwrap_or(0),
-                    t0.elapsed().as_secs_f64()
-                );
-            }
+            let r = run_sequence(&spec, &ip, &sp, t.s, seed, |row, _| progress.impact(t, row))?;
+            progress.sequence(t, &r, sp.impacts);
             Ok::<_, attrition::dem::sequence::SequenceError>(r)
         },
         |_| {},
     )
     .context("the sweep stopped; finished sequences are kept in DIR/tasks and a rerun resumes")?;
-    pb.finish_and_clear();
-    let wall = t0.elapsed().as_secs_f64();
+    progress.bar.finish_and_clear();
     let all: Vec<Option<SequenceResult>> = sweep::collect(&a.out, &tasks)?;
     let missing = all.iter().filter(|r| r.is_none()).count();
     if missing > 0 {
@@ -327,26 +289,9 @@ pub fn run(a: &SweepArgs) -> Result<()> {
         return Ok(());
     }
     let results: Vec<SequenceResult> = all.into_iter().flatten().collect();
-    let rows: Vec<SequenceRow> = results
-        .iter()
-        .flat_map(|r| r.rows.iter().copied())
-        .collect();
-    let timing: Vec<TimingRow> = results
-        .iter()
-        .flat_map(|r| {
-            r.costs.iter().map(move |c| TimingRow {
-                v0: r.v0,
-                sample: r.sample,
-                impact: c.impact,
-                particles: c.particles,
-                steps: c.steps,
-                particle_steps: c.particle_steps,
-                fast_forward_time: c.fast_forward_time,
-                wall_s: c.wall_s,
-            })
-        })
-        .collect();
-    let n_run = impacts_run.load(Ordering::Relaxed);
+    let wall = progress.t0.elapsed().as_secs_f64();
+    let n_run = progress.impacts_run.load(Ordering::Relaxed);
+    let timing = timing_rows(&results);
     let summary = Summary {
         speeds: speeds
             .iter()
@@ -364,13 +309,106 @@ pub fn run(a: &SweepArgs) -> Result<()> {
         threads: rayon::current_num_threads(),
         sample: desc,
     };
-    write_csv(&a.out.join("sequences.csv"), &rows)?;
-    write_csv(&a.out.join("timing.csv"), &timing)?;
-    write_json(&a.out.join("sweep_summary.json"), &summary)?;
+    write_merged(&a.out, &results, &timing, &summary)
+}
+
+/// The progress of a sweep: the bar, and without a terminal (a batch job's log) a heartbeat
+/// line at most every [`HEARTBEAT_SECONDS`] and a line per finished sequence.
+struct Progress {
+    bar: ProgressBar,
+    impacts_run: AtomicU64,
+    last_beat: AtomicU64,
+    t0: std::time::Instant,
+}
+
+impl Progress {
+    fn new(bar: ProgressBar) -> Self {
+        Self {
+            bar,
+            impacts_run: AtomicU64::new(0),
+            last_beat: AtomicU64::new(0),
+            t0: std::time::Instant::now(),
+        }
+    }
+
+    fn impact(&self, t: &SeqTask, row: &SequenceRow) {
+        if row.impact == 0 {
+            return;
+        }
+        self.bar.inc(1);
+        self.impacts_run.fetch_add(1, Ordering::Relaxed);
+        let now = self.t0.elapsed().as_secs();
+        if self.bar.is_hidden() && now >= self.last_beat.load(Ordering::Relaxed) + HEARTBEAT_SECONDS
+        {
+            self.last_beat.store(now, Ordering::Relaxed);
+            eprintln!(
+                "{} of {} impacts done, {now} s elapsed (v0 = {} m/s, s = {}: impact {}, m_r = {:.4})",
+                self.bar.position(),
+                self.bar.length().unwrap_or(0),
+                t.v0,
+                t.s,
+                row.impact,
+                row.m_r
+            );
+        }
+    }
+
+    fn sequence(&self, t: &SeqTask, r: &SequenceResult, planned: usize) {
+        // A destroyed sequence plans no more impacts.
+        self.bar.inc((planned - r.costs.len()) as u64);
+        if self.bar.is_hidden() {
+            let last = r.rows.last().expect("impact 0");
+            eprintln!(
+                "sequence v0 = {} m/s, s = {}: {:?} after {} impacts, m_r = {:.4}; {} of {} impacts done, {:.0} s elapsed",
+                t.v0,
+                t.s,
+                r.end,
+                r.costs.len(),
+                last.m_r,
+                self.bar.position(),
+                self.bar.length().unwrap_or(0),
+                self.t0.elapsed().as_secs_f64()
+            );
+        }
+    }
+}
+
+fn timing_rows(results: &[SequenceResult]) -> Vec<TimingRow> {
+    results
+        .iter()
+        .flat_map(|r| {
+            r.costs.iter().map(move |c| TimingRow {
+                v0: r.v0,
+                sample: r.sample,
+                impact: c.impact,
+                particles: c.particles,
+                steps: c.steps,
+                particle_steps: c.particle_steps,
+                fast_forward_time: c.fast_forward_time,
+                wall_s: c.wall_s,
+            })
+        })
+        .collect()
+}
+
+/// The merged files of a complete sweep, and its lines on standard output.
+fn write_merged(
+    out: &std::path::Path,
+    results: &[SequenceResult],
+    timing: &[TimingRow],
+    summary: &Summary,
+) -> Result<()> {
+    let rows: Vec<SequenceRow> = results
+        .iter()
+        .flat_map(|r| r.rows.iter().copied())
+        .collect();
+    write_csv(&out.join("sequences.csv"), &rows)?;
+    write_csv(&out.join("timing.csv"), timing)?;
+    write_json(&out.join("sweep_summary.json"), summary)?;
     plot_sequences(
         &rows,
-        &format!("N = {}", sample.len()),
-        &a.out.join("sequences.png"),
+        &format!("N = {}", summary.particles),
+        &out.join("sequences.png"),
     )?;
     for s in &summary.speeds {
         println!(
@@ -382,9 +420,9 @@ pub fn run(a: &SweepArgs) -> Result<()> {
         "{} sequences, {} impacts ({} run now in {:.0} s); wrote {}",
         summary.sequences,
         summary.impacts,
-        n_run,
-        wall,
-        a.out.display()
+        summary.impacts_run,
+        summary.wall_seconds,
+        out.display()
     );
     Ok(())
 }
