@@ -26,7 +26,7 @@ use attrition::compare::{
 use attrition::dem::sequence::SequenceRow;
 use attrition::flow::csf::CsfRow;
 use attrition::flow::gcf::GcfRow;
-use attrition::io::plot::{Figure, Mark, Panel, Series};
+use attrition::io::plot::{Figure, LegendAt, Mark, Panel, Series};
 use attrition::io::{read_csv, write_csv, write_json, write_toml, OutLock};
 use attrition::series::ShapeSeries;
 use clap::Args;
@@ -448,6 +448,12 @@ fn plot(path: &Path, points: &[Point], s: &Summary) -> Result<()> {
                 (0.5, 1.05)
             }),
             vlines,
+            // Where the curves leave room: above the falling S/S0, below the rising ratios.
+            legend: if q == Quantity::SOverS0 {
+                LegendAt::UpperRight
+            } else {
+                LegendAt::LowerRight
+            },
             ..Panel::default()
         });
     }

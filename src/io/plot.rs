@@ -91,6 +91,20 @@ impl Series {
 }
 
 /// One chart in a figure.
+/// Where a panel's legend sits (inside the plotting area): put it where the data leave room.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LegendAt {
+    /// Upper left corner (the default).
+    #[default]
+    UpperLeft,
+    /// Upper right corner.
+    UpperRight,
+    /// Lower left corner.
+    LowerLeft,
+    /// Lower right corner.
+    LowerRight,
+}
+
 #[derive(Debug, Clone, Default)]
 pub struct Panel {
     /// Caption above the chart.
@@ -111,6 +125,8 @@ pub struct Panel {
     pub log_y: bool,
     /// Vertical markers: x position and label.
     pub vlines: Vec<(f64, String)>,
+    /// Where the legend goes.
+    pub legend: LegendAt,
 }
 
 /// A grid of panels written to one PNG.
@@ -347,7 +363,12 @@ where
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 13))
-            .position(SeriesLabelPosition::UpperLeft)
+            .position(match panel.legend {
+                LegendAt::UpperLeft => SeriesLabelPosition::UpperLeft,
+                LegendAt::UpperRight => SeriesLabelPosition::UpperRight,
+                LegendAt::LowerLeft => SeriesLabelPosition::LowerLeft,
+                LegendAt::LowerRight => SeriesLabelPosition::LowerRight,
+            })
             .draw()?;
     }
     Ok(())
