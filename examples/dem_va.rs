@@ -770,6 +770,7 @@ fn analyse(dir: &Path) {
             log_x: true,
             log_y: true,
             vlines: vlines.clone(),
+            ..Panel::default()
         });
         panels.push(Panel {
             title: format!("{title}: mass lost 1 − m_1st (0 drawn at 1/(8N))"),
@@ -781,6 +782,7 @@ fn analyse(dir: &Path) {
             log_x: true,
             log_y: true,
             vlines,
+            ..Panel::default()
         });
         summaries.push(s);
     }

@@ -386,7 +386,13 @@ fn plot(path: &Path, points: &[Point], s: &Summary) -> Result<()> {
         .iter()
         .map(|p| (p.model.clone(), p.variant.clone()))
         .collect();
-    variants.sort();
+    // Models in order, the DEM's pooled set first, then its speeds ascending.
+    let speed = |v: &str| {
+        v.strip_prefix("v0=")
+            .and_then(|x| x.parse::<f64>().ok())
+            .unwrap_or(-1.0)
+    };
+    variants.sort_by(|a, b| a.0.cmp(&b.0).then(speed(&a.1).total_cmp(&speed(&b.1))));
     variants.dedup();
     let mut panels = Vec::new();
     for q in [
@@ -449,10 +455,10 @@ fn plot(path: &Path, points: &[Point], s: &Summary) -> Result<()> {
             }),
             vlines,
             // Where the curves leave room: above the falling S/S0, below the rising ratios.
-            legend: if q == Quantity::SOverS0 {
-                LegendAt::UpperRight
-            } else {
-                LegendAt::LowerRight
+            legend: match q {
+                Quantity::SOverS0 => LegendAt::UpperRight,
+                Quantity::COverA => LegendAt::LowerLeft,
+                _ => LegendAt::LowerRight,
             },
             ..Panel::default()
         });
