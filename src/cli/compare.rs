@@ -448,16 +448,16 @@ fn plot(path: &Path, points: &[Point], s: &Summary) -> Result<()> {
             y_label: q.name().into(),
             series,
             x_range: Some((0.0, 1.0)),
-            y_range: Some(if q == Quantity::SOverS0 {
-                (0.0, 1.02)
-            } else {
-                (0.5, 1.05)
+            // Room under the curves for the legend (c/a starts lowest, at 0.71).
+            y_range: Some(match q {
+                Quantity::SOverS0 => (0.0, 1.02),
+                Quantity::COverA => (0.35, 1.02),
+                _ => (0.5, 1.02),
             }),
             vlines,
             // Where the curves leave room: above the falling S/S0, below the rising ratios.
             legend: match q {
                 Quantity::SOverS0 => LegendAt::UpperRight,
-                Quantity::COverA => LegendAt::LowerLeft,
                 _ => LegendAt::LowerRight,
             },
             ..Panel::default()
