@@ -37,8 +37,10 @@ use std::path::{Path, PathBuf};
 pub struct SequenceArgs {
     #[command(flatten)]
     pub source: SampleSource,
-    /// Impact speed of every impact [m/s], > 0 (the abrasion phase lies between the onset of
-    /// damage v_a and v_c ≈ 0.22 v_f, about 15–40 m/s for the default solid).
+    /// Impact speed of every impact [m/s], > 0. The paper's abrasion phase is 0.12–0.22 v_f;
+    /// with the default solid at 2,000 particles (v_f ≈ 175 m/s), 17–29 m/s leave 60–20 % of
+    /// the body after 400 impacts, and from about 60 m/s the body is debris within 100
+    /// (validation/dem/sequences/RESULTS.md).
     #[arg(long, allow_hyphen_values = true)]
     pub v0: f64,
     /// Seed of the orientations (impact k is drawn from a seed derived from it and k).
