@@ -61,6 +61,9 @@ struct SpeedOut {
     n_c: Estimate,
     /// Whether the sequences reach the plateau (N_max >= 3 N_c); else m_r^a is extrapolated.
     reached: bool,
+    /// Root-mean-square residual of the fit m_a + (1 − m_a) e^(−N/N_c) to <m_r>(N): how well
+    /// the paper's f ≈ exp(−x) describes this speed.
+    fit_rms: f64,
     sequences: usize,
     destroyed: usize,
     /// `⟨c/a⟩`, `⟨b/a⟩` over the last tenth of the sequences (those still alive there).
@@ -230,6 +233,7 @@ fn summarise(
                 err: estimate(asy.m_a, &rep(&|l| l.asymptotes.get(k).map(|p| p.1.m_a))).err,
                 n_c: estimate(asy.n_c, &rep(&|l| l.asymptotes.get(k).map(|p| p.1.n_c))),
                 reached: asy.reached,
+                fit_rms: asy.rms,
                 sequences: g.sequences.len(),
                 destroyed: g
                     .sequences
