@@ -76,12 +76,38 @@ fn polygon_file_with_and_without_header() {
 
 #[test]
 fn run_writes_the_default_scene() {
+    // The flows at their defaults; the DEM study shrunk to seconds (its default size is a
+    // 5 min study, not a test).
     let dir = tempfile::tempdir().unwrap();
-    let o = util::run_in(dir.path(), &["run"]);
+    let o = util::run_in(
+        dir.path(),
+        &[
+            "run",
+            "--particles",
+            "150",
+            "--samples",
+            "2",
+            "--impacts",
+            "8",
+        ],
+    );
     assert!(o.status.success(), "{}", util::stderr(&o));
     for f in ["csf.csv", "csf_summary.json", "csf.png", "params.toml"] {
         assert!(dir.path().join("out/csf").join(f).is_file(), "missing {f}");
     }
+    for f in [
+        "gcf/gcf.csv",
+        "dem/sequences.csv",
+        "dem/scaling.json",
+        "compare/compare.csv",
+        "compare/compare.png",
+        "summary.md",
+    ] {
+        assert!(dir.path().join("out").join(f).is_file(), "missing {f}");
+    }
+    let md = fs::read_to_string(dir.path().join("out/summary.md")).unwrap();
+    assert!(md.contains("| gcf | 0.50"), "{md}");
+    assert!(md.contains("0.34"), "{md}");
 }
 
 #[test]

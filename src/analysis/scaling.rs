@@ -392,7 +392,8 @@ pub struct Laws {
     pub late_ratios: Vec<(f64, Option<f64>, Option<f64>)>,
     /// `α` by the collapse of the normalised mass curves of every speed.
     pub alpha: Option<Collapse>,
-    /// `α` by the lifetimes `N_c ∝ v0^{−α}` of every speed.
+    /// `α` by the lifetimes `N_c ∝ v0^{−α}` of the speeds whose mean residual mass fell to 0.9
+    /// or below (at least two).
     pub alpha_lifetime: Option<f64>,
     /// `γ` by the collapse of `c/a` and `b/a` of the abrasion speeds (body-axis bounding box).
     pub gamma: Option<Collapse>,
@@ -445,10 +446,14 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
         })
         .collect();
     let alpha = best_collapse(&[normalised], 0.0, 8.0);
+    // Lifetimes only of the speeds whose mass has decayed (by 10 % at least): a curve that
+    // has barely moved fits any N_c beyond its end.
     let alpha_lifetime = lifetime_exponent(
         &asymptotes
             .iter()
-            .map(|(v, a)| (*v, a.n_c))
+            .zip(&mass)
+            .filter(|(_, (_, c))| c.last().is_some_and(|p| p.1 <= 0.9))
+            .map(|((v, a), _)| (*v, a.n_c))
             .collect::<Vec<_>>(),
     );
     let ab: Vec<&SpeedGroup> = groups.iter().filter(|g| abrasion.contains(&g.v0)).collect();

@@ -11,11 +11,11 @@ mod dem_phases;
 mod dem_sequence;
 mod dem_sweep;
 mod gcf;
+mod run;
 
 use anyhow::{Context, Result};
 use attrition::error::InputError;
 use clap::{Args, Parser, Subcommand};
-use std::path::PathBuf;
 
 /// attrition — curvature flows and bonded-particle DEM side by side, aligned on the relative
 /// abraded mass μ = 1 − m_r.
@@ -33,10 +33,12 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// The main job on the embedded default scenes: the curve-shortening flow of the
-    /// 1.4 × 1.2 rectangle (BGN) into DIR/csf and the Gauss curvature flow of the
-    /// 1.4 × 1.2 × 1.0 cuboid (polytope scheme) into DIR/gcf, both to μ = 0.95 (a few seconds).
-    Run(RunArgs),
+    /// The main job on the embedded default scenes, side by side on μ: the curve-shortening
+    /// flow of the 1.4 × 1.2 rectangle into DIR/csf, the Gauss curvature flow of the
+    /// 1.4 × 1.2 × 1.0 cuboid into DIR/gcf, a DEM study of impact sequences on a 2,000-particle
+    /// body into DIR/dem (about 5 min on two cores; --full: the validation-scale study), their
+    /// comparison into DIR/compare, and DIR/summary.md (μ* of every model, both ways).
+    Run(run::RunArgs),
     /// Curve-shortening flow V = κ of a polygon (2D); writes csf.csv, csf_summary.json, csf.png,
     /// params.toml.
     Csf(csf::CsfArgs),
@@ -56,15 +58,6 @@ enum Command {
     /// error), μ* of every model by both definitions (S/S0 = 0; the bilinear break of b/a)
     /// with errors; writes compare.csv, compare_summary.json, compare.png, params.toml.
     Compare(compare::CompareArgs),
-}
-
-/// Options of `attrition run`.
-#[derive(Debug, Args)]
-struct RunArgs {
-    /// Output directory (created if missing; locked against a second run while this one
-    /// writes it, by DIR/.attrition.lock).
-    #[arg(long, default_value = "out")]
-    out: PathBuf,
 }
 
 /// How many worker threads `--threads` may ask for: 4 × the cores available to this process
@@ -261,11 +254,7 @@ fn toml_diff(key: &str, old: &toml::Value, new: &toml::Value, out: &mut Vec<Stri
 pub fn run() -> Result<()> {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run(a) => {
-            let _lock = attrition::io::OutLock::acquire(&a.out)?;
-            csf::run_default(&a.out.join("csf"))?;
-            gcf::run_default(&a.out.join("gcf"))
-        }
+        Command::Run(a) => run::run(&a),
         Command::Csf(a) => csf::run(&a),
         Command::Gcf(a) => gcf::run(&a),
         Command::Dem(a) => dem::run(&a),

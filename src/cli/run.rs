@@ -1,0 +1,217 @@
+//! `attrition run`: the main job — both mean-field flows and a DEM sequence study on the
+//! embedded default scenes, side by side on `μ` (DESIGN.md §6).
+//!
+//! 1. `OUT/csf`: the curve-shortening flow of the 1.4 × 1.2 rectangle (`attrition csf`
+//!    defaults); `OUT/gcf`: the Gauss curvature flow of the 1.4 × 1.2 × 1.0 cuboid (`attrition
+//!    gcf` defaults) — seconds.
+//! 2. `OUT/dem`: a sweep of impact sequences (`attrition dem sweep`) on a body packed on the
+//!    fly (`--particles`, pack seed 1, default DEM parameters), at `--v0` × `--samples`
+//!    sequences × `--impacts`, then its scaling laws (`attrition analyze`). The default, 2,000
+//!    particles at 22.4 and 29.0 m/s × 3 sequences × 400 impacts (about 5 min on two cores),
+//!    is the smallest study of validation/dem/sequences that gives both `μ*`: the two
+//!    abrasion-phase speeds whose sequences reach the bilinear window (22.4 m/s, μ ≈ 0.6) and
+//!    lose their whole outer layer (29 m/s, μ ≈ 0.76). `--full` runs the validation-scale
+//!    study instead (8 speeds 17.4–104.2 m/s × 8 sequences × 400 impacts, about 25 min).
+//! 3. `OUT/compare`: `attrition compare` of the three.
+//! 4. `OUT/summary.md`: the `μ*` table of every model by both definitions with errors, the
+//!    paper's 0.34 beside them, the DEM's scaling numbers and the figure paths.
+
+use super::analyze::AnalyzeArgs;
+use super::compare::CompareArgs;
+use super::dem_impact::{DemParamsSource, SampleSource};
+use super::dem_sweep::SweepArgs;
+use anyhow::{Context, Result};
+use attrition::io::{write_atomic, OutLock};
+use clap::Args;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Options of `attrition run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Output directory (created if missing; locked against a second run while this one
+    /// writes it, by DIR/.attrition.lock).
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Particles of the DEM body (packed on the fly, pack seed 1), 4 to 10,000,000.
+    #[arg(long, default_value_t = 2000, allow_hyphen_values = true)]
+    pub particles: i64,
+    /// Impact speeds of the DEM sequences [m/s], a list A,B,… (each > 0).
+    #[arg(long, default_value = "22.43635875231176,28.98043719415294")]
+    pub v0: String,
+    /// DEM sequences per speed, >= 1.
+    #[arg(long, default_value_t = 3, allow_hyphen_values = true)]
+    pub samples: i64,
+    /// Impacts per DEM sequence N_max, >= 1.
+    #[arg(long, default_value_t = 400, allow_hyphen_values = true)]
+    pub impacts: i64,
+    /// Run the validation-scale DEM study instead (2,000 particles, 8 speeds 17.4–104.2 m/s
+    /// × 8 sequences × 400 impacts, about 25 min on two cores; validation/dem/sequences).
+    #[arg(long)]
+    pub full: bool,
+    /// Worker threads (0 = one per core). Results do not depend on it.
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+}
+
+/// Runs `attrition run`.
+pub fn run(a: &RunArgs) -> Result<()> {
+    let _lock = OutLock::acquire(&a.out)?;
+    let t0 = std::time::Instant::now();
+    super::csf::run_default(&a.out.join("csf"))?;
+    super::gcf::run_default(&a.out.join("gcf"))?;
+    let dem = a.out.join("dem");
+    let source = SampleSource {
+        sample: None,
+        particles: Some(if a.full { 2000 } else { a.particles }),
+        pack_seed: 1,
+        dem: DemParamsSource {
+            preset: None,
+            params: None,
+        },
+    };
+    let sweep = SweepArgs {
+        source,
+        v0: (!a.full).then(|| a.v0.clone()),
+        v0_min: 17.37,
+        v0_max: 104.2,
+        velocities: 8,
+        samples: if a.full { 8 } else { a.samples },
+        impacts: if a.full { 400 } else { a.impacts },
+        seed: 1,
+        max_steps: attrition::dem::impact::ImpactParams::default().max_steps,
+        threads: a.threads,
+        shard: "0/1".into(),
+        out: dem.clone(),
+    };
+    eprintln!("DEM sequences into {} …", dem.display());
+    super::dem_sweep::run(&sweep).context("the DEM sweep of `attrition run` failed")?;
+    super::analyze::run(&AnalyzeArgs {
+        sweep: dem.clone(),
+        phases: None,
+        bootstrap: 200,
+        seed: 1,
+        partial: false,
+        threads: a.threads,
+        out: None,
+    })?;
+    let cmp = a.out.join("compare");
+    super::compare::run(&CompareArgs {
+        csf: Some(a.out.join("csf")),
+        gcf: Some(a.out.join("gcf")),
+        dem: dem.clone(),
+        grid_step: 0.01,
+        window: 0.5,
+        bootstrap: 200,
+        seed: 1,
+        out: cmp.clone(),
+    })?;
+    let md = summary_md(&a.out, t0.elapsed().as_secs_f64())?;
+    write_atomic(&a.out.join("summary.md"), md.as_bytes())?;
+    println!("wrote {}", a.out.join("summary.md").display());
+    Ok(())
+}
+
+fn read_json(path: &Path) -> Result<serde_json::Value> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("{} is corrupt", path.display()))
+}
+
+fn est(v: &serde_json::Value) -> String {
+    match (v["value"].as_f64(), v["err"].as_f64()) {
+        (Some(x), Some(e)) => format!("{x:.3} ± {e:.3}"),
+        _ => "—".into(),
+    }
+}
+
+/// `OUT/summary.md` from the files the run wrote.
+fn summary_md(out: &Path, wall: f64) -> Result<String> {
+    let c = read_json(&out.join("compare/compare_summary.json"))?;
+    let s = read_json(&out.join("dem/scaling.json"))?;
+    let w = read_json(&out.join("dem/sweep_summary.json"))?;
+    let mut m = String::new();
+    let _ = writeln!(m, "# attrition run — summary\n");
+    let _ = writeln!(
+        m,
+        "Both curvature flows and a DEM sequence study on the default scenes, aligned on the relative abraded mass μ = 1 − m_r ({wall:.0} s).\n"
+    );
+    let _ = writeln!(m, "## μ* of every model\n");
+    let _ = writeln!(
+        m,
+        "| model | μ* (A): S/S0 = 0 | μ* (B): bilinear break of b/a on [0, {}] | paper |",
+        c["window"][1]
+    );
+    let _ = writeln!(m, "|---|---|---|---|");
+    for model in ["csf", "gcf", "dem"] {
+        let b = &c["mu_star"][model];
+        let cell = |k: &str, none: &str| {
+            if b[k].is_null() {
+                format!("none: {}", b[none].as_str().unwrap_or(""))
+            } else {
+                est(&b[k])
+            }
+        };
+        let paper = if model == "csf" { "—" } else { "0.34" };
+        let _ = writeln!(
+            m,
+            "| {model} | {} | {} | {paper} |",
+            cell("intact", "intact_none"),
+            cell("bilinear", "bilinear_none")
+        );
+    }
+    let _ = writeln!(
+        m,
+        "\nThe DEM row pools the abrasion-phase speeds {}; every speed on its own is in `compare/compare_summary.json`. The errors: DEM, bootstrap over sequences and the window end ± 0.1; flows, the recorded μ step and the window.\n",
+        c["abrasion_speeds"]
+    );
+    let _ = writeln!(m, "## The DEM study\n");
+    let _ = writeln!(
+        m,
+        "{} particles, {} sequences, {} impacts. Scaling (`dem/scaling.json`; the paper's in brackets): α = {} by collapse, {} by lifetimes (2.1 ± 0.15); γ = {} (3.0 ± 0.07); late c/a = {}, b/a = {} (0.865, 0.925).\n",
+        w["particles"], w["sequences"], w["impacts"], est(&s["alpha"]), est(&s["alpha_lifetime"]), est(&s["gamma"]), est(&s["saturated_c_over_a"]), est(&s["saturated_b_over_a"])
+    );
+    let _ = writeln!(
+        m,
+        "| v0 [m/s] | sequences | destroyed | final m_r | final c/a | final b/a | s per impact |"
+    );
+    let _ = writeln!(m, "|---|---|---|---|---|---|---|");
+    for sp in w["speeds"].as_array().into_iter().flatten() {
+        let f = |k: &str| sp[k].as_f64().unwrap_or(f64::NAN);
+        let _ = writeln!(
+            m,
+            "| {:.2} | {} | {} | {:.3} | {:.3} | {:.3} | {:.2} |",
+            f("v0"),
+            sp["sequences"],
+            sp["destroyed"],
+            f("mean_final_m_r"),
+            f("mean_final_c_over_a"),
+            f("mean_final_b_over_a"),
+            f("mean_wall_per_impact_s")
+        );
+    }
+    let _ = writeln!(m, "\n## Figures\n");
+    for (p, what) in [
+        (
+            "compare/compare.png",
+            "b/a, R, c/a, S/S0 against μ, every model, μ* marked",
+        ),
+        (
+            "dem/sequences.png",
+            "every DEM sequence against impacts and against μ",
+        ),
+        (
+            "dem/scaling_mass.png",
+            "m_r against N, raw and collapsed on N v0^α",
+        ),
+        (
+            "dem/scaling_shape.png",
+            "c/a, b/a against N, raw and collapsed on N v0^γ",
+        ),
+        ("csf/csf.png", "the 2D flow"),
+        ("gcf/gcf.png", "the 3D flow"),
+    ] {
+        let _ = writeln!(m, "- `{p}`: {what}");
+    }
+    Ok(m)
+}
