@@ -151,10 +151,10 @@ pub fn mu_star_intact(s: &ShapeSeries) -> Option<f64> {
     s.rows.iter().find(|r| r.s_over_s0 <= 0.0).map(|r| r.mu)
 }
 
-/// `μ*` (B): the resolved bilinear break of `(μ, b/a)` points on `[0, hi]`.
+/// `μ*` (B): the resolved bilinear break of the `(μ, b/a)` points with `μ ≤ hi` (the fit sees
+/// the window's points only; [`resolved_break`] restricts the break, not the data).
 pub fn mu_star_bilinear(points: &[(f64, f64)], hi: f64) -> Result<BilinearFit, NoBreak> {
-    let x: Vec<f64> = points.iter().map(|p| p.0).collect();
-    let y: Vec<f64> = points.iter().map(|p| p.1).collect();
+    let (x, y): (Vec<f64>, Vec<f64>) = points.iter().filter(|p| p.0 <= hi).copied().unzip();
     resolved_break(&x, &y, 0.0, hi)
 }
 
@@ -341,6 +341,23 @@ mod tests {
         assert_eq!(value_at(&s, Quantity::BOverA, 0.31), None);
         assert_eq!(value_at(&s, Quantity::BOverA, 0.3), Some(1.0));
         assert_eq!(mu_star_intact(&s), Some(0.3));
+    }
+
+    #[test]
+    fn the_bilinear_fit_sees_the_window_only() {
+        // Flat to 0.3, then rising with slope 1 to 0.5, then with slope 0.1: on [0, 0.5] the
+        // break is 0.3; points beyond the window must not pull it.
+        let pts: Vec<(f64, f64)> = (0..=100)
+            .map(|k| k as f64 * 0.01)
+            .map(|m| {
+                (
+                    m,
+                    0.8 + (m - 0.3).clamp(0.0, 0.2) + 0.1 * (m - 0.5).max(0.0),
+                )
+            })
+            .collect();
+        let f = mu_star_bilinear(&pts, 0.5).unwrap();
+        assert!((f.mu_star - 0.3).abs() < 1e-6, "{}", f.mu_star);
     }
 
     #[test]

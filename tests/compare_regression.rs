@@ -15,7 +15,7 @@ use util::{run_in, stderr};
 /// `μ*` of the pooled abrasion sequences of the committed sweep (compare defaults: grid 0.01,
 /// window [0, 0.5] with its end moved by ± 0.1, 200 bootstrap resamplings, seed 1), and errors.
 const DEM_INTACT: (f64, f64) = (0.760, 0.015);
-const DEM_BILINEAR: (f64, f64) = (0.415, 0.018);
+const DEM_BILINEAR: (f64, f64) = (0.406, 0.018);
 /// The GCF's intact surface vanishes with its `c` faces (validation/gcf/RESULTS.md).
 const GCF_INTACT: (f64, f64) = (0.504, 0.004);
 
