@@ -6,3 +6,4 @@
 set -euo pipefail
 BIN=${1:-target/release/attrition}
 "$BIN" compare --dem validation/dem/sequences/n2000/run --out validation/compare/n2000
+"$BIN" compare --dem validation/dem/sequences/n12000/run --out validation/compare/n12000
