@@ -16,6 +16,7 @@
 //!   of the mean curve on the grid.
 
 use crate::analysis::bilinear::{resolved_break, BilinearFit, NoBreak};
+use crate::analysis::phase_diagram::{mean_with_error, Estimate};
 use crate::series::{ShapeRow, ShapeSeries};
 use serde::{Deserialize, Serialize};
 
@@ -126,13 +127,7 @@ pub fn ensemble(
             if v.len() < min_n.max(1) {
                 return None;
             }
-            let n = v.len() as f64;
-            let mean = v.iter().sum::<f64>() / n;
-            let err = if v.len() > 1 {
-                (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt()
-            } else {
-                0.0
-            };
+            let Estimate { value: mean, err } = mean_with_error(&v)?;
             Some(Point {
                 model: model.into(),
                 variant: variant.into(),
@@ -199,18 +194,11 @@ pub fn bilinear_with_window(
 pub fn ensemble_mu_star_intact(series: &[ShapeSeries]) -> (Option<MuStar>, usize) {
     let v: Vec<f64> = series.iter().filter_map(mu_star_intact).collect();
     let missing = series.len() - v.len();
-    if v.is_empty() {
+    let Some(Estimate { value, err }) = mean_with_error(&v) else {
         return (None, missing);
-    }
-    let n = v.len() as f64;
-    let mean = v.iter().sum::<f64>() / n;
-    let err = if v.len() > 1 {
-        (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt()
-    } else {
-        0.0
     };
     let m = MuStar {
-        value: mean,
+        value,
         err,
         err_is: format!("standard error over {} sequences", v.len()),
     };

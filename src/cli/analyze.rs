@@ -16,7 +16,7 @@
 //!   raw and collapsed).
 
 use anyhow::{bail, Context, Result};
-use attrition::analysis::phase_diagram::{ratio_with_error, std_dev, Estimate};
+use attrition::analysis::phase_diagram::{mean_with_error, ratio_with_error, Estimate};
 use attrition::analysis::scaling::{
     estimate, group, mean_curve, scaling_laws_with_errors, Laws, SpeedGroup,
 };
@@ -292,11 +292,14 @@ fn mass_rows(groups: &[SpeedGroup], n_max: usize) -> Vec<MassRow> {
                 .iter()
                 .filter_map(|s| s.get(n).or(s.last()).map(|r| r.m_r))
                 .collect();
+            let Some(m) = mean_with_error(&v) else {
+                continue;
+            };
             out.push(MassRow {
                 v0: g.v0,
                 impact: n as u32,
-                m_r_mean: v.iter().sum::<f64>() / v.len() as f64,
-                m_r_err: std_dev(&v) / (v.len() as f64).sqrt(),
+                m_r_mean: m.value,
+                m_r_err: m.err,
                 sequences: v.len(),
             });
         }

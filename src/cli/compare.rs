@@ -21,7 +21,7 @@ use anyhow::{bail, Context, Result};
 use attrition::analysis::scaling::{group, scaling_laws};
 use attrition::compare::{
     bilinear_with_window, ensemble, ensemble_mu_star_bilinear, ensemble_mu_star_intact, grid,
-    mu_star_intact, speed_independence, MuStar, Point, Quantity, Spread,
+    mean_b_over_a, mu_star_intact, speed_independence, MuStar, Point, Quantity, Spread,
 };
 use attrition::dem::sequence::SequenceRow;
 use attrition::flow::csf::CsfRow;
@@ -145,10 +145,7 @@ fn flow_mu_star(s: &ShapeSeries, g: &[f64], hi: f64) -> BothWays {
         }
         None => b.intact_none = Some("S/S0 never reaches 0 in the run".into()),
     }
-    let pts: Vec<(f64, f64)> = ensemble("", "", std::slice::from_ref(s), Quantity::BOverA, g, 1)
-        .into_iter()
-        .map(|p| (p.mu, p.value))
-        .collect();
+    let pts = mean_b_over_a(std::slice::from_ref(s), g, 1);
     match bilinear_with_window(&pts, hi, WINDOW_MOVE) {
         Ok((v, w)) => {
             b.bilinear = Some(MuStar {

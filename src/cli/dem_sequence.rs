@@ -27,6 +27,7 @@ use attrition::dem::specimen::{Specimen, TimeStep};
 use attrition::io::plot::{Figure, Mark, Panel, Series};
 use attrition::io::vtk::{write_vtk_beams, write_vtk_particles, VtkBeams, VtkParticles};
 use attrition::io::{write_csv, write_json, write_toml, OutLock, OutputError};
+use attrition::series::ShapeSeries;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
@@ -86,6 +87,28 @@ pub struct Resolved {
     pub step: TimeStep,
 }
 
+impl Resolved {
+    /// The record of sequences of `spec` with master `seed` (`desc`: where the sample came from).
+    pub fn new(
+        seed: u64,
+        desc: &str,
+        spec: &Specimen,
+        sequence: &SequenceParams,
+        impact: &ImpactParams,
+    ) -> Self {
+        Self {
+            seed,
+            sample: desc.to_string(),
+            sample_fingerprint: spec.sample.fingerprint(),
+            particles: spec.sample.len(),
+            sequence: sequence.clone(),
+            impact: impact.clone(),
+            dem: spec.dem.clone(),
+            step: spec.time_step(),
+        }
+    }
+}
+
 /// `sequence_summary.json`.
 #[derive(Debug, Serialize)]
 struct Summary {
@@ -105,11 +128,6 @@ struct Summary {
     impacts_per_hour: f64,
     threads: usize,
     sample: String,
-}
-
-/// `μ` of the first row whose residue has no particle of the initial outer layer left.
-pub fn mu_star_intact(rows: &[SequenceRow]) -> Option<f64> {
-    rows.iter().find(|r| r.s_over_s0 == 0.0).map(|r| r.mu)
 }
 
 /// The `--impacts` flag as a validated setting.
@@ -154,16 +172,7 @@ pub fn run(a: &SequenceArgs) -> Result<()> {
     let _lock = OutLock::acquire(&a.out)?;
     let (sample, desc) = a.source.load()?;
     let spec = Specimen::new(&sample, &dem)?;
-    let resolved = Resolved {
-        seed: a.seed,
-        sample: desc.clone(),
-        sample_fingerprint: sample.fingerprint(),
-        particles: sample.len(),
-        sequence: sp.clone(),
-        impact: ip.clone(),
-        dem: dem.clone(),
-        step: spec.time_step(),
-    };
+    let resolved = Resolved::new(a.seed, &desc, &spec, &sp, &ip);
     let t0 = std::time::Instant::now();
     let c0 = cpu_seconds();
     let pb = impact_bar(sp.impacts as u64, &format!("v0 = {} m/s", a.v0));
@@ -204,7 +213,7 @@ pub fn run(a: &SequenceArgs) -> Result<()> {
         impacts_planned: sp.impacts,
         particles_initial: sample.len(),
         final_row: *rows.last().expect("impact 0 is always recorded"),
-        mu_star_intact: mu_star_intact(rows),
+        mu_star_intact: attrition::compare::mu_star_intact(&ShapeSeries::from_sequence("", rows)),
         mean_steps_per_impact: result.costs.iter().map(|c| c.steps as f64).sum::<f64>()
             / n.max(1) as f64,
         dt: spec.dt,
@@ -283,9 +292,7 @@ fn write_residue(dir: &Path, impact: u32, s: &Sample) -> Result<(), OutputError>
 /// `sequence.png`: `m_r`, `c/a`, `b/a`, `R`, `S/S0` of every sequence in `rows` (one colour per
 /// speed) against the impact number and against `μ`.
 pub fn plot_sequences(rows: &[SequenceRow], title: &str, path: &Path) -> Result<()> {
-    let mut speeds: Vec<f64> = rows.iter().map(|r| r.v0).collect();
-    speeds.sort_by(f64::total_cmp);
-    speeds.dedup();
+    let groups = attrition::analysis::scaling::group(rows);
     type Get = fn(&SequenceRow) -> f64;
     // Fixed ranges: the axis ratios and R of a cuboid worn round lie in [0.6, 1] (the initial
     // 1.4 : 1.2 : 1 box has c/a = 0.71, b/a = 0.86, R = 0.78).
@@ -298,22 +305,11 @@ pub fn plot_sequences(rows: &[SequenceRow], title: &str, path: &Path) -> Result<
     ];
     let curves = |x: fn(&SequenceRow) -> f64, y: Get| -> Vec<Series> {
         let mut out = Vec::new();
-        for (k, &v0) in speeds.iter().enumerate() {
-            let mut samples: Vec<u32> = rows
-                .iter()
-                .filter(|r| r.v0 == v0)
-                .map(|r| r.sample)
-                .collect();
-            samples.sort_unstable();
-            samples.dedup();
-            for (j, &s) in samples.iter().enumerate() {
-                let pts = rows
-                    .iter()
-                    .filter(|r| r.v0 == v0 && r.sample == s)
-                    .map(|r| (x(r), y(r)))
-                    .collect();
+        for (k, g) in groups.iter().enumerate() {
+            for (j, seq) in g.sequences.iter().enumerate() {
+                let pts = seq.iter().map(|r| (x(r), y(r))).collect();
                 let label = if j == 0 {
-                    format!("v0 = {v0:.1} m/s")
+                    format!("v0 = {:.1} m/s", g.v0)
                 } else {
                     String::new()
                 };

@@ -232,16 +232,7 @@ pub fn run(a: &SweepArgs) -> Result<()> {
     let resolved = SweepResolved {
         speeds: speeds.clone(),
         samples,
-        base: Resolved {
-            seed: a.seed,
-            sample: desc.clone(),
-            sample_fingerprint: sample.fingerprint(),
-            particles: sample.len(),
-            sequence: sp.clone(),
-            impact: ip.clone(),
-            dem: dem.clone(),
-            step: spec.time_step(),
-        },
+        base: Resolved::new(a.seed, &desc, &spec, &sp, &ip),
     };
     super::check_resume(&a.out, "sweep", &resolved)?;
     write_toml(&a.out.join("params.toml"), &resolved)?;
