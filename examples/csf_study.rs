@@ -6,69 +6,17 @@
 //! * `work_precision.csv` — relative area-law error |Ȧ+2π|/2π against wall time;
 //! * `stability.csv` — the explicit scheme without its guard over (dt/h², M): stable or not.
 //!
-//! Figures (drawn from the CSVs alone, `--plot-only` skips the runs): figures/csf_b_over_a.png,
-//! csf_flat_delta.png, csf_work_precision.png, csf_stability.png, csf_mu_star.png.
+//! Figures (drawn from the CSVs alone by [`attrition::figures::csf`], also by `attrition
+//! figures`; `--plot-only` skips the runs): figures/csf_b_over_a.png, csf_flat_delta.png,
+//! csf_work_precision.png, csf_stability.png, csf_mu_star.png.
 //!
 //! Usage: `cargo run --release --example csf_study -- [--plot-only] [VALIDATION_DIR] [FIGURES_DIR]`
 
+use attrition::figures::csf::{BoaRow, FlatRow, MuStarRow, StabRow, WpRow};
 use attrition::flow::csf::{run, CsfError, CsfParams, InitialShape, RunOptions, Scheme};
-use attrition::io::plot::{Figure, Mark, Panel, Series};
-use attrition::io::{read_csv, write_csv};
+use attrition::io::write_csv;
 use attrition::shape::intact::{flat_fraction, Side};
-use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-
-#[derive(Serialize, Deserialize)]
-struct MuStarRow {
-    scheme: String,
-    m: usize,
-    dt_max: f64,
-    mu_star: f64,
-    plateau: f64,
-    slope: f64,
-    rms: f64,
-    area_rate_rel_error: f64,
-    mu_flat_zero: f64,
-    steps: usize,
-    wall_s: f64,
-}
-
-#[derive(Serialize, Deserialize)]
-struct BoaRow {
-    scheme: String,
-    mu: f64,
-    b_over_a: f64,
-    flat_fraction: f64,
-}
-
-#[derive(Serialize, Deserialize)]
-struct FlatRow {
-    scheme: String,
-    delta: f64,
-    mu: f64,
-    flat_fraction: f64,
-}
-
-#[derive(Serialize, Deserialize)]
-struct WpRow {
-    scheme: String,
-    m: usize,
-    dt_max: f64,
-    steps: usize,
-    wall_s: f64,
-    area_rate_rel_error: f64,
-}
-
-#[derive(Serialize, Deserialize)]
-struct StabRow {
-    m: usize,
-    dt_over_h2: f64,
-    stable: u8,
-    steps_or_failure_step: usize,
-    area_rate_rel_error: f64,
-    r_final: f64,
-    detail: String,
-}
 
 fn label(scheme: Scheme, order: u8) -> String {
     match (scheme, order) {
@@ -318,211 +266,6 @@ fn stability(dir: &Path) {
     write_csv(&dir.join("stability.csv"), &rows).unwrap();
 }
 
-fn groups<T>(rows: &[T], key: impl Fn(&T) -> String) -> Vec<String> {
-    let mut out: Vec<String> = Vec::new();
-    for r in rows {
-        let k = key(r);
-        if !out.contains(&k) {
-            out.push(k);
-        }
-    }
-    out
-}
-
-fn plots(dir: &Path, fig: &Path) {
-    // b/a(μ) per scheme with μ* markers.
-    let boa: Vec<BoaRow> = read_csv(&dir.join("b_over_a.csv")).unwrap();
-    let mus: Vec<MuStarRow> = read_csv(&dir.join("mu_star.csv")).unwrap();
-    let schemes = groups(&boa, |r| r.scheme.clone());
-    let series = schemes
-        .iter()
-        .enumerate()
-        .map(|(i, s)| {
-            Series::line(
-                s.clone(),
-                boa.iter()
-                    .filter(|r| &r.scheme == s)
-                    .map(|r| (r.mu, r.b_over_a))
-                    .collect(),
-                i,
-            )
-        })
-        .collect();
-    let vlines = mus
-        .iter()
-        .filter(|r| r.m == 400 && r.scheme == "bgn (BDF2)")
-        .map(|r| (r.mu_star, format!(" μ* = {:.3} (bgn)", r.mu_star)))
-        .chain(std::iter::once((0.34, " paper μ* ≈ 0.34".to_string())))
-        .collect();
-    let zoom = Panel {
-        title: "b/a near the break (M = 400) and the paper's 3D μ*".into(),
-        x_label: "μ = 1 − A/A0".into(),
-        y_label: "b/a".into(),
-        series: schemes
-            .iter()
-            .enumerate()
-            .map(|(i, s)| {
-                Series::line(
-                    s.clone(),
-                    boa.iter()
-                        .filter(|r| &r.scheme == s && r.mu <= 0.4)
-                        .map(|r| (r.mu, r.b_over_a))
-                        .collect(),
-                    i,
-                )
-            })
-            .collect(),
-        x_range: Some((0.0, 0.4)),
-        vlines,
-        ..Default::default()
-    };
-    Figure::new(
-        vec![
-            Panel {
-                title: "CSF: b/a(μ) of the 1.4 × 1.2 rectangle, M = 400".into(),
-                x_label: "μ = 1 − A/A0".into(),
-                y_label: "b/a".into(),
-                series,
-                x_range: Some((0.0, 1.0)),
-                ..Default::default()
-            },
-            zoom,
-        ],
-        2,
-    )
-    .write_png(&fig.join("csf_b_over_a.png"))
-    .unwrap();
-
-    // μ* against M.
-    let schemes = groups(&mus, |r| r.scheme.clone());
-    Figure::new(
-        vec![Panel {
-            title: "bilinear break μ* of b/a(μ) against resolution".into(),
-            x_label: "M (vertices / normals)".into(),
-            y_label: "μ*".into(),
-            series: schemes
-                .iter()
-                .enumerate()
-                .map(|(i, s)| {
-                    Series::line(
-                        s.clone(),
-                        mus.iter()
-                            .filter(|r| &r.scheme == s)
-                            .map(|r| (r.m as f64, r.mu_star))
-                            .collect(),
-                        i,
-                    )
-                    .with_mark(Mark::LinePoints)
-                })
-                .collect(),
-            log_x: true,
-            y_range: Some((0.10, 0.16)),
-            ..Default::default()
-        }],
-        1,
-    )
-    .write_png(&fig.join("csf_mu_star.png"))
-    .unwrap();
-
-    // Flat fraction against μ for several δ.
-    let flat: Vec<FlatRow> = read_csv(&dir.join("flat_delta.csv")).unwrap();
-    let panels = ["bgn", "crystalline"]
-        .iter()
-        .map(|sch| {
-            let deltas = groups(
-                &flat.iter().filter(|r| r.scheme == *sch).collect::<Vec<_>>(),
-                |r| format!("{:e}", r.delta),
-            );
-            Panel {
-                title: format!("flat fraction within δ ({sch}, M = 800)"),
-                x_label: "μ = 1 − A/A0".into(),
-                y_label: "flat fraction".into(),
-                series: deltas
-                    .iter()
-                    .enumerate()
-                    .map(|(i, d)| {
-                        Series::line(
-                            format!("δ = {d}"),
-                            flat.iter()
-                                .filter(|r| r.scheme == *sch && format!("{:e}", r.delta) == *d)
-                                .map(|r| (r.mu, r.flat_fraction))
-                                .collect(),
-                            i,
-                        )
-                    })
-                    .collect(),
-                x_range: Some((0.0, 0.3)),
-                y_range: Some((0.0, 1.02)),
-                ..Default::default()
-            }
-        })
-        .collect();
-    Figure::new(panels, 2)
-        .write_png(&fig.join("csf_flat_delta.png"))
-        .unwrap();
-
-    // Work-precision.
-    let wp: Vec<WpRow> = read_csv(&dir.join("work_precision.csv")).unwrap();
-    let schemes = groups(&wp, |r| r.scheme.clone());
-    Figure::new(
-        vec![Panel {
-            title: "work-precision: area law dA/dt = −2π, 1.4 × 1.2 rectangle".into(),
-            x_label: "wall time of the run [s]".into(),
-            y_label: "|dA/dt + 2π| / 2π".into(),
-            series: schemes
-                .iter()
-                .enumerate()
-                .map(|(i, s)| {
-                    Series::line(
-                        s.clone(),
-                        wp.iter()
-                            .filter(|r| &r.scheme == s)
-                            .map(|r| (r.wall_s, r.area_rate_rel_error.max(1e-9)))
-                            .collect(),
-                        i,
-                    )
-                    .with_mark(Mark::LinePoints)
-                })
-                .collect(),
-            log_x: true,
-            log_y: true,
-            vlines: vec![(0.05, " 50 ms".into())],
-            ..Default::default()
-        }],
-        1,
-    )
-    .write_png(&fig.join("csf_work_precision.png"))
-    .unwrap();
-
-    // Stability chart.
-    let st: Vec<StabRow> = read_csv(&dir.join("stability.csv")).unwrap();
-    let pts = |s: u8| {
-        st.iter()
-            .filter(|r| r.stable == s)
-            .map(|r| (r.dt_over_h2, r.m as f64))
-            .collect()
-    };
-    Figure::new(
-        vec![Panel {
-            title: "explicit X_t = X_ss without its guard: each step dt = r·h²".into(),
-            x_label: "dt / h²  (h = current minimum edge length)".into(),
-            y_label: "M (vertices)".into(),
-            series: vec![
-                Series::points("stable (ran to μ = 0.95)", pts(1), 2),
-                Series::points("unstable (blow-up detected)", pts(0), 0),
-            ],
-            log_y: true,
-            x_range: Some((0.25, 0.75)),
-            y_range: Some((15.0, 330.0)),
-            vlines: vec![(0.5, " bound h²/2".into())],
-            ..Default::default()
-        }],
-        1,
-    )
-    .write_png(&fig.join("csf_stability.png"))
-    .unwrap();
-}
-
 fn main() {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
     let plot_only = args.iter().any(|a| a == "--plot-only");
@@ -539,5 +282,8 @@ fn main() {
         flat_study(&dir);
         work_precision(&dir);
     }
-    plots(&dir, &fig);
+    if let Err(e) = attrition::figures::csf::draw(&dir, &fig) {
+        eprintln!("{e}");
+        std::process::exit(1);
+    }
 }

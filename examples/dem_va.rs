@@ -32,33 +32,11 @@ use attrition::dem::params::DemParams;
 use attrition::dem::phase_sweep::orientation_seed;
 use attrition::dem::sample::Sample;
 use attrition::dem::world::DemWorld;
+use attrition::figures::dem_va::{OnsetRow, ScanRow, SetSummary};
 use attrition::io::write_csv;
 use rand::SeedableRng;
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 use std::path::Path;
-
-/// One impact of the scan.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-struct ScanRow {
-    sample: u32,
-    v0: f64,
-    broken_beams: u32,
-    loss: f64,
-    m_1st: f64,
-    m_2nd: f64,
-    n_fragments: u32,
-    steps: u64,
-    cpu_s: f64,
-    /// Broken beams whose axial term `(ε/ε_th)²` exceeded the bending term `Θ/Θ_th` at the
-    /// step they broke, with `ε < 0` (compression) and `ε > 0` (tension); the rest bending.
-    #[serde(default)]
-    broke_compression: u32,
-    #[serde(default)]
-    broke_tension: u32,
-    #[serde(default)]
-    broke_bending: u32,
-}
 
 /// State of the first broken beam(s) of an impact.
 #[derive(Debug, Clone, Copy, Default)]
@@ -72,32 +50,6 @@ struct FirstBreak {
     step: u64,
     /// Beams of the sample at the less bonded end of the first broken beam.
     degree: u32,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-struct OnsetRow {
-    sample: u32,
-    tilt_deg: f64,
-    face_axis: u32,
-    near_0p1d: u32,
-    near_0p5d: u32,
-    va_lo: f64,
-    va_hi: f64,
-    vml_lo: f64,
-    vml_hi: f64,
-    /// Speeds above `vml_hi` in the scan that lost no mass (non-monotone response).
-    ml_nonmonotone: u32,
-    break_strain: f64,
-    break_theta_deg: f64,
-    break_height_d: f64,
-    break_wall_contacts: u32,
-    break_max_wall_contacts: u32,
-    break_step: u64,
-    #[serde(default)]
-    break_degree: u32,
-    #[serde(default)]
-    lowest_degree: u32,
-    impacts: u32,
 }
 
 fn cpu_time() -> f64 {
@@ -566,38 +518,15 @@ fn crossing(rows: &[&ScanRow], level: f64) -> Option<f64> {
     Some((a.v0.ln() + t * (b.v0.ln() - a.v0.ln())).exp())
 }
 
-#[derive(Debug, Serialize)]
-struct SetSummary {
-    set: String,
-    particles: usize,
-    orientations_onset: usize,
-    v_a: Estimate,
-    v_a_mass_loss: Estimate,
-    v_loss_1pct: Option<Estimate>,
-    v_loss_1pct_mean_curve: Option<f64>,
-    v_f: Estimate,
-    v_f_orientations_at_peak: usize,
-    va_over_vf: Estimate,
-    va_mass_loss_over_vf: Estimate,
-    v_loss_1pct_over_vf: Option<Estimate>,
-    paper_va_over_vf: f64,
-}
-
 use attrition::analysis::phase_diagram::{
-    fragmentation_velocity, mean_curve, mean_with_error, ratio_with_error, Estimate,
+    fragmentation_velocity, mean_curve, mean_with_error, ratio_with_error,
 };
-use attrition::io::plot::{Figure, Mark, Panel, Series};
 use attrition::io::{read_csv, write_json};
 
 fn analyse(dir: &Path) {
-    let sets = [
-        ("default", "Table 1 beams, N = 2,000", 2000usize),
-        ("tension", "tension-only breaking, N = 2,000", 2000),
-        ("calibrated", "calibrated beams, N = 2,000", 2000),
-    ];
     let mut summaries = Vec::new();
-    let mut panels = Vec::new();
-    for (name, title, n) in sets {
+    for (name, title) in attrition::figures::dem_va::SETS {
+        let n = 2000usize;
         let on_p = dir.join(format!("onsets_{name}.csv"));
         let grid_p = dir.join(format!("grid_{name}.csv"));
         if !on_p.exists() || !grid_p.exists() {
@@ -711,83 +640,10 @@ fn analyse(dir: &Path) {
                 c.v0[i], c.count[i], c.m_1st[i], c.m_2nd[i]
             );
         }
-        // Panels: broken beams and mass loss against v0/v_f, one line per orientation.
-        let vf = v_f.value;
-        let mut sb = Vec::new();
-        let mut sl = Vec::new();
-        for (idx, o) in on.iter().enumerate() {
-            let mut rows: Vec<&ScanRow> = scan.iter().filter(|r| r.sample == o.sample).collect();
-            rows.sort_by(|x, y| x.v0.total_cmp(&y.v0));
-            let lab = format!("s={} tilt {:.0}°", o.sample, o.tilt_deg);
-            sb.push(
-                Series::line(
-                    lab.clone(),
-                    rows.iter()
-                        .map(|r| (r.v0 / vf, (r.broken_beams as f64).max(0.5)))
-                        .collect(),
-                    idx,
-                )
-                .with_mark(Mark::LinePoints),
-            );
-            sl.push(
-                Series::line(
-                    lab,
-                    rows.iter()
-                        .map(|r| (r.v0 / vf, r.loss.max(0.5 / n as f64 / 4.0)))
-                        .collect(),
-                    idx,
-                )
-                .with_mark(Mark::LinePoints),
-            );
-        }
-        sl.push(
-            Series::line(
-                "one particle",
-                vec![(0.008, 1.0 / n as f64), (0.6, 1.0 / n as f64)],
-                20,
-            )
-            .with_mark(Mark::Dashed),
-        );
-        let mut vlines = vec![
-            (s.va_over_vf.value, "v_a".to_string()),
-            (0.124, "paper v_a".to_string()),
-        ];
-        if let Some(r) = s.v_loss_1pct_over_vf {
-            vlines.push((r.value, "v(1 %)".to_string()));
-        }
-        sl.push(
-            Series::line("1 % of the mass", vec![(0.008, 0.01), (0.6, 0.01)], 21)
-                .with_mark(Mark::Dashed),
-        );
-        let xr = Some((0.008, 0.6));
-        panels.push(Panel {
-            title: format!("{title}: broken beams (0 drawn at 0.5), v_f = {vf:.0} m/s"),
-            x_label: "v0 / v_f".into(),
-            y_label: "broken beams".into(),
-            series: sb,
-            x_range: xr,
-            y_range: Some((0.3, 2000.0)),
-            log_x: true,
-            log_y: true,
-            vlines: vlines.clone(),
-            ..Panel::default()
-        });
-        panels.push(Panel {
-            title: format!("{title}: mass lost 1 − m_1st (0 drawn at 1/(8N))"),
-            x_label: "v0 / v_f".into(),
-            y_label: "1 − m_1st".into(),
-            series: sl,
-            x_range: xr,
-            y_range: Some((0.1 / n as f64, 0.2)),
-            log_x: true,
-            log_y: true,
-            vlines,
-            ..Panel::default()
-        });
         summaries.push(s);
     }
     write_json(&dir.join("../va_summary.json"), &summaries).unwrap();
-    let mut f = Figure::new(panels, 2);
-    f.panel_size = (760, 520);
-    f.write_png(Path::new("figures/dem_va_onsets.png")).unwrap();
+    let files = attrition::figures::dem_va::draw(dir, Path::new("figures/dem_va_onsets.png"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    println!("wrote {files:?}");
 }

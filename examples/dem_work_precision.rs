@@ -12,28 +12,10 @@
 //! `figures/dem_work_precision.png` (each quantity against N and against the cost). Missing
 //! inputs are skipped with a line on standard error.
 
-use attrition::io::plot::{Figure, LegendAt, Mark, Panel, Series};
+use attrition::figures::dem_work_precision::{Row, SPEEDS};
 use attrition::io::write_csv;
-use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-
-#[derive(Debug, Serialize)]
-struct Row {
-    particles: usize,
-    v0: f64,
-    mu_star_intact: Option<f64>,
-    mu_star_intact_err: Option<f64>,
-    mu_star_bilinear: Option<f64>,
-    mu_star_bilinear_err: Option<f64>,
-    late_c_over_a: Option<f64>,
-    late_b_over_a: Option<f64>,
-    v_f: Option<f64>,
-    v_f_err: Option<f64>,
-    /// One-core seconds of one 400-impact sequence at this speed (mean over sequences).
-    sequence_seconds: f64,
-    sequences: usize,
-}
 
 fn json(p: &Path) -> Option<serde_json::Value> {
     let t = std::fs::read_to_string(p)
@@ -71,7 +53,6 @@ fn main() {
             root.join("validation/dem/phases_summary.json"),
         ),
     ];
-    let speeds = [22.43635875231176, 28.98043719415294, 37.433246153532224];
     let mut rows = Vec::new();
     for (n, run, cmp, phases) in &sets {
         let (Some(c), Some(s)) = (
@@ -89,7 +70,7 @@ fn main() {
                 continue;
             }
         };
-        for &v in &speeds {
+        for &v in &SPEEDS {
             let key = format!("v0={v:.2}");
             let m = &c["mu_star_dem_speeds"][&key];
             if m.is_null() {
@@ -110,7 +91,9 @@ fn main() {
                 mu_star_bilinear: m["bilinear"]["value"].as_f64(),
                 mu_star_bilinear_err: m["bilinear"]["err"].as_f64(),
                 late_c_over_a: late.as_ref().and_then(|x| x["late_c_over_a"].as_f64()),
+                late_c_over_a_err: late.as_ref().and_then(|x| x["late_c_over_a_err"].as_f64()),
                 late_b_over_a: late.as_ref().and_then(|x| x["late_b_over_a"].as_f64()),
+                late_b_over_a_err: late.as_ref().and_then(|x| x["late_b_over_a_err"].as_f64()),
                 v_f: vf.as_ref().and_then(|x| x["v_f"]["value"].as_f64()),
                 v_f_err: vf.as_ref().and_then(|x| x["v_f"]["err"].as_f64()),
                 sequence_seconds: wall / seqs.len().max(1) as f64,
@@ -119,64 +102,8 @@ fn main() {
         }
     }
     write_csv(&wp.join("work_precision.csv"), &rows).expect("cannot write work_precision.csv");
-    type Get = fn(&Row) -> Option<f64>;
-    let quantities: [(&str, Get); 5] = [
-        ("μ* (A): S/S0 = 0", |r| r.mu_star_intact),
-        ("μ* (B): bilinear b/a", |r| r.mu_star_bilinear),
-        ("late c/a", |r| r.late_c_over_a),
-        ("late b/a", |r| r.late_b_over_a),
-        ("v_f [m/s]", |r| r.v_f),
-    ];
-    let mut panels = Vec::new();
-    for (name, get) in quantities {
-        for by_cost in [false, true] {
-            let series: Vec<Series> = speeds
-                .iter()
-                .enumerate()
-                .filter(|(k, _)| name != "v_f [m/s]" || *k == 0)
-                .map(|(k, &v)| {
-                    let pts = rows
-                        .iter()
-                        .filter(|r| r.v0 == v)
-                        .filter_map(|r| {
-                            get(r).map(|y| {
-                                (
-                                    if by_cost {
-                                        r.sequence_seconds
-                                    } else {
-                                        r.particles as f64
-                                    },
-                                    y,
-                                )
-                            })
-                        })
-                        .collect();
-                    let label = if name == "v_f [m/s]" {
-                        "v_f".to_string()
-                    } else {
-                        format!("v0 = {v:.1} m/s")
-                    };
-                    Series::line(label, pts, k).with_mark(Mark::LinePoints)
-                })
-                .collect();
-            panels.push(Panel {
-                title: format!("{name} against {}", if by_cost { "cost" } else { "size" }),
-                x_label: if by_cost {
-                    "one-core seconds per 400-impact sequence".into()
-                } else {
-                    "particles N".into()
-                },
-                y_label: name.into(),
-                series,
-                log_x: true,
-                legend: LegendAt::LowerRight,
-                ..Panel::default()
-            });
-        }
-    }
-    Figure::new(panels, 2)
-        .write_png(&root.join("figures/dem_work_precision.png"))
-        .expect("cannot draw the figure");
+    let png = root.join("figures/dem_work_precision.png");
+    attrition::figures::dem_work_precision::draw(&rows, &png).expect("cannot draw the figure");
     for r in &rows {
         println!("{r:?}");
     }

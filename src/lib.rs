@@ -20,6 +20,7 @@ pub mod analysis;
 pub mod compare;
 pub mod dem;
 pub mod error;
+pub mod figures;
 pub mod flow;
 pub mod io;
 pub mod math;

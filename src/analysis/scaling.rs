@@ -28,7 +28,7 @@
 //! * **Errors**: bootstrap over sequences (resampled with replacement within every speed).
 
 use super::golden::golden_section;
-use super::phase_diagram::{std_dev, Estimate};
+use super::phase_diagram::{mean_with_error, std_dev, Estimate};
 use crate::dem::sequence::SequenceRow;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
@@ -388,8 +388,9 @@ pub struct Laws {
     /// least [`M_ABRASION`].
     pub abrasion: Vec<f64>,
     /// `⟨c/a⟩`, `⟨b/a⟩` over the last tenth of the sequences of every speed (ascending), for
-    /// the sequences still alive there.
-    pub late_ratios: Vec<(f64, Option<f64>, Option<f64>)>,
+    /// the sequences still alive there: the mean over sequences of each one's mean, with its
+    /// standard error.
+    pub late_ratios: Vec<(f64, Option<Estimate>, Option<Estimate>)>,
     /// `α` by the collapse of the normalised mass curves of every speed.
     pub alpha: Option<Collapse>,
     /// `α` by the lifetimes `N_c ∝ v0^{−α}` of the speeds whose mean residual mass fell to 0.9
@@ -469,7 +470,7 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
         8.0,
     );
     let from = (0.9 * n_max as f64).ceil() as u32;
-    let late_of = |gs: &[&SpeedGroup], get: fn(&SequenceRow) -> f64| -> Option<f64> {
+    let late_of = |gs: &[&SpeedGroup], get: fn(&SequenceRow) -> f64| -> Option<Estimate> {
         let per: Vec<f64> = gs
             .iter()
             .flat_map(|g| g.sequences.iter())
@@ -478,9 +479,9 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
                 (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
             })
             .collect();
-        (!per.is_empty()).then(|| per.iter().sum::<f64>() / per.len() as f64)
+        mean_with_error(&per)
     };
-    let late = |get: fn(&SequenceRow) -> f64| late_of(&ab, get);
+    let late = |get: fn(&SequenceRow) -> f64| late_of(&ab, get).map(|e| e.value);
     let late_ratios = groups
         .iter()
         .map(|g| {

@@ -69,6 +69,9 @@ struct SpeedOut {
     /// `⟨c/a⟩`, `⟨b/a⟩` over the last tenth of the sequences (those still alive there).
     late_c_over_a: Option<f64>,
     late_b_over_a: Option<f64>,
+    /// Standard errors of `late_c_over_a`, `late_b_over_a` over the sequences.
+    late_c_over_a_err: Option<f64>,
+    late_b_over_a_err: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]
@@ -240,8 +243,10 @@ fn summarise(
                     .iter()
                     .filter(|s| s.last().is_some_and(|r| r.particles <= 1))
                     .count(),
-                late_c_over_a: laws.late_ratios.get(k).and_then(|p| p.1),
-                late_b_over_a: laws.late_ratios.get(k).and_then(|p| p.2),
+                late_c_over_a: laws.late_ratios.get(k).and_then(|p| p.1).map(|e| e.value),
+                late_b_over_a: laws.late_ratios.get(k).and_then(|p| p.2).map(|e| e.value),
+                late_c_over_a_err: laws.late_ratios.get(k).and_then(|p| p.1).map(|e| e.err),
+                late_b_over_a_err: laws.late_ratios.get(k).and_then(|p| p.2).map(|e| e.err),
             }
         })
         .collect();

@@ -122,25 +122,6 @@ pub struct CheckArgs {
     pub figures: Option<PathBuf>,
 }
 
-/// A row of `sample_profile.csv`.
-#[derive(Debug, Serialize)]
-struct ProfileRow {
-    /// Distance to the nearest wall / <d>.
-    wall_distance_rel: f64,
-    solid_fraction: f64,
-    grid_points: usize,
-}
-
-/// A row of `sample_beams.csv`.
-#[derive(Debug, Serialize)]
-struct BeamCountRow {
-    beams: usize,
-    /// Fraction of the particles at least 2<d> from every wall with this many beams.
-    interior_fraction: f64,
-    /// Fraction of the outer-layer particles (within <d> of a wall) with this many beams.
-    outer_fraction: f64,
-}
-
 fn parse_sides(text: &str) -> Result<[f64; 3], InputError> {
     let bad = || {
         InputError::new(
@@ -313,7 +294,7 @@ fn run_check(a: &CheckArgs) -> Result<()> {
 
 fn write_figures(sample: &Sample, dir: &std::path::Path) -> Result<()> {
     use attrition::dem::pack::measure::solid_fraction_profile;
-    use attrition::io::plot::{Figure, Mark, Panel, Series};
+    use attrition::figures::dem_material::{draw_sample, BeamCountRow, ProfileRow};
     use attrition::io::write_csv;
     use attrition::math::Vec3;
     use attrition::shape::intact::outer_layer;
@@ -369,53 +350,12 @@ fn write_figures(sample: &Sample, dir: &std::path::Path) -> Result<()> {
         .collect();
     write_csv(&dir.join("sample_profile.csv"), &rows)?;
     write_csv(&dir.join("sample_beams.csv"), &hist)?;
-    let nominal = sample.solid_fraction();
-    let p1 = Panel {
-        title: format!("Solid fraction near the walls (N = {})", sample.len()),
-        x_label: "distance to the nearest wall / <d>".into(),
-        y_label: "solid fraction".into(),
-        series: vec![
-            Series::line(
-                "local solid fraction",
-                rows.iter()
-                    .map(|r| (r.wall_distance_rel, r.solid_fraction))
-                    .collect(),
-                0,
-            ),
-            Series::line(
-                format!("whole box {nominal:.3}"),
-                vec![(0.0, nominal), (4.0, nominal)],
-                1,
-            )
-            .with_mark(Mark::Dashed),
-        ],
-        y_range: Some((0.0, 1.0)),
-        ..Panel::default()
-    };
-    let p2 = Panel {
-        title: "Beams per particle".into(),
-        x_label: "beams of a particle".into(),
-        y_label: "fraction of particles".into(),
-        series: vec![
-            Series::line(
-                "interior (>= 2<d> from walls)",
-                hist.iter()
-                    .map(|r| (r.beams as f64, r.interior_fraction))
-                    .collect(),
-                0,
-            )
-            .with_mark(Mark::LinePoints),
-            Series::line(
-                "outer layer (< <d> from a wall)",
-                hist.iter()
-                    .map(|r| (r.beams as f64, r.outer_fraction))
-                    .collect(),
-                2,
-            )
-            .with_mark(Mark::LinePoints),
-        ],
-        ..Panel::default()
-    };
-    Figure::new(vec![p1, p2], 2).write_png(&dir.join("sample.png"))?;
+    draw_sample(
+        &rows,
+        &hist,
+        sample.len(),
+        sample.solid_fraction(),
+        &dir.join("sample.png"),
+    )?;
     Ok(())
 }

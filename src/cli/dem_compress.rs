@@ -15,7 +15,7 @@ use attrition::dem::params::DemParams;
 use attrition::dem::sample::Sample;
 use attrition::dem::world::DemError;
 use attrition::error::InputError;
-use attrition::io::plot::{Figure, Mark, Panel, Series};
+use attrition::figures::dem_material::{draw_compress, CompressLabel, CurvePoint};
 use attrition::io::{write_csv, write_json, write_toml, OutLock};
 use clap::Args;
 use serde::Serialize;
@@ -247,49 +247,23 @@ fn plot(
     summary: &Summary,
     preset: attrition::dem::params::Preset,
 ) -> Result<()> {
-    let pts: Vec<(f64, f64)> = r
+    let curve: Vec<CurvePoint> = r
         .series
         .iter()
-        .map(|s| (100.0 * s.strain, s.stress_pa / 1e6))
+        .map(|s| CurvePoint {
+            strain: s.strain,
+            stress_pa: s.stress_pa,
+            lateral_strain: s.lateral_strain,
+        })
         .collect();
-    let lat: Vec<(f64, f64)> = r
-        .series
-        .iter()
-        .map(|s| (100.0 * s.strain, 100.0 * s.lateral_strain))
-        .collect();
-    let eps_max = pts.iter().map(|p| p.0).fold(0.0, f64::max);
-    let paper_line = vec![(0.0, 0.0), (100.0 * 110e6 / 7.4e9, 110.0)];
-    let p1 = Panel {
-        title: format!(
-            "preset {}: E = {:.2} GPa, σ_max = {:.0} MPa",
-            preset, summary.youngs_modulus_gpa, summary.strength_mpa
-        ),
-        x_label: "axial strain [%]".into(),
-        y_label: "axial stress [MPa]".into(),
-        series: vec![
-            Series::line("DEM (this run)", pts, 0),
-            Series::line("paper: E = 7.4 GPa up to 110 MPa", paper_line, 1).with_mark(Mark::Dashed),
-        ],
-        ..Default::default()
+    let label = CompressLabel {
+        preset: Some(preset.to_string()),
+        youngs_modulus_gpa: summary.youngs_modulus_gpa,
+        strength_mpa: summary.strength_mpa,
+        poisson_ratio: summary.poisson_ratio,
+        particles: r.particles,
+        height_over_width: Some(summary.height_over_width),
     };
-    let p2 = Panel {
-        title: format!(
-            "middle third: ν = {:.3} (N = {}, H/W = {:.2})",
-            summary.poisson_ratio, r.particles, summary.height_over_width
-        ),
-        x_label: "axial strain [%]".into(),
-        y_label: "lateral strain [%]".into(),
-        series: vec![
-            Series::line("DEM (this run)", lat, 0),
-            Series::line(
-                "paper: ν = 0.2",
-                vec![(0.0, 0.0), (eps_max, 0.2 * eps_max)],
-                1,
-            )
-            .with_mark(Mark::Dashed),
-        ],
-        ..Default::default()
-    };
-    Figure::new(vec![p1, p2], 2).write_png(&out.join("compress.png"))?;
+    draw_compress(&curve, &label, &out.join("compress.png"))?;
     Ok(())
 }

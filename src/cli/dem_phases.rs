@@ -529,16 +529,16 @@ fn write_fragments(dir: &Path, grid: &[GridImpact], v_f: f64, particles: usize) 
 
 /// Draws `DIR/fragments.png` from `DIR/fragment_histogram.csv` alone: the fragment mass
 /// distribution per speed above `v_f`, log–log. Nothing is drawn when it is empty.
-fn plot_fragments(dir: &Path) -> Result<()> {
+fn plot_fragments(dir: &Path, png: &Path) -> Result<bool> {
     let path = dir.join("fragment_histogram.csv");
     if !path.exists() {
-        return Ok(());
+        return Ok(false);
     }
     let rows: Vec<HistogramRow> = read_csv(&path)?;
     let mut speeds: Vec<f64> = rows.iter().map(|r| r.v0).collect();
     speeds.dedup();
     if speeds.is_empty() {
-        return Ok(());
+        return Ok(false);
     }
     let series: Vec<Series> = speeds
         .iter()
@@ -568,14 +568,25 @@ fn plot_fragments(dir: &Path) -> Result<()> {
         log_y: true,
         ..Panel::default()
     };
-    Figure::new(vec![panel], 1).write_png(&dir.join("fragments.png"))?;
-    Ok(())
+    Figure::new(vec![panel], 1).write_png(png)?;
+    Ok(true)
 }
 
 /// Draws `DIR/phases.png` from `DIR/phases.csv` and `DIR/phases_summary.json` alone (and
 /// `DIR/fragments.png` from `DIR/fragment_histogram.csv`).
 fn plot(dir: &Path) -> Result<()> {
-    plot_fragments(dir)?;
+    draw(dir, &dir.join("phases.png"), &dir.join("fragments.png"))?;
+    Ok(())
+}
+
+/// Draws the phase diagram of the `dem phases` directory `dir` into `phases_png` and, when
+/// `dir` holds a fragment histogram, the fragment mass distribution into `fragments_png`;
+/// returns the files written.
+pub fn draw(dir: &Path, phases_png: &Path, fragments_png: &Path) -> Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    if plot_fragments(dir, fragments_png)? {
+        out.push(fragments_png.to_path_buf());
+    }
     let rows: Vec<ImpactRow> = read_csv(&dir.join("phases.csv"))?;
     let sp = dir.join("phases_summary.json");
     let text =
@@ -646,8 +657,9 @@ fn plot(dir: &Path) -> Result<()> {
         vlines,
         ..Panel::default()
     };
-    Figure::new(vec![p1, p2], 1).write_png(&dir.join("phases.png"))?;
-    Ok(())
+    Figure::new(vec![p1, p2], 1).write_png(phases_png)?;
+    out.push(phases_png.to_path_buf());
+    Ok(out)
 }
 
 /// Options of `attrition dem pool`.

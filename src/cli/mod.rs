@@ -10,6 +10,7 @@ mod dem_impact;
 mod dem_phases;
 mod dem_sequence;
 mod dem_sweep;
+mod figures;
 mod gcf;
 mod run;
 
@@ -58,6 +59,10 @@ enum Command {
     /// error), μ* of every model by both definitions (S/S0 = 0; the bilinear break of b/a)
     /// with errors; writes compare.csv, compare_summary.json, compare.png, params.toml.
     Compare(compare::CompareArgs),
+    /// Redraws every PNG under figures/ from the CSV and JSON committed in validation/,
+    /// without simulating (seconds); --list names each figure's data and the study that
+    /// wrote them, --gallery writes figures/GALLERY.md.
+    Figures(figures::FiguresArgs),
 }
 
 /// How many worker threads `--threads` may ask for: 4 × the cores available to this process
@@ -260,6 +265,7 @@ pub fn run() -> Result<()> {
         Command::Dem(a) => dem::run(&a),
         Command::Analyze(a) => analyze::run(&a),
         Command::Compare(a) => compare::run(&a),
+        Command::Figures(a) => figures::run(&a),
     }
 }
 

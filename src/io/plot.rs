@@ -60,6 +60,8 @@ pub struct Series {
     pub mark: Mark,
     /// Palette index (plotters' `Palette99`).
     pub color: usize,
+    /// Error bars: the half-width of each point's bar in y (empty: none; else one per point).
+    pub y_err: Vec<f64>,
 }
 
 impl Series {
@@ -70,6 +72,7 @@ impl Series {
             points,
             mark: Mark::Line,
             color,
+            y_err: Vec::new(),
         }
     }
 
@@ -80,7 +83,15 @@ impl Series {
             points,
             mark: Mark::Points,
             color,
+            y_err: Vec::new(),
         }
+    }
+
+    /// Same series with error bars `y ± err` (one per point; a non-finite or zero error draws
+    /// no bar).
+    pub fn with_errors(mut self, err: Vec<f64>) -> Self {
+        self.y_err = err;
+        self
     }
 
     /// Same series with another mark.
@@ -242,9 +253,41 @@ fn transformed_points(panel: &Panel) -> Vec<Vec<(f64, f64)>> {
         .collect()
 }
 
-/// The x and y ranges on the plotted axes: the panel's, else the data's (y padded by 5 %); an
-/// empty x range is widened to one unit.
-fn axis_ranges(panel: &Panel, pts: &[Vec<(f64, f64)>]) -> ((f64, f64), (f64, f64)) {
+/// The error bars of every series on the plotted axes: (x, y − err, y + err); on a log y axis
+/// a bar reaching below zero is cut at a tenth of its point.
+fn transformed_bars(panel: &Panel) -> Vec<Vec<(f64, f64, f64)>> {
+    panel
+        .series
+        .iter()
+        .map(|s| {
+            s.points
+                .iter()
+                .zip(&s.y_err)
+                .filter(|(_, e)| e.is_finite() && **e > 0.0)
+                .filter_map(|(&(x, y), &e)| {
+                    let lo = if panel.log_y && y - e <= 0.0 {
+                        0.1 * y
+                    } else {
+                        y - e
+                    };
+                    Some((
+                        transform(x, panel.log_x)?,
+                        transform(lo, panel.log_y)?,
+                        transform(y + e, panel.log_y)?,
+                    ))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The x and y ranges on the plotted axes: the panel's, else the data's and the error bars'
+/// (y padded by 5 %); an empty x range is widened to one unit.
+fn axis_ranges(
+    panel: &Panel,
+    pts: &[Vec<(f64, f64)>],
+    bars: &[Vec<(f64, f64, f64)>],
+) -> ((f64, f64), (f64, f64)) {
     let (x0, x1) = match panel.x_range {
         Some((a, b)) => (
             transform(a, panel.log_x).unwrap_or(0.0),
@@ -257,7 +300,13 @@ fn axis_ranges(panel: &Panel, pts: &[Vec<(f64, f64)>]) -> ((f64, f64), (f64, f64
             transform(a, panel.log_y).unwrap_or(0.0),
             transform(b, panel.log_y).unwrap_or(1.0),
         ),
-        None => data_range(pts.iter().flatten().map(|p| p.1), 0.05),
+        None => data_range(
+            pts.iter()
+                .flatten()
+                .map(|p| p.1)
+                .chain(bars.iter().flatten().flat_map(|b| [b.1, b.2])),
+            0.05,
+        ),
     };
     let (x0, x1) = if x1 > x0 {
         (x0, x1)
@@ -296,7 +345,8 @@ where
     DB::ErrorType: 'static,
 {
     let pts = transformed_points(panel);
-    let ((x0, x1), (y0, y1)) = axis_ranges(panel, &pts);
+    let bars = transformed_bars(panel);
+    let ((x0, x1), (y0, y1)) = axis_ranges(panel, &pts, &bars);
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, ("sans-serif", 20))
         .margin(12)
@@ -329,9 +379,15 @@ where
         }
     }
     let mut any_label = false;
-    for (s, data) in panel.series.iter().zip(pts) {
+    for (s, (data, bar)) in panel.series.iter().zip(pts.into_iter().zip(bars)) {
         let color = Palette99::pick(s.color).to_rgba();
         let style = ShapeStyle::from(&color).stroke_width(2);
+        chart.draw_series(bar.into_iter().map(|(x, lo, hi)| {
+            PathElement::new(
+                vec![(x, lo), (x, hi)],
+                ShapeStyle::from(&color).stroke_width(1),
+            )
+        }))?;
         let anno = match s.mark {
             Mark::Line => chart.draw_series(LineSeries::new(data, style))?,
             Mark::Dashed => chart.draw_series(DashedLineSeries::new(data, 8, 5, style))?,

@@ -127,8 +127,8 @@ for st in $STAGES; do
                preset_run $pr $sh 2000 $seed; done; done; done ;;
     presetsbig) for pr in calibrated table1; do preset_run $pr tall 12000 1; done
                 preset_run calibrated impact 12000 1 ;;
-    plotss) cargo run --release --quiet --example dem_stress_strain_plot -- $DIR/curves figures/dem_stress_strain.png ;;
-    plot)   cargo run --release --quiet --example dem_calibration_plot -- $DIR figures/dem_calibration.png ;;
+    plotss) cargo run --release --quiet -- figures --only dem_stress_strain.png ;;
+    plot)   cargo run --release --quiet -- figures --only dem_calibration ;;
     *) echo "unknown stage $st" >&2; exit 2 ;;
   esac
 done

@@ -1,0 +1,455 @@
+//! `attrition figures`: every PNG under `figures/` redrawn from the CSV and JSON committed in
+//! `validation/`, without simulating.
+//!
+//! One [`Job`] per figure (or per group of figures drawn from one study): the data it reads,
+//! the study that wrote them, and the drawing function — the library's
+//! [`attrition::figures`] for the studies, the CLI's own drawing code for the phase diagrams
+//! (`dem phases --replot`), the scaling laws (`analyze`), the sequences and the comparator
+//! (`compare` on committed flow runs). Commands that write a whole directory run into a
+//! temporary one; only their PNG is kept. Each figure is written atomically.
+
+use anyhow::{bail, Context, Result};
+use attrition::figures::{dem_material, dem_va, dem_work_precision};
+use attrition::io::read_csv;
+use clap::Args;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Options of `attrition figures`.
+#[derive(Debug, Args)]
+pub struct FiguresArgs {
+    /// The repository's root: where `validation/` is read from.
+    #[arg(long, default_value = ".")]
+    pub root: PathBuf,
+    /// Where the PNGs go (default: ROOT/figures).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Draw only the figures whose name contains one of these (comma separated), e.g.
+    /// `csf_,compare`.
+    #[arg(long, value_delimiter = ',')]
+    pub only: Vec<String>,
+    /// List the figures, their data and the study that made the data; draw nothing.
+    #[arg(long)]
+    pub list: bool,
+    /// Also write OUT/GALLERY.md: every figure with the command that redraws it, the study
+    /// that wrote its data and the wall time of the drawing.
+    #[arg(long)]
+    pub gallery: bool,
+}
+
+/// Draws into the figures directory (the second argument), reading under the root (the
+/// first); returns the files written.
+type Draw = fn(&Path, &Path) -> Result<Vec<PathBuf>>;
+
+/// One figure (or the figures of one study) and where its data come from.
+struct Job {
+    /// File names under `figures/`.
+    figures: &'static [&'static str],
+    /// The committed data it is drawn from (relative to the root).
+    data: &'static str,
+    /// The study that wrote the data (a command or script, from the root).
+    study: &'static str,
+    draw: Draw,
+}
+
+fn lib(r: attrition::figures::Drawn) -> Result<Vec<PathBuf>> {
+    Ok(r?)
+}
+
+/// The phase diagram of the `dem phases` directory `dir` as `figures/phases_name` (and, if
+/// `fragments_name` is given, its fragment histogram).
+fn phases(
+    root: &Path,
+    fig: &Path,
+    dir: &str,
+    phases_name: &str,
+    fragments_name: Option<&str>,
+) -> Result<Vec<PathBuf>> {
+    let tmp = tempfile::tempdir_in(fig)?;
+    let frag = fragments_name.map_or(tmp.path().join("fragments.png"), |n| fig.join(n));
+    let out = super::dem_phases::draw(&root.join(dir), &fig.join(phases_name), &frag)?;
+    Ok(out
+        .into_iter()
+        .filter(|p| !p.starts_with(tmp.path()))
+        .collect())
+}
+
+/// Runs `what` into a temporary directory under `fig` and moves its PNGs `(from, to)` into
+/// `fig`.
+fn keep_pngs(
+    fig: &Path,
+    what: impl FnOnce(&Path) -> Result<()>,
+    pngs: &[(&str, &str)],
+) -> Result<Vec<PathBuf>> {
+    let tmp = tempfile::tempdir_in(fig)?;
+    what(tmp.path())?;
+    pngs.iter()
+        .map(|(from, to)| {
+            let dst = fig.join(to);
+            std::fs::rename(tmp.path().join(from), &dst)
+                .with_context(|| format!("cannot move {from} to {}", dst.display()))?;
+            Ok(dst)
+        })
+        .collect()
+}
+
+const SWEEP_N2000: &str = "validation/dem/sequences/n2000/run";
+const PHASES_N2000: &str = "validation/dem/phases/defaults/n2000_pack1/run";
+
+fn analyze_n2000(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
+    keep_pngs(
+        fig,
+        |tmp| {
+            super::analyze::run(&super::analyze::AnalyzeArgs {
+                sweep: root.join(SWEEP_N2000),
+                phases: Some(root.join(PHASES_N2000).join("phases_summary.json")),
+                bootstrap: 200,
+                seed: 1,
+                partial: false,
+                threads: 0,
+                out: Some(tmp.to_path_buf()),
+            })
+        },
+        &[
+            ("scaling_mass.png", "dem_scaling_mass_n2000.png"),
+            ("scaling_shape.png", "dem_scaling_shape_n2000.png"),
+            ("scaling_asymptote.png", "dem_scaling_asymptote_n2000.png"),
+        ],
+    )
+}
+
+fn sequences_n2000(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
+    let rows: Vec<attrition::dem::sequence::SequenceRow> =
+        read_csv(&root.join(SWEEP_N2000).join("sequences.csv"))?;
+    let particles = rows.first().map_or(0, |r| r.particles);
+    let png = fig.join("dem_sequences_n2000.png");
+    super::dem_sequence::plot_sequences(&rows, &format!("N = {particles}"), &png)?;
+    Ok(vec![png])
+}
+
+fn compare_n2000(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
+    let cmp = root.join("validation/compare/n2000");
+    keep_pngs(
+        fig,
+        |tmp| {
+            super::compare::run(&super::compare::CompareArgs {
+                csf: Some(cmp.join("csf")),
+                gcf: Some(cmp.join("gcf")),
+                dem: root.join(SWEEP_N2000),
+                grid_step: 0.01,
+                window: 0.5,
+                bootstrap: 200,
+                seed: 1,
+                out: tmp.to_path_buf(),
+            })
+        },
+        &[("compare.png", "compare_n2000.png")],
+    )
+}
+
+/// The sample figure of the 12,000-particle packing (`dem check --figures` on it; the sample
+/// itself is not committed, its profile and beam counts are).
+fn sample_profile(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
+    let d = root.join("validation/dem/sample");
+    let rows: Vec<dem_material::ProfileRow> = read_csv(&d.join("profile_n12000.csv"))?;
+    let hist: Vec<dem_material::BeamCountRow> = read_csv(&d.join("beam_counts_n12000.csv"))?;
+    #[derive(serde::Deserialize)]
+    struct Size {
+        case: String,
+        solid_fraction: f64,
+    }
+    let sizes: Vec<Size> = read_csv(&d.join("sizes.csv"))?;
+    let Some(nominal) = sizes.iter().find(|s| s.case == "N=12000") else {
+        bail!("{}: no row N=12000", d.join("sizes.csv").display());
+    };
+    let png = fig.join("dem_sample_profile.png");
+    Ok(dem_material::draw_sample(
+        &rows,
+        &hist,
+        12000,
+        nominal.solid_fraction,
+        &png,
+    )?)
+}
+
+/// Every figure under `figures/`.
+const JOBS: &[Job] = &[
+    Job {
+        figures: &[
+            "csf_b_over_a.png",
+            "csf_mu_star.png",
+            "csf_flat_delta.png",
+            "csf_work_precision.png",
+            "csf_stability.png",
+        ],
+        data: "validation/csf/*.csv",
+        study: "validation/csf/run.sh",
+        draw: |r, f| lib(attrition::figures::csf::draw(&r.join("validation/csf"), f)),
+    },
+    Job {
+        figures: &[
+            "gcf_convergence.png",
+            "gcf_work_precision.png",
+            "gcf_stability.png",
+        ],
+        data: "validation/gcf/{convergence,caps,stability}.csv",
+        study: "validation/gcf/run_study.sh; run_caps.sh; cargo run --release --example gcf_study -- stability",
+        draw: |r, f| lib(attrition::figures::gcf::draw(&r.join("validation/gcf"), f)),
+    },
+    Job {
+        figures: &["dem_calibration.png"],
+        data: "validation/dem/calibration/{sweep,tall}.csv",
+        study: "validation/dem/calibration/run.sh",
+        draw: |r, f| {
+            lib(dem_material::draw_calibration(
+                &r.join("validation/dem/calibration"),
+                &f.join("dem_calibration.png"),
+            ))
+        },
+    },
+    Job {
+        figures: &["dem_stress_strain.png"],
+        data: "validation/dem/calibration/curves/*.csv",
+        study: "validation/dem/calibration/run.sh presets",
+        draw: |r, f| {
+            lib(dem_material::draw_stress_strain(
+                &r.join("validation/dem/calibration/curves"),
+                &f.join("dem_stress_strain.png"),
+            ))
+        },
+    },
+    Job {
+        figures: &["dem_stress_strain_random2000.png"],
+        data: "validation/dem/compress_random2000/{compress.csv,compress_summary.json}",
+        study: "attrition dem compress --sample SAMPLE (validation/dem/RESULTS.md §6)",
+        draw: |r, f| {
+            lib(dem_material::draw_compress_dir(
+                &r.join("validation/dem/compress_random2000"),
+                &f.join("dem_stress_strain_random2000.png"),
+            ))
+        },
+    },
+    Job {
+        figures: &["dem_sample_profile.png"],
+        data: "validation/dem/sample/{profile,beam_counts}_n12000.csv, sizes.csv",
+        study: "validation/dem/sample/run.sh",
+        draw: sample_profile,
+    },
+    Job {
+        figures: &["dem_va_onsets.png"],
+        data: "validation/dem/va/va_summary.json, out/{onsets,scan}_*.csv",
+        study: "validation/dem/va/run.sh",
+        draw: |r, f| {
+            lib(dem_va::draw(
+                &r.join("validation/dem/va/out"),
+                &f.join("dem_va_onsets.png"),
+            ))
+        },
+    },
+    Job {
+        figures: &["dem_phases_n2000.png"],
+        data: "validation/dem/phases/defaults/n2000_pack1/run",
+        study: "validation/dem/phases/run_defaults.sh n2000",
+        draw: |r, f| phases(r, f, PHASES_N2000, "dem_phases_n2000.png", None),
+    },
+    Job {
+        figures: &["dem_phases_n12000.png", "dem_fragments_n12000.png"],
+        data: "validation/dem/phases/defaults/n12000/run",
+        study: "validation/dem/phases/run_defaults.sh n12000",
+        draw: |r, f| {
+            phases(
+                r,
+                f,
+                "validation/dem/phases/defaults/n12000/run",
+                "dem_phases_n12000.png",
+                Some("dem_fragments_n12000.png"),
+            )
+        },
+    },
+    Job {
+        figures: &["dem_phases_n2000_table1beams_literal.png"],
+        data: "validation/dem/phases/{phases.csv,phases_summary.json}",
+        study: "validation/dem/phases/run.sh (before the paper preset; RESULTS.md §1)",
+        draw: |r, f| {
+            phases(
+                r,
+                f,
+                "validation/dem/phases",
+                "dem_phases_n2000_table1beams_literal.png",
+                None,
+            )
+        },
+    },
+    Job {
+        figures: &["dem_phases_n12000_table1beams_literal.png"],
+        data: "validation/dem/phases/n12000/run",
+        study: "validation/dem/phases/run_n12000.sh (before the paper preset)",
+        draw: |r, f| {
+            phases(
+                r,
+                f,
+                "validation/dem/phases/n12000/run",
+                "dem_phases_n12000_table1beams_literal.png",
+                None,
+            )
+        },
+    },
+    Job {
+        figures: &["dem_phases_n2000_tension.png"],
+        data: "validation/dem/phases/n2000_tension/run",
+        study: "validation/dem/phases/run.sh",
+        draw: |r, f| {
+            phases(
+                r,
+                f,
+                "validation/dem/phases/n2000_tension/run",
+                "dem_phases_n2000_tension.png",
+                None,
+            )
+        },
+    },
+    Job {
+        figures: &["dem_phases_n12000_tension.png"],
+        data: "validation/dem/phases/n12000_tension/run",
+        study: "validation/dem/phases/run_n12000.sh",
+        draw: |r, f| {
+            phases(
+                r,
+                f,
+                "validation/dem/phases/n12000_tension/run",
+                "dem_phases_n12000_tension.png",
+                None,
+            )
+        },
+    },
+    Job {
+        figures: &["dem_sequences_n2000.png"],
+        data: "validation/dem/sequences/n2000/run/sequences.csv",
+        study: "validation/dem/sequences/run.sh n2000",
+        draw: sequences_n2000,
+    },
+    Job {
+        figures: &[
+            "dem_scaling_mass_n2000.png",
+            "dem_scaling_shape_n2000.png",
+            "dem_scaling_asymptote_n2000.png",
+        ],
+        data: "validation/dem/sequences/n2000/run, phases/defaults/n2000_pack1/run/phases_summary.json",
+        study: "validation/dem/sequences/run.sh n2000 (then attrition analyze)",
+        draw: analyze_n2000,
+    },
+    Job {
+        figures: &["compare_n2000.png"],
+        data: "validation/dem/sequences/n2000/run, validation/compare/n2000/{csf,gcf}",
+        study: "validation/compare/run.sh",
+        draw: compare_n2000,
+    },
+    Job {
+        figures: &["dem_work_precision.png"],
+        data: "validation/dem/work_precision/work_precision.csv",
+        study: "cargo run --release --example dem_work_precision",
+        draw: |r, f| {
+            lib(dem_work_precision::draw_csv(
+                &r.join("validation/dem/work_precision/work_precision.csv"),
+                &f.join("dem_work_precision.png"),
+            ))
+        },
+    },
+];
+
+/// One drawn job: its figures and the wall time it took.
+struct Drawn {
+    job: &'static Job,
+    seconds: f64,
+}
+
+/// Runs `attrition figures`.
+pub fn run(a: &FiguresArgs) -> Result<()> {
+    let fig = a.out.clone().unwrap_or_else(|| a.root.join("figures"));
+    let chosen: Vec<&'static Job> = JOBS
+        .iter()
+        .filter(|j| {
+            a.only.is_empty()
+                || j.figures
+                    .iter()
+                    .any(|f| a.only.iter().any(|o| f.contains(o.as_str())))
+        })
+        .collect();
+    if chosen.is_empty() {
+        let names: Vec<&str> = JOBS
+            .iter()
+            .flat_map(|j| j.figures.iter().copied())
+            .collect();
+        bail!(
+            "--only {}: no figure matches; the figures are {}",
+            a.only.join(","),
+            names.join(", ")
+        );
+    }
+    if a.list {
+        for j in &chosen {
+            println!(
+                "{}\n    data:  {}\n    study: {}",
+                j.figures.join(", "),
+                j.data,
+                j.study
+            );
+        }
+        return Ok(());
+    }
+    if !a.root.join("validation").is_dir() {
+        bail!(
+            "--root {}: no validation/ directory there (run from the repository's root or give --root)",
+            a.root.display()
+        );
+    }
+    std::fs::create_dir_all(&fig).with_context(|| format!("cannot create {}", fig.display()))?;
+    let _lock = attrition::io::OutLock::acquire(&fig)?;
+    let t_all = Instant::now();
+    let mut drawn = Vec::new();
+    for j in chosen {
+        let t0 = Instant::now();
+        let files = (j.draw)(&a.root, &fig)
+            .with_context(|| format!("cannot draw {} from {}", j.figures.join(", "), j.data))?;
+        let seconds = t0.elapsed().as_secs_f64();
+        for f in &files {
+            println!("{:>7.2} s  {}", seconds / files.len() as f64, f.display());
+        }
+        drawn.push(Drawn { job: j, seconds });
+    }
+    println!(
+        "{} figures in {:.1} s",
+        drawn.iter().map(|d| d.job.figures.len()).sum::<usize>(),
+        t_all.elapsed().as_secs_f64()
+    );
+    if a.gallery {
+        let path = fig.join("GALLERY.md");
+        attrition::io::write_atomic(&path, gallery(&drawn).as_bytes())?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// `GALLERY.md`: each figure, the command that redraws it, the study behind it, the time.
+fn gallery(drawn: &[Drawn]) -> String {
+    let mut s = String::from(
+        "# Figures\n\nEvery figure here is redrawn from the committed data by `attrition figures` \
+         (all of them) or `attrition figures --only NAME`, without simulating. The time is the \
+         wall time of the drawing (the studies themselves ran for minutes to days: see each \
+         study's RESULTS.md).\n\n",
+    );
+    for d in drawn {
+        for f in d.job.figures {
+            let stem = f.trim_end_matches(".png");
+            let time = match d.job.figures.len() {
+                1 => format!("{:.2} s", d.seconds),
+                n => format!("{:.2} s for the {n} figures of this study", d.seconds),
+            };
+            s.push_str(&format!(
+                "## {stem}\n\n![{stem}]({f})\n\n- redraw: `attrition figures --only {stem}` ({time})\n- data: `{}`\n- study: `{}`\n\n",
+                d.job.data, d.job.study
+            ));
+        }
+    }
+    s
+}

@@ -1,0 +1,84 @@
+//! `attrition figures`: every PNG under figures/ is redrawn from the committed data alone, and
+//! the redrawn files are the committed ones, byte for byte (the gallery cannot drift from the
+//! data it claims to show).
+
+use std::path::Path;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_attrition"))
+}
+
+#[test]
+fn every_committed_figure_is_redrawn_identically_from_the_committed_data() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = tempfile::tempdir().unwrap();
+    let o = bin()
+        .args(["figures", "--gallery", "--root"])
+        .arg(root)
+        .arg("--out")
+        .arg(out.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut committed: Vec<String> = std::fs::read_dir(root.join("figures"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.ends_with(".png"))
+        .collect();
+    committed.sort();
+    assert!(committed.len() >= 26, "{committed:?}");
+    let mut differ = Vec::new();
+    for name in &committed {
+        let new = out.path().join(name);
+        assert!(
+            new.exists(),
+            "attrition figures does not draw figures/{name}"
+        );
+        if std::fs::read(&new).unwrap() != std::fs::read(root.join("figures").join(name)).unwrap() {
+            differ.push(name.clone());
+        }
+    }
+    assert!(
+        differ.is_empty(),
+        "redrawn from validation/, these differ from the committed figures: {differ:?} \
+         (rerun `attrition figures` and commit, or find what changed the data)"
+    );
+    // Nothing but the figures and the gallery is left behind (no temporary directory).
+    let written = std::fs::read_dir(out.path()).unwrap().count();
+    assert_eq!(written, committed.len() + 1);
+    let gallery = std::fs::read_to_string(out.path().join("GALLERY.md")).unwrap();
+    for name in &committed {
+        assert!(
+            gallery.contains(&format!("]({name})")),
+            "{name} not in GALLERY.md"
+        );
+    }
+}
+
+#[test]
+fn an_unknown_figure_is_refused_with_the_list_of_figures() {
+    let o = bin()
+        .args(["figures", "--only", "no_such_figure", "--list"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("--only no_such_figure") && e.contains("compare_n2000.png"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_root_without_validation_data_is_refused() {
+    let d = tempfile::tempdir().unwrap();
+    let o = bin()
+        .args(["figures", "--root"])
+        .arg(d.path())
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("--root") && e.contains("validation"), "{e}");
+}
