@@ -69,16 +69,28 @@ fn the_committed_sweep_gives_the_validated_mu_star_and_the_gcf_its_lifetime() {
             [r["mu"], r["S_a"], r["S_b"], r["S_c"]]
         })
         .collect();
-    for k in 1..4 {
-        let gone = gcf.iter().find(|r| r[k] <= 0.0).map(|r| r[0]);
+    // Each face pair (a, b, c) vanishes at a finite μ, at its converged value (RESULTS.md:
+    // 0.313 ± 0.004, 0.393 ± 0.005, 0.504 ± 0.004; the default resolution is within 0.002).
+    for (k, (mu_e, err)) in [(0.313, 0.004), (0.393, 0.005), (0.504, 0.004)]
+        .into_iter()
+        .enumerate()
+    {
+        let gone = gcf.iter().find(|r| r[k + 1] <= 0.0).map(|r| r[0]);
         assert!(
-            gone.is_some_and(|m| m < 0.51),
-            "face pair {k} vanishes at a finite μ: {gone:?}"
+            gone.is_some_and(|m| (m - mu_e).abs() <= err + 0.002),
+            "face pair {k} vanishes at μ = {gone:?}, validated {mu_e} ± {err}"
         );
     }
-    // And in the DEM: the sequences that abrade far enough lose all of their outer layer.
-    let abr = s["abrasion_speeds"].as_array().unwrap();
-    assert!(!abr.is_empty());
+    // And in the DEM: S/S0 reaches zero in the pooled abrasion sequences at the validated μ
+    // (asserted above); the speeds are the abrasion phase's (mean m_r ≥ 0.1 after 400 impacts).
+    let abr: Vec<f64> = s["abrasion_speeds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|v| v.as_f64())
+        .collect();
+    assert_eq!(abr.len(), 3, "abrasion speeds {abr:?}");
+    assert!((abr[2] - 28.98).abs() < 0.01, "abrasion speeds {abr:?}");
 }
 
 #[test]

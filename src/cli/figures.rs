@@ -25,7 +25,8 @@ pub struct FiguresArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Draw only the figures whose name contains one of these (comma separated), e.g.
-    /// `csf_,compare`.
+    /// `csf_,compare`; the figures of one study are drawn together (`--only csf_mu_star`
+    /// draws the five CSF figures).
     #[arg(long, value_delimiter = ',')]
     pub only: Vec<String>,
     /// List the figures, their data and the study that made the data; draw nothing.

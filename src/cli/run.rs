@@ -120,10 +120,18 @@ fn read_json(path: &Path) -> Result<serde_json::Value> {
 
 fn est(v: &serde_json::Value) -> String {
     match (v["value"].as_f64(), v["err"].as_f64()) {
+        // An error below the third decimal (a flow's recorded μ step) keeps one digit.
+        (Some(x), Some(e)) if e < 5e-4 => format!("{x:.4} ± {e:.0e}"),
         (Some(x), Some(e)) => format!("{x:.3} ± {e:.3}"),
         _ => "—".into(),
     }
 }
+
+/// The fragmentation speed of the default body (2,000 particles, pack seed 1) from its phase
+/// diagram, `validation/dem/phases/defaults/n2000_pack1` (16 speeds × 8 orientations; not
+/// rerun by `attrition run`) [m/s]: value, standard error; and `v_a / v_f` there.
+const DEFAULT_BODY_V_F: (f64, f64) = (174.59, 6.24);
+const DEFAULT_BODY_VA_OVER_VF: (f64, f64) = (0.081, 0.018);
 
 /// `OUT/summary.md` from the files the run wrote.
 fn summary_md(out: &Path, wall: f64) -> Result<String> {
@@ -134,8 +142,16 @@ fn summary_md(out: &Path, wall: f64) -> Result<String> {
     let _ = writeln!(m, "# attrition run — summary\n");
     let _ = writeln!(
         m,
-        "Both curvature flows and a DEM sequence study on the default scenes, aligned on the relative abraded mass μ = 1 − m_r ({wall:.0} s).\n"
+        "Both curvature flows and a DEM sequence study on the default scenes, aligned on the relative abraded mass μ = 1 − m_r (this invocation: {wall:.0} s wall; a resumed DEM sweep counts only the sequences it ran).\n"
     );
+    let abrasion = c["abrasion_speeds"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|v| v.as_f64())
+        .map(|v| format!("{v:.2}"))
+        .collect::<Vec<_>>()
+        .join(", ");
     let _ = writeln!(m, "## μ* of every model\n");
     let _ = writeln!(
         m,
@@ -162,8 +178,46 @@ fn summary_md(out: &Path, wall: f64) -> Result<String> {
     }
     let _ = writeln!(
         m,
-        "\nThe DEM row pools the abrasion-phase speeds {}; every speed on its own is in `compare/compare_summary.json`. The errors: DEM, bootstrap over sequences and the window end ± 0.1; flows, the recorded μ step and the window.\n",
-        c["abrasion_speeds"]
+        "\nThe DEM row pools the abrasion-phase speeds {} m/s; every speed on its own is in `compare/compare_summary.json`. The errors: DEM, bootstrap over sequences and the window end ± 0.1; flows, the recorded μ step and the window.\n",
+        abrasion
+    );
+    let _ = writeln!(m, "## The DEM's phases\n");
+    let speeds: Vec<f64> = w["speeds"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|sp| sp["v0"].as_f64())
+        .collect();
+    let default_body = w["sample"].as_str()
+        == Some("packed on the fly: 2000 particles, dem pack defaults, seed 1");
+    if default_body {
+        let (vf, vf_err) = DEFAULT_BODY_V_F;
+        let ratios: Vec<String> = speeds
+            .iter()
+            .map(|v| format!("{v:.2} m/s = {:.3} v_f", v / vf))
+            .collect();
+        let _ = writeln!(
+            m,
+            "The phase diagram of a 2,000-particle packing of pack seed 1 (`validation/dem/phases/defaults/n2000_pack1`, not rerun here; the same recipe as this body): v_f = {vf:.1} ± {vf_err:.1} m/s, v_a/v_f = {:.3} ± {:.3} (paper 0.124 ± 0.004). The speeds run: {}; the paper's abrasion phase ends at v_c = 0.224 v_f = {:.1} m/s.",
+            DEFAULT_BODY_VA_OVER_VF.0,
+            DEFAULT_BODY_VA_OVER_VF.1,
+            ratios.join(", "),
+            0.224 * vf
+        );
+    }
+    let vc = if s["v_c"].is_null() {
+        "not determined from these speeds (the fit needs three or more)".to_string()
+    } else if s["v_c_at_bound"].as_bool() == Some(true) {
+        format!(
+            "{} m/s, at an end of its bracket: only a bound",
+            est(&s["v_c"])
+        )
+    } else {
+        format!("{} m/s", est(&s["v_c"]))
+    };
+    let _ = writeln!(
+        m,
+        "From the sequences (`dem/scaling.json`): v_c {vc}; abrasion-phase speeds {abrasion} m/s (cleavage speeds, if any, are shown apart in `compare/compare.png`).\n"
     );
     let _ = writeln!(m, "## The DEM study\n");
     let _ = writeln!(
