@@ -6,11 +6,14 @@
 //! file atomically into the sweep's `tasks/` directory; a rerun skips the tasks whose file is
 //! already there (resume after a kill loses at most the tasks in flight). `--shard i/n` runs the
 //! tasks whose index is `i` modulo `n`, for a cluster job array; [`collect`] merges afterwards.
+//! Each shard run records itself in `DIR/shards/PART_of_COUNT.toml` ([`ShardRecord`]): a merge
+//! refuses shards of other parameters ([`check_shard_params`]) and names the shards that own
+//! missing tasks ([`missing_report`]).
 
 use crate::error::InputError;
 use crate::io::{write_json, OutputError};
 use rayon::prelude::*;
-use serde::{de::DeserializeOwned, Serialize};
+use serde::{de::DeserializeOwned, Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -54,6 +57,32 @@ impl std::str::FromStr for Shard {
             return Err(bad());
         }
         Ok(Self { part, count })
+    }
+}
+
+/// The value of `--shard`: `i/n` runs one shard; `merge` runs no task and merges the
+/// finished shards (refusing, by shard index, if any task is missing).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShardArg {
+    /// Run the tasks of this shard.
+    Run(Shard),
+    /// Run nothing; merge.
+    Merge,
+}
+
+impl std::str::FromStr for ShardArg {
+    type Err = InputError;
+    fn from_str(s: &str) -> Result<Self, InputError> {
+        if s.trim() == "merge" {
+            return Ok(Self::Merge);
+        }
+        s.parse().map(Self::Run).map_err(|_| {
+            InputError::new(
+                "--shard",
+                s,
+                "must be i/n with 0 <= i < n (e.g. 0/4), or merge",
+            )
+        })
     }
 }
 
@@ -167,6 +196,269 @@ pub fn collect<T: Task, R: DeserializeOwned>(
                 })
         })
         .collect()
+}
+
+/// Where shard `part` of `count` records its runs: `DIR/shards/PART_of_COUNT.toml`.
+pub fn shard_record_path(dir: &Path, shard: Shard) -> PathBuf {
+    dir.join("shards")
+        .join(format!("{}_of_{}.toml", shard.part, shard.count))
+}
+
+/// What a shard's run left in `DIR/shards/PART_of_COUNT.toml`: which shard, how far it got,
+/// where and under which job it ran, and the parameters it ran with (so a merge can refuse
+/// shards of another sweep copied into one directory, and name a shard that never finished).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShardRecord {
+    /// `part/count`, as given to `--shard`.
+    pub shard: String,
+    /// This shard, `0 ≤ part < count`.
+    pub part: usize,
+    /// Number of shards.
+    pub count: usize,
+    /// `running` (a run started and has not ended: still running, or killed), `finished`
+    /// (its tasks of `stage` are all on disk) or `failed` (a task failed).
+    pub state: String,
+    /// The stage the run reached (`sequences`; `grid` or `onsets` for a phase diagram).
+    pub stage: String,
+    /// Tasks of this shard in that stage.
+    pub owned: usize,
+    /// Host of the run.
+    pub host: String,
+    /// The scheduler's job (`SLURM_ARRAY_JOB_ID_SLURM_ARRAY_TASK_ID`, else `SLURM_JOB_ID`),
+    /// empty outside a scheduler.
+    pub job: String,
+    /// When the state was written, seconds since 1970 (UTC).
+    pub updated_unix: u64,
+    /// The resolved parameters of the run (as in `DIR/params.toml`).
+    pub params: toml::Value,
+}
+
+impl ShardRecord {
+    /// The record of `shard` now, in `state` at `stage` with `owned` tasks and `params`.
+    pub fn new<P: Serialize>(
+        shard: Shard,
+        state: &str,
+        stage: &str,
+        owned: usize,
+        params: &P,
+    ) -> Result<Self, OutputError> {
+        let env = |k: &str| std::env::var(k).ok().filter(|v| !v.is_empty());
+        let job = match (env("SLURM_ARRAY_JOB_ID"), env("SLURM_ARRAY_TASK_ID")) {
+            (Some(a), Some(t)) => format!("{a}_{t}"),
+            _ => env("SLURM_JOB_ID").unwrap_or_default(),
+        };
+        Ok(Self {
+            shard: format!("{}/{}", shard.part, shard.count),
+            part: shard.part,
+            count: shard.count,
+            state: state.into(),
+            stage: stage.into(),
+            owned,
+            host: crate::io::lock::host_name(),
+            job,
+            updated_unix: std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map(|d| d.as_secs())
+                .unwrap_or(0),
+            params: toml::Value::try_from(params).map_err(|e| OutputError::Serialize {
+                path: PathBuf::from("params"),
+                message: e.to_string(),
+            })?,
+        })
+    }
+
+    /// Writes it atomically to [`shard_record_path`]. Nothing is recorded for an unsharded
+    /// run (`count == 1`).
+    pub fn write(&self, dir: &Path) -> Result<(), OutputError> {
+        if self.count <= 1 {
+            return Ok(());
+        }
+        let shard = Shard {
+            part: self.part,
+            count: self.count,
+        };
+        crate::io::write_toml(&shard_record_path(dir, shard), self)
+    }
+
+    fn describe(&self) -> String {
+        let job = if self.job.is_empty() {
+            String::new()
+        } else {
+            format!(", job {}", self.job)
+        };
+        let what = match self.state.as_str() {
+            "running" => format!(
+                "started its {} tasks and did not finish (killed, or still running)",
+                self.stage
+            ),
+            "finished" if self.stage == "grid" => {
+                "finished its grid tasks while the grid was incomplete, so its onset \
+                 bisections did not run yet"
+                    .into()
+            }
+            s => format!("{s} at stage {}", self.stage),
+        };
+        format!("shard {} {what} (host {}{job})", self.shard, self.host)
+    }
+}
+
+/// The shard records of `dir` (`DIR/shards/*.toml`), by shard count then index.
+pub fn shard_records(dir: &Path) -> Result<Vec<(PathBuf, ShardRecord)>, OutputError> {
+    let sd = dir.join("shards");
+    let Ok(rd) = std::fs::read_dir(&sd) else {
+        return Ok(Vec::new());
+    };
+    let mut out = Vec::new();
+    for e in rd.filter_map(|e| e.ok()) {
+        let p = e.path();
+        if p.extension().and_then(|x| x.to_str()) != Some("toml") {
+            continue;
+        }
+        let text = crate::io::read_text(&p)?;
+        let r: ShardRecord = toml::from_str(&text).map_err(|e| OutputError::Read {
+            path: p.clone(),
+            message: format!("not a shard record: {e}"),
+        })?;
+        out.push((p, r));
+    }
+    out.sort_by_key(|(_, r)| (r.count, r.part));
+    Ok(out)
+}
+
+/// Refuses (the error text) if a shard record of `dir` was made with parameters other than
+/// `params`, naming each such shard, its file and every differing key (`seed`,
+/// `sample_fingerprint`, `impact.max_steps`, …).
+pub fn check_shard_params<P: Serialize>(dir: &Path, params: &P) -> Result<(), String> {
+    let new = toml::Value::try_from(params).map_err(|e| e.to_string())?;
+    let recs = shard_records(dir).map_err(|e| e.to_string())?;
+    let bad: Vec<String> = recs
+        .iter()
+        .filter_map(|(p, r)| {
+            let d = param_diff(&r.params, &new);
+            (!d.is_empty()).then(|| {
+                format!(
+                    "shard {} ({}) was made with other parameters: {}",
+                    r.shard,
+                    p.display(),
+                    d.join("; ")
+                )
+            })
+        })
+        .collect();
+    if bad.is_empty() {
+        return Ok(());
+    }
+    Err(format!(
+        "{}: {}; these flags and that shard's results do not belong to one sweep: merge only \
+         shards of the same flags, sample and --seed (or delete that shard's tasks and record \
+         to rerun it)",
+        dir.display(),
+        bad.join("; ")
+    ))
+}
+
+/// The dotted keys where `old` and `new` differ, as `key: was A, now B`.
+pub fn param_diff(old: &toml::Value, new: &toml::Value) -> Vec<String> {
+    let mut out = Vec::new();
+    diff_into("", old, new, &mut out);
+    out
+}
+
+fn diff_into(key: &str, old: &toml::Value, new: &toml::Value, out: &mut Vec<String>) {
+    use toml::Value;
+    let join = |k: &str| {
+        if key.is_empty() {
+            k.to_string()
+        } else {
+            format!("{key}.{k}")
+        }
+    };
+    match (old, new) {
+        (Value::Table(a), Value::Table(b)) => {
+            let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            for k in keys {
+                match (a.get(k), b.get(k)) {
+                    (Some(x), Some(y)) => diff_into(&join(k), x, y, out),
+                    (Some(x), None) => out.push(format!("{}: was {x}, now absent", join(k))),
+                    (None, Some(y)) => out.push(format!("{}: was absent, now {y}", join(k))),
+                    (None, None) => {}
+                }
+            }
+        }
+        (a, b) if a != b => out.push(format!(
+            "{}: was {a}, now {b}",
+            if key.is_empty() { "(all)" } else { key }
+        )),
+        _ => {}
+    }
+}
+
+/// How many of `tasks` have no result in `dir`, and, if any, a report of them: how many, the
+/// shards that own them (by index, for every shard count recorded in `DIR/shards/`), what
+/// each of those shards' records says (never ran, did not finish, …) and the first missing
+/// keys. `what` names the tasks (`sequences`, `grid impacts`, …).
+pub fn missing_report<T: Task>(dir: &Path, tasks: &[T], what: &str) -> (usize, String) {
+    let missing: Vec<usize> = (0..tasks.len())
+        .filter(|&i| !task_path(dir, &tasks[i].key()).exists())
+        .collect();
+    if missing.is_empty() {
+        return (0, String::new());
+    }
+    let recs: Vec<ShardRecord> = shard_records(dir)
+        .unwrap_or_default()
+        .into_iter()
+        .map(|(_, r)| r)
+        .collect();
+    let mut counts: Vec<usize> = recs.iter().map(|r| r.count).collect();
+    counts.dedup();
+    let mut text = format!("missing {} of {} {what}", missing.len(), tasks.len());
+    if counts.is_empty() {
+        text += " (no shard has recorded a run in DIR/shards: none ran here with --shard)";
+    }
+    for &n in &counts {
+        let mut owners: Vec<usize> = missing.iter().map(|&i| i % n).collect();
+        owners.sort();
+        owners.dedup();
+        let list: Vec<String> = owners.iter().map(|k| format!("{k}/{n}")).collect();
+        let states: Vec<String> = owners
+            .iter()
+            .map(
+                |&k| match recs.iter().find(|r| r.count == n && r.part == k) {
+                    Some(r) => r.describe(),
+                    None => format!("shard {k}/{n} never ran here"),
+                },
+            )
+            .collect();
+        text += &format!(
+            ", owned by shards {} (of --shard i/{n}): {}; resubmit those indices (sbatch \
+             --array={})",
+            list.join(", "),
+            states.join("; "),
+            owners
+                .iter()
+                .map(|k| k.to_string())
+                .collect::<Vec<_>>()
+                .join(",")
+        );
+    }
+    const SHOWN: usize = 10;
+    let keys: Vec<String> = missing
+        .iter()
+        .take(SHOWN)
+        .map(|&i| tasks[i].key())
+        .collect();
+    text += &format!(
+        "; missing tasks: {}{}",
+        keys.join(", "),
+        if missing.len() > SHOWN {
+            format!(" and {} more", missing.len() - SHOWN)
+        } else {
+            String::new()
+        }
+    );
+    (missing.len(), text)
 }
 
 #[cfg(test)]

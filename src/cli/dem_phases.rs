@@ -4,8 +4,10 @@
 //! A resumable, shardable sweep ([`attrition::sweep`]): every impact writes
 //! `DIR/tasks/<key>.json` atomically; a rerun with the same flags skips finished impacts. Once
 //! the grid of orientation `s` is complete, a bisection in `v0` between its last unbroken and
-//! first broken grid speed gives its onset of damage (`DIR/tasks/onset_sNNN.json`). When every
-//! task is there, it writes
+//! first broken grid speed gives its onset of damage (`DIR/tasks/onset_sNNN.json`). Sharded
+//! (`--shard i/n`), the bisections wait for the whole grid: run the shards twice (the second
+//! pass resumes the grid and bisects), then `--shard merge`, which runs nothing and names the
+//! shard indices that own missing tasks. When every task is there, it writes
 //!
 //! * `DIR/phases.csv` — one row per grid impact: `v0,sample,m_1st,m_2nd,n_fragments,broken_beams,steps`;
 //! * `DIR/phases_summary.json` — `v_a`, `v_f`, `va_over_vf` (each `{value, err}`), the paper's
@@ -35,7 +37,7 @@ use attrition::dem::phase_sweep::{
 use attrition::dem::specimen::{Specimen, TimeStep};
 use attrition::io::plot::{Figure, Mark, Panel, Series};
 use attrition::io::{read_csv, write_csv, write_json, write_toml};
-use attrition::sweep::{self, task_path, Shard, Task};
+use attrition::sweep::{self, task_path, Shard, ShardArg, Task};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
@@ -72,8 +74,10 @@ pub struct PhasesArgs {
     /// Worker threads (0 = one per core). Results do not depend on it.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
-    /// Run only the tasks i mod n (cluster job array); merge by rerunning without --shard.
-    #[arg(long, default_value = "0/1")]
+    /// Run only the tasks i mod n (cluster job array). `merge`: run none, merge the finished
+    /// shards, or fail naming the missing tasks and the shard indices that own them. Rerunning
+    /// without --shard also merges, running what is missing.
+    #[arg(long, default_value = "0/1", value_name = "i/n|merge")]
     pub shard: String,
     /// Only redraw DIR/phases.png from DIR/phases.csv and DIR/phases_summary.json.
     #[arg(long)]
@@ -88,6 +92,9 @@ pub struct PhasesArgs {
 struct Resolved {
     seed: u64,
     sample: String,
+    /// The sample's fingerprint (absent in records written before it was recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    sample_fingerprint: Option<String>,
     phases: PhasesParams,
     impact: ImpactParams,
     dem: DemParams,
@@ -217,7 +224,10 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         return plot(&a.out);
     }
     let pp = a.phases_params()?;
-    let shard: Shard = a.shard.parse()?;
+    let (shard, merge) = match a.shard.parse()? {
+        ShardArg::Run(s) => (s, false),
+        ShardArg::Merge => (Shard::default(), true),
+    };
     let ip = ImpactParams {
         max_steps: a.max_steps,
         ..ImpactParams::default()
@@ -241,6 +251,7 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
     let resolved = Resolved {
         seed: a.seed,
         sample: sample_desc.clone(),
+        sample_fingerprint: Some(sample.fingerprint()),
         phases: pp.clone(),
         impact: ip.clone(),
         dem: dem.clone(),
@@ -248,12 +259,27 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
     };
     let ppath = a.out.join("params.toml");
     check_resume(&a.out, &ppath, &resolved)?;
-    write_toml(&ppath, &resolved)?;
+    sweep::check_shard_params(&a.out, &resolved)
+        .map_err(|e| anyhow::anyhow!("invalid --out {e}"))?;
+    let (n_missing, report) = sweep::missing_report(&a.out, &grid_tasks(&pp), "grid impacts");
+    if merge && n_missing > 0 {
+        bail!(
+            "cannot merge {}: {report}; run the missing shards (or rerun without --shard to run \
+             the missing impacts here), then merge again",
+            a.out.display()
+        );
+    }
+    if shard.count == 1 && n_missing > 0 && !sweep::shard_records(&a.out)?.is_empty() {
+        eprintln!("note: {report}; running them here");
+    }
+    if !merge {
+        write_toml(&ppath, &resolved)?;
+    }
 
     let grid = pp.grid();
     let t0 = std::time::Instant::now();
     let c0 = cpu_seconds();
-    let Some((grid_impacts, ran)) = run_grid(a, &spec, &ip, &pp, shard)? else {
+    let Some((grid_impacts, ran)) = run_grid(a, &spec, &ip, &pp, shard, &resolved)? else {
         return Ok(());
     };
     let rows: Vec<ImpactRow> = grid_impacts.iter().map(|g| g.row).collect();
@@ -262,7 +288,7 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         onset,
         unbracketed,
         bisected,
-    }) = run_onsets(a, &spec, &ip, &pp, shard, &rows)?
+    }) = run_onsets(a, &spec, &ip, &pp, shard, &rows, &resolved, merge)?
     else {
         return Ok(());
     };
@@ -328,12 +354,11 @@ fn run_grid(
     ip: &ImpactParams,
     pp: &PhasesParams,
     shard: Shard,
+    resolved: &Resolved,
 ) -> Result<Option<(Vec<GridImpact>, usize)>> {
-    let grid = pp.grid();
-    let tasks: Vec<GridTask> = grid
-        .iter()
-        .flat_map(|&v0| (0..pp.samples).map(move |s| GridTask { v0, s }))
-        .collect();
+    let tasks = grid_tasks(pp);
+    let owned = (0..tasks.len()).filter(|&i| shard.owns(i)).count();
+    record(a, shard, "running", "grid", owned, resolved)?;
     let todo = (0..tasks.len())
         .filter(|&i| shard.owns(i) && !task_path(&a.out, &tasks[i].key()).exists())
         .count();
@@ -352,7 +377,11 @@ fn run_grid(
             impact_row(spec, &p, a.seed, t.s)
         },
         |_| pb.inc(1),
-    )?;
+    );
+    if info.is_err() {
+        record(a, shard, "failed", "grid", owned, resolved)?;
+    }
+    let info = info?;
     pb.finish_and_clear();
     let grid_wall = t0.elapsed().as_secs_f64();
     let rows: Vec<Option<GridImpact>> = sweep::collect(&a.out, &tasks)?;
@@ -367,29 +396,54 @@ fn run_grid(
         tasks.len()
     );
     if missing > 0 {
-        eprintln!("the grid is incomplete (other shards?): the onset bisection and the summary wait for it");
+        record(a, shard, "finished", "grid", owned, resolved)?;
+        eprintln!(
+            "the grid is incomplete (other shards?): the onset bisection and the summary wait \
+             for it; once every shard has run, run them again (the same array) to bisect, then \
+             merge (--shard merge)"
+        );
         return Ok(None);
     }
     let grid_impacts: Vec<GridImpact> = rows.into_iter().flatten().collect();
     Ok(Some((grid_impacts, info.ran)))
 }
 
-/// Refuses to resume into `out` when its `params.toml` holds another sweep's parameters.
+/// The grid impacts of a sweep, in task order: speeds, then orientations.
+fn grid_tasks(pp: &PhasesParams) -> Vec<GridTask> {
+    pp.grid()
+        .iter()
+        .flat_map(|&v0| (0..pp.samples).map(move |s| GridTask { v0, s }))
+        .collect()
+}
+
+/// Records the state of this shard's run in `DIR/shards/` (nothing for an unsharded run).
+fn record(
+    a: &PhasesArgs,
+    shard: Shard,
+    state: &str,
+    stage: &str,
+    owned: usize,
+    resolved: &Resolved,
+) -> Result<()> {
+    sweep::ShardRecord::new(shard, state, stage, owned, resolved)?.write(&a.out)?;
+    Ok(())
+}
+
+/// Refuses to resume into `out` when its `params.toml` holds another sweep's parameters,
+/// naming every key that differs. A record written before the sample's fingerprint was
+/// recorded is compared without it.
 fn check_resume(out: &Path, ppath: &Path, resolved: &Resolved) -> Result<()> {
-    if ppath.exists() {
-        let text = std::fs::read_to_string(ppath)
-            .with_context(|| format!("cannot read {}", ppath.display()))?;
-        let old: Option<Resolved> = toml::from_str(&text).ok();
-        if old.as_ref() != Some(resolved) {
-            bail!(
-                "invalid --out {}: it holds a sweep made with other parameters ({} differs from \
-                 these flags); use another --out, or the same flags to resume",
-                out.display(),
-                ppath.display()
-            );
+    let legacy = std::fs::read_to_string(ppath)
+        .ok()
+        .and_then(|t| toml::from_str::<toml::Value>(&t).ok())
+        .is_some_and(|v| v.get("sample_fingerprint").is_none());
+    let mut new = toml::Value::try_from(resolved).context("cannot record the parameters")?;
+    if legacy {
+        if let Some(t) = new.as_table_mut() {
+            t.remove("sample_fingerprint");
         }
     }
-    Ok(())
+    super::check_resume(out, "phase diagram", &new)
 }
 
 /// The `v_a` bisections of every orientation whose grid brackets the onset. `None` while
@@ -402,6 +456,8 @@ fn run_onsets(
     pp: &PhasesParams,
     shard: Shard,
     rows: &[ImpactRow],
+    resolved: &Resolved,
+    merge: bool,
 ) -> Result<Option<Onsets>> {
     let mut onset_tasks = Vec::new();
     let mut unbracketed = Vec::new();
@@ -411,12 +467,24 @@ fn run_onsets(
             None => unbracketed.push(s as u32),
         }
     }
+    if merge {
+        let (n, report) = sweep::missing_report(&a.out, &onset_tasks, "onset bisections");
+        if n > 0 {
+            bail!(
+                "cannot merge {}: the grid is complete, but {report}; run the missing shards \
+                 again (or rerun without --shard to bisect here), then merge again",
+                a.out.display()
+            );
+        }
+    }
+    let owned = (0..onset_tasks.len()).filter(|&i| shard.owns(i)).count();
+    record(a, shard, "running", "onsets", owned, resolved)?;
     let todo = (0..onset_tasks.len())
         .filter(|&i| shard.owns(i) && !task_path(&a.out, &onset_tasks[i].key()).exists())
         .count();
     let pb = progress(todo, "v_a bisections");
     let bisection_impacts = AtomicUsize::new(0);
-    sweep::run(
+    let done = sweep::run(
         &a.out,
         &onset_tasks,
         a.seed,
@@ -427,7 +495,10 @@ fn run_onsets(
             Ok::<_, attrition::dem::impact::ImpactError>(r)
         },
         |_| pb.inc(1),
-    )?;
+    );
+    let state = if done.is_ok() { "finished" } else { "failed" };
+    record(a, shard, state, "onsets", owned, resolved)?;
+    done?;
     pb.finish_and_clear();
     let onsets: Vec<Option<OnsetRow>> = sweep::collect(&a.out, &onset_tasks)?;
     if onsets.iter().any(|o| o.is_none()) {

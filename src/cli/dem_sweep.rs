@@ -6,8 +6,10 @@
 //! master `--seed` and the task's index, so every sequence is the same whatever the thread
 //! count, the shard split or the order tasks run in. A killed sweep loses only the sequences
 //! in flight; rerunning the same command resumes, rerunning without `--shard` into the
-//! directory of finished shards merges. A directory made with other parameters or another
-//! sample is refused, naming what differs. When every task is there it writes
+//! directory of finished shards merges (`--shard merge` merges without running anything, and
+//! fails naming the missing sequences and the shard indices that own them, from the records
+//! in `DIR/shards/`). A directory made with other parameters or another sample, or holding a
+//! shard record of them, is refused, naming what differs. When every task is there it writes
 //!
 //! * `DIR/sequences.csv` — every row of every sequence (the columns of `sequence.csv`), by
 //!   speed, then sequence, then impact;
@@ -26,7 +28,7 @@ use attrition::dem::sequence::{run_sequence, SequenceEnd, SequenceResult, Sequen
 use attrition::dem::specimen::Specimen;
 use attrition::error::InputError;
 use attrition::io::{write_csv, write_json, write_toml, OutLock};
-use attrition::sweep::{self, Shard, Task};
+use attrition::sweep::{self, Shard, ShardArg, Task};
 use clap::Args;
 use indicatif::ProgressBar;
 use serde::{Deserialize, Serialize};
@@ -65,8 +67,10 @@ pub struct SweepArgs {
     /// Worker threads (0 = one per core); sequences run in parallel. Results do not depend on it.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
-    /// Run only the tasks i mod n (cluster job array); merge by rerunning without --shard.
-    #[arg(long, default_value = "0/1")]
+    /// Run only the tasks i mod n (cluster job array). `merge`: run none, merge the finished
+    /// shards, or fail naming the missing tasks and the shard indices that own them. Rerunning
+    /// without --shard also merges, running what is missing.
+    #[arg(long, default_value = "0/1", value_name = "i/n|merge")]
     pub shard: String,
     /// Output directory (created if missing); rerunning into it resumes.
     #[arg(long, default_value = "out/dem_sweep")]
@@ -213,7 +217,10 @@ pub fn run(a: &SweepArgs) -> Result<()> {
     }
     let samples = a.samples as usize;
     let sp = sequence_params(a.impacts)?;
-    let shard: Shard = a.shard.parse()?;
+    let (shard, merge) = match a.shard.parse()? {
+        ShardArg::Run(s) => (s, false),
+        ShardArg::Merge => (Shard::default(), true),
+    };
     let ip = ImpactParams {
         max_steps: a.max_steps,
         ..ImpactParams::default()
@@ -235,12 +242,28 @@ pub fn run(a: &SweepArgs) -> Result<()> {
         base: Resolved::new(a.seed, &desc, &spec, &sp, &ip),
     };
     super::check_resume(&a.out, "sweep", &resolved)?;
-    write_toml(&a.out.join("params.toml"), &resolved)?;
+    sweep::check_shard_params(&a.out, &resolved)
+        .map_err(|e| anyhow::anyhow!("invalid --out {e}"))?;
 
     let tasks: Vec<SeqTask> = speeds
         .iter()
         .flat_map(|&v0| (0..samples as u32).map(move |s| SeqTask { v0, s }))
         .collect();
+    let (n_missing, report) = sweep::missing_report(&a.out, &tasks, "sequences");
+    if merge && n_missing > 0 {
+        anyhow::bail!(
+            "cannot merge {}: {report}; run the missing shards (or rerun without --shard to run \
+             the missing sequences here), then merge again",
+            a.out.display()
+        );
+    }
+    if shard.count == 1 && n_missing > 0 && !sweep::shard_records(&a.out)?.is_empty() {
+        eprintln!("note: {report}; running them here");
+    }
+    write_toml(&a.out.join("params.toml"), &resolved)?;
+    let owned = (0..tasks.len()).filter(|&i| shard.owns(i)).count();
+    let record = |state: &str| sweep::ShardRecord::new(shard, state, "sequences", owned, &resolved);
+    record("running")?.write(&a.out)?;
     let todo = (0..tasks.len())
         .filter(|&i| shard.owns(i) && !sweep::task_path(&a.out, &tasks[i].key()).exists())
         .count();
@@ -261,15 +284,19 @@ pub fn run(a: &SweepArgs) -> Result<()> {
             Ok::<_, attrition::dem::sequence::SequenceError>(r)
         },
         |_| {},
-    )
-    .context("the sweep stopped; finished sequences are kept in DIR/tasks and a rerun resumes")?;
+    );
+    record(if info.is_ok() { "finished" } else { "failed" })?.write(&a.out)?;
+    let info = info.context(
+        "the sweep stopped; finished sequences are kept in DIR/tasks and a rerun resumes",
+    )?;
     progress.bar.finish_and_clear();
     let all: Vec<Option<SequenceResult>> = sweep::collect(&a.out, &tasks)?;
     let missing = all.iter().filter(|r| r.is_none()).count();
     if missing > 0 {
         println!(
             "shard {}/{}: {} sequences run, {} resumed; {missing} of {} sequences belong to other \
-             shards or are missing: rerun without --shard into {} to merge",
+             shards or are missing: when every shard is done, rerun without --shard (or with --shard \
+             merge to run nothing) into {} to merge",
             shard.part,
             shard.count,
             info.ran,

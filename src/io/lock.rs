@@ -409,7 +409,8 @@ impl Holder {
     }
 }
 
-fn host_name() -> String {
+/// This host's name (`/proc/sys/kernel/hostname`, else `/etc/hostname`, else `$HOSTNAME`).
+pub fn host_name() -> String {
     fs::read_to_string("/proc/sys/kernel/hostname")
         .or_else(|_| fs::read_to_string("/etc/hostname"))
         .ok()
