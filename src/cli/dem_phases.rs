@@ -224,7 +224,8 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         return plot(&a.out);
     }
     let pp = a.phases_params()?;
-    let (shard, merge) = match a.shard.parse()? {
+    let shard_arg: ShardArg = a.shard.parse()?;
+    let (shard, merge) = match shard_arg {
         ShardArg::Run(s) => (s, false),
         ShardArg::Merge => (Shard::default(), true),
     };
@@ -288,7 +289,7 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         onset,
         unbracketed,
         bisected,
-    }) = run_onsets(a, &spec, &ip, &pp, shard, &rows, &resolved, merge)?
+    }) = run_onsets(a, &spec, &ip, &pp, shard_arg, &rows, &resolved)?
     else {
         return Ok(());
     };
@@ -454,11 +455,14 @@ fn run_onsets(
     spec: &Specimen,
     ip: &ImpactParams,
     pp: &PhasesParams,
-    shard: Shard,
+    run: ShardArg,
     rows: &[ImpactRow],
     resolved: &Resolved,
-    merge: bool,
 ) -> Result<Option<Onsets>> {
+    let (shard, merge) = match run {
+        ShardArg::Run(s) => (s, false),
+        ShardArg::Merge => (Shard::default(), true),
+    };
     let mut onset_tasks = Vec::new();
     let mut unbracketed = Vec::new();
     for s in 0..pp.samples {

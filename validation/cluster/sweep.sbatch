@@ -65,7 +65,8 @@ else
     echo "sweep.sbatch: submit it as an array (sbatch --array=0-$((SHARDS - 1)) sweep.sbatch)" >&2
     exit 2
 fi
-echo "$(date -Is) $(hostname -s) job ${SLURM_JOB_ID:-?} (${SLURM_ARRAY_JOB_ID:-}_${SLURM_ARRAY_TASK_ID:-}): attrition dem $CMD --shard $SHARD --out $OUT"
+task=${SLURM_ARRAY_JOB_ID:+ (${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID})}
+echo "$(date -Is) $(hostname -s) job ${SLURM_JOB_ID:-?}$task: attrition dem $CMD --shard $SHARD --out $OUT"
 
 # scancel and time-outs send SIGTERM, which ends attrition without removing its lock on OUT.
 # Remove it here once attrition is gone, if it is still that run's, so a resubmission on
