@@ -209,8 +209,7 @@ pub fn check_resume<T: serde::Serialize>(
     let old: toml::Value = toml::from_str(&text)
         .with_context(|| format!("{} is not a parameter record", path.display()))?;
     let new = toml::Value::try_from(resolved).context("cannot record the parameters")?;
-    let mut diffs = Vec::new();
-    toml_diff("", &old, &new, &mut diffs);
+    let diffs = attrition::sweep::param_diff(&old, &new);
     if diffs.is_empty() {
         return Ok(());
     }
@@ -221,38 +220,6 @@ pub fn check_resume<T: serde::Serialize>(
         path.display(),
         diffs.join("; ")
     )
-}
-
-/// The dotted keys where `old` and `new` differ, as `key: was A, now B`.
-fn toml_diff(key: &str, old: &toml::Value, new: &toml::Value, out: &mut Vec<String>) {
-    use toml::Value;
-    let join = |k: &str| {
-        if key.is_empty() {
-            k.to_string()
-        } else {
-            format!("{key}.{k}")
-        }
-    };
-    match (old, new) {
-        (Value::Table(a), Value::Table(b)) => {
-            let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();
-            keys.sort();
-            keys.dedup();
-            for k in keys {
-                match (a.get(k), b.get(k)) {
-                    (Some(x), Some(y)) => toml_diff(&join(k), x, y, out),
-                    (Some(x), None) => out.push(format!("{}: was {x}, now absent", join(k))),
-                    (None, Some(y)) => out.push(format!("{}: was absent, now {y}", join(k))),
-                    (None, None) => {}
-                }
-            }
-        }
-        (a, b) if a != b => out.push(format!(
-            "{}: was {a}, now {b}",
-            if key.is_empty() { "(all)" } else { key }
-        )),
-        _ => {}
-    }
 }
 
 /// Parses the command line and runs the chosen subcommand.
