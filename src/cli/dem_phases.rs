@@ -26,8 +26,8 @@
 use super::dem_impact::{cpu_seconds, SampleSource};
 use anyhow::{bail, Context, Result};
 use attrition::analysis::phase_diagram::{
-    fragmentation_velocity, log_histogram, loss_onset, mean_curve, mean_with_error, pool,
-    ratio_with_error, Estimate, ImpactRow, Pooled,
+    fragmentation_velocity, log_histogram, loss_onset, mean_with_error, pool, ratio_with_error,
+    Estimate, ImpactRow, Pooled,
 };
 use attrition::dem::impact::ImpactParams;
 use attrition::dem::params::DemParams;
@@ -35,8 +35,7 @@ use attrition::dem::phase_sweep::{
     grid_bracket, impact_row, onset_bisection, GridImpact, OnsetRow, PhasesParams,
 };
 use attrition::dem::specimen::{Specimen, TimeStep};
-use attrition::io::plot::{Figure, Mark, Panel, Series};
-use attrition::io::{read_csv, write_csv, write_json, write_toml};
+use attrition::io::{write_csv, write_json, write_toml};
 use attrition::sweep::{self, task_path, Shard, ShardArg, Task};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -44,6 +43,9 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
+
+mod plot;
+pub use plot::draw;
 
 /// Options of `attrition dem phases`.
 #[derive(Debug, Args)]
@@ -129,7 +131,7 @@ impl Task for OnsetTask {
 
 /// `phases_summary.json`.
 #[derive(Debug, Serialize, Deserialize)]
-struct Summary {
+pub(super) struct Summary {
     v_a: Option<Estimate>,
     v_f: Estimate,
     /// Whether the maximum of <m_2nd> lies at an end of the grid (then v_f is only a bound:
@@ -221,7 +223,7 @@ impl PhasesArgs {
 pub fn run(a: &PhasesArgs) -> Result<()> {
     if a.replot {
         let _lock = attrition::io::OutLock::acquire(&a.out)?;
-        return plot(&a.out);
+        return plot::plot(&a.out);
     }
     let pp = a.phases_params()?;
     let shard_arg: ShardArg = a.shard.parse()?;
@@ -342,7 +344,7 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
     write_csv(&a.out.join("phases.csv"), &rows)?;
     write_fragments(&a.out, &grid_impacts, v_f.value, sample.len())?;
     write_json(&a.out.join("phases_summary.json"), &summary)?;
-    plot(&a.out)?;
+    plot::plot(&a.out)?;
     print_summary(&summary, &step, &a.out);
     Ok(())
 }
@@ -561,7 +563,7 @@ fn print_summary(summary: &Summary, step: &TimeStep, out: &Path) {
 
 /// A row of `fragment_histogram.csv`.
 #[derive(Debug, Serialize, Deserialize)]
-struct HistogramRow {
+pub(super) struct HistogramRow {
     v0: f64,
     m_lo: f64,
     m_hi: f64,
@@ -600,141 +602,6 @@ fn write_fragments(dir: &Path, grid: &[GridImpact], v_f: f64, particles: usize) 
     }
     write_csv(&dir.join("fragment_histogram.csv"), &hist)?;
     Ok(())
-}
-
-/// Draws `DIR/fragments.png` from `DIR/fragment_histogram.csv` alone: the fragment mass
-/// distribution per speed above `v_f`, log–log. Nothing is drawn when it is empty.
-fn plot_fragments(dir: &Path, png: &Path) -> Result<bool> {
-    let path = dir.join("fragment_histogram.csv");
-    if !path.exists() {
-        return Ok(false);
-    }
-    let rows: Vec<HistogramRow> = read_csv(&path)?;
-    let mut speeds: Vec<f64> = rows.iter().map(|r| r.v0).collect();
-    speeds.dedup();
-    if speeds.is_empty() {
-        return Ok(false);
-    }
-    let series: Vec<Series> = speeds
-        .iter()
-        .enumerate()
-        .map(|(k, &v0)| {
-            let pts: Vec<(f64, f64)> = rows
-                .iter()
-                .filter(|r| r.v0 == v0 && r.count > 0)
-                .map(|r| ((r.m_lo * r.m_hi).sqrt(), r.density))
-                .collect();
-            Series::line(format!("v0 = {v0:.0} m/s"), pts, k).with_mark(Mark::LinePoints)
-        })
-        .collect();
-    let dens = rows.iter().filter(|r| r.count > 0).map(|r| r.density);
-    let (dmin, dmax) = dens.fold((f64::INFINITY, 0.0f64), |(a, b), d| (a.min(d), b.max(d)));
-    // Three empty decades on top for the legend (upper left), clear of the data.
-    let y_range = (dmax > 0.0).then(|| (dmin / 3.0, dmax * 1e3));
-    let x_lo = rows.iter().map(|r| r.m_lo).fold(f64::INFINITY, f64::min);
-    let panel = Panel {
-        title: "fragment mass distribution above v_f".into(),
-        x_range: Some((x_lo, 1.0)),
-        y_range,
-        x_label: "fragment mass m / M".into(),
-        y_label: "fragments per impact per unit m".into(),
-        series,
-        log_x: true,
-        log_y: true,
-        ..Panel::default()
-    };
-    Figure::new(vec![panel], 1).write_png(png)?;
-    Ok(true)
-}
-
-/// Draws `DIR/phases.png` from `DIR/phases.csv` and `DIR/phases_summary.json` alone (and
-/// `DIR/fragments.png` from `DIR/fragment_histogram.csv`).
-fn plot(dir: &Path) -> Result<()> {
-    draw(dir, &dir.join("phases.png"), &dir.join("fragments.png"))?;
-    Ok(())
-}
-
-/// Draws the phase diagram of the `dem phases` directory `dir` into `phases_png` and, when
-/// `dir` holds a fragment histogram, the fragment mass distribution into `fragments_png`;
-/// returns the files written.
-pub fn draw(dir: &Path, phases_png: &Path, fragments_png: &Path) -> Result<Vec<PathBuf>> {
-    let mut out = Vec::new();
-    if plot_fragments(dir, fragments_png)? {
-        out.push(fragments_png.to_path_buf());
-    }
-    let rows: Vec<ImpactRow> = read_csv(&dir.join("phases.csv"))?;
-    let sp = dir.join("phases_summary.json");
-    let text =
-        std::fs::read_to_string(&sp).with_context(|| format!("cannot read {}", sp.display()))?;
-    let s: Summary =
-        serde_json::from_str(&text).with_context(|| format!("{} is corrupt", sp.display()))?;
-    let vf = s.v_f.value;
-    let c = mean_curve(&rows);
-    let x: Vec<f64> = c.v0.iter().map(|v| v / vf).collect();
-    let mut vlines = vec![(1.0, "v_f".to_string())];
-    if let Some(r) = s.va_over_vf {
-        vlines.push((r.value, "v_a".into()));
-    }
-    vlines.push((0.124, "paper v_a".into()));
-    // Room on the left for the legend (upper left), clear of the data and the line labels.
-    let xmin = x.iter().copied().fold(f64::INFINITY, f64::min).min(0.124) / 8.0;
-    let xmax = x.iter().copied().fold(0.0, f64::max).max(1.0) * 1.3;
-    let title = format!(
-        "N = {}: v_f = {:.1} m/s{}",
-        s.particles,
-        vf,
-        s.va_over_vf
-            .map(|r| format!(", v_a/v_f = {:.3} ± {:.3}", r.value, r.err))
-            .unwrap_or_default()
-    );
-    let p1 = Panel {
-        title,
-        x_label: "v0 / v_f".into(),
-        y_label: "largest fragment m_1st".into(),
-        series: vec![
-            Series::line(
-                "<m_1st>",
-                x.iter().copied().zip(c.m_1st.iter().copied()).collect(),
-                0,
-            )
-            .with_mark(Mark::LinePoints),
-            Series::points(
-                "each impact",
-                rows.iter().map(|r| (r.v0 / vf, r.m_1st)).collect(),
-                3,
-            ),
-        ],
-        x_range: Some((xmin, xmax)),
-        y_range: Some((0.0, 1.05)),
-        log_x: true,
-        vlines: vlines.clone(),
-        ..Panel::default()
-    };
-    let p2 = Panel {
-        title: "second largest fragment".into(),
-        x_label: "v0 / v_f".into(),
-        y_label: "m_2nd".into(),
-        series: vec![
-            Series::line(
-                "<m_2nd>",
-                x.iter().copied().zip(c.m_2nd.iter().copied()).collect(),
-                1,
-            )
-            .with_mark(Mark::LinePoints),
-            Series::points(
-                "each impact",
-                rows.iter().map(|r| (r.v0 / vf, r.m_2nd)).collect(),
-                3,
-            ),
-        ],
-        x_range: Some((xmin, xmax)),
-        log_x: true,
-        vlines,
-        ..Panel::default()
-    };
-    Figure::new(vec![p1, p2], 1).write_png(phases_png)?;
-    out.push(phases_png.to_path_buf());
-    Ok(out)
 }
 
 /// Options of `attrition dem pool`.
