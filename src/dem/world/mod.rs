@@ -122,6 +122,8 @@ pub struct StepTimings {
     pub gather: f64,
     /// Breaking bookkeeping.
     pub breaking: f64,
+    /// Whole steps ([`DemWorld::step`] from entry to return: the parts above and the rest).
+    pub total: f64,
 }
 
 /// Terms of a fixed-size chunk are summed in index order, chunk sums in chunk order: the same
@@ -197,6 +199,11 @@ pub struct DemWorld {
 const MIN_LEN: usize = 1024;
 
 impl DemWorld {
+    /// Particles touching the wall at the last force evaluation.
+    pub fn wall_contacts(&self) -> usize {
+        self.wall_contacts
+    }
+
     /// A world at rest in the sample's configuration (which is the beams' rest state), with
     /// identity orientations. Validates the parameters and the sample, estimates the critical
     /// step and refuses `time.dt` above it.
@@ -443,6 +450,7 @@ impl DemWorld {
         let tm = &mut self.timings;
         tm.integrate += (t1 - t0).as_secs_f64() + (t4 - t3).as_secs_f64();
         tm.neighbors += (t2 - t1).as_secs_f64();
+        tm.total += t0.elapsed().as_secs_f64();
         StepInfo {
             step: self.step,
             time: self.time,
