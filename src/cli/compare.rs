@@ -13,9 +13,12 @@
 //! * `compare_summary.json` — `mu_star.<model>.{intact,bilinear}` as `{value, err}` for
 //!   `csf`, `gcf`, `dem` (the DEM's from the pooled abrasion sequences), per DEM speed as well,
 //!   what each error covers, the window, whether the abrasion-phase shape evolution depends on
-//!   the speed (`χ²` per degree of freedom of the per-speed curves around the pooled one);
-//! * `compare.png` — `b/a`, `R`, `c/a`, `S/S0` against `μ`, every model in each panel, `μ*`
-//!   marked; `params.toml`.
+//!   the speed (rms and largest deviation of the per-speed curves from the pooled one, beside
+//!   the mean standard error of a point);
+//! * `compare.png` — on one `μ` axis: `b/a`, `R` of the abrasion phase (the DEM pooled ± s.e.
+//!   and per speed, the GCF, the CSF; `μ*` (B) of each marked with its value), `S/S0` (`μ*`
+//!   (A) of each, the GCF's face extinctions), `c/a`, and the DEM's cleavage speeds apart;
+//!   `params.toml`.
 
 use anyhow::{bail, Context, Result};
 use attrition::analysis::scaling::{group, scaling_laws};
@@ -128,6 +131,14 @@ fn flow_series(a: &CompareArgs, which: &str) -> Result<(ShapeSeries, String)> {
         ShapeSeries::from_gcf("default", &read_csv::<GcfRow>(&path)?)
     };
     Ok((s, dir.display().to_string()))
+}
+
+/// The μ at which the GCF's a, b, c face pairs vanish (`gcf_summary.json`), if recorded.
+fn gcf_faces(dir: &str) -> Option<[f64; 3]> {
+    let text = std::fs::read_to_string(Path::new(dir).join("gcf_summary.json")).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let f = &v["face_extinction_mu"];
+    Some([f["a"].as_f64()?, f["b"].as_f64()?, f["c"].as_f64()?])
 }
 
 fn flow_mu_star(s: &ShapeSeries, g: &[f64], hi: f64) -> BothWays {
@@ -275,6 +286,7 @@ pub fn run(a: &CompareArgs) -> Result<()> {
     let abrasion = scaling_laws(&groups).abrasion;
     let (csf, csf_dir) = flow_series(a, "csf")?;
     let (gcf, gcf_dir) = flow_series(a, "gcf")?;
+    let faces = gcf_faces(&gcf_dir);
     let g = grid(a.grid_step, 1.0);
     let mut points: Vec<Point> = Vec::new();
     for q in Quantity::ALL {
@@ -335,7 +347,8 @@ pub fn run(a: &CompareArgs) -> Result<()> {
             abrasion_speeds: &abrasion,
         },
     )?;
-    plot(&a.out.join("compare.png"), &points, &summary).context("cannot draw compare.png")?;
+    plot(&a.out.join("compare.png"), &points, &summary, faces)
+        .context("cannot draw compare.png")?;
     print(&summary, &a.out);
     Ok(())
 }
@@ -378,88 +391,160 @@ fn print(s: &Summary, out: &Path) {
     println!("wrote {}", out.display());
 }
 
-fn plot(path: &Path, points: &[Point], s: &Summary) -> Result<()> {
-    let mut variants: Vec<(String, String)> = points
+/// The series of `(model, variant)` for quantity `q`: (μ, value, err) on the grid.
+fn curve(points: &[Point], m: &str, v: &str, q: Quantity) -> Vec<(f64, f64, f64)> {
+    points
         .iter()
-        .map(|p| (p.model.clone(), p.variant.clone()))
-        .collect();
-    // Models in order, the DEM's pooled set first, then its speeds ascending.
-    let speed = |v: &str| {
-        v.strip_prefix("v0=")
-            .and_then(|x| x.parse::<f64>().ok())
-            .unwrap_or(-1.0)
+        .filter(|p| p.model == m && p.variant == v && p.quantity == q)
+        .map(|p| (p.mu, p.value, p.err))
+        .collect()
+}
+
+/// `compare.png`, three rows on one μ axis [0, 1]: b/a and R of the abrasion phase (the DEM
+/// pooled with its standard-error band and each abrasion speed dashed, the GCF, the CSF, μ*
+/// (B) of each marked with its value); S/S0 (μ* (A) of each, the GCF's face extinctions:
+/// Hamilton's finite lifetime of the flat faces) and c/a; the DEM's cleavage speeds apart (b/a,
+/// R: no smooth evolution). Legends sit where the curves leave room (below the rising ratios);
+/// the S/S0 panel, whose curves fill its corners, takes its colours from the others.
+fn plot(path: &Path, points: &[Point], s: &Summary, gcf_faces: Option<[f64; 3]>) -> Result<()> {
+    let speed = |v: f64| format!("v0={v:.2}");
+    // Colours: one per model and speed, the same in every panel.
+    // Palette99: 0 red, 1 green, 3.. the speeds; 20 is black.
+    let (c_dem, c_gcf, c_csf) = (20, 1, 0);
+    let speed_color = |k: usize| 3 + k;
+    let flows = [("gcf", c_gcf), ("csf", c_csf)];
+    let value_line = |pts: &[(f64, f64, f64)]| pts.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>();
+    let with_band = |out: &mut Vec<Series>, pts: &[(f64, f64, f64)], label: &str, color: usize| {
+        out.push(Series::line(label, value_line(pts), color).with_mark(Mark::LinePoints));
+        for sign in [-1.0, 1.0] {
+            let band = pts.iter().map(|p| (p.0, p.1 + sign * p.2)).collect();
+            out.push(Series::line("", band, color));
+        }
     };
-    variants.sort_by(|a, b| a.0.cmp(&b.0).then(speed(&a.1).total_cmp(&speed(&b.1))));
-    variants.dedup();
-    let mut panels = Vec::new();
-    for q in [
-        Quantity::BOverA,
-        Quantity::R,
-        Quantity::COverA,
-        Quantity::SOverS0,
-    ] {
+    let mark = |m: &str, intact: bool| -> Option<(f64, String)> {
+        let b = s.mu_star.get(m)?;
+        let x = if intact { &b.intact } else { &b.bilinear };
+        x.as_ref().map(|x| (x.value, format!("{m} {:.2}", x.value)))
+    };
+    let paper = (0.34, "paper 0.34".to_string());
+    let abrasion_panel = |q: Quantity, labels: bool| -> Panel {
         let mut series = Vec::new();
-        for (k, (m, v)) in variants.iter().enumerate() {
-            let pts: Vec<&Point> = points
-                .iter()
-                .filter(|p| &p.model == m && &p.variant == v && p.quantity == q)
-                .collect();
-            if pts.is_empty() {
-                continue;
-            }
-            let line: Vec<(f64, f64)> = pts.iter().map(|p| (p.mu, p.value)).collect();
-            let main = m != "dem" || v == "abrasion";
-            let label = if main {
-                format!("{m} {v}")
-            } else if v.starts_with("v0=") {
-                format!("dem {v} m/s")
+        let pooled = curve(points, "dem", "abrasion", q);
+        if !pooled.is_empty() {
+            let l = if labels {
+                "DEM, abrasion speeds pooled ± s.e."
+            } else {
+                ""
+            };
+            with_band(&mut series, &pooled, l, c_dem);
+        }
+        for (k, v) in s.abrasion_speeds.iter().enumerate() {
+            let pts = curve(points, "dem", &speed(*v), q);
+            let l = if labels {
+                format!("DEM {v:.1} m/s")
             } else {
                 String::new()
             };
-            let mark = if main { Mark::LinePoints } else { Mark::Dashed };
-            series.push(Series::line(label, line, k).with_mark(mark));
-            if m == "dem" && v == "abrasion" {
-                for sign in [-1.0, 1.0] {
-                    let band: Vec<(f64, f64)> =
-                        pts.iter().map(|p| (p.mu, p.value + sign * p.err)).collect();
-                    series.push(Series::line("", band, k).with_mark(Mark::Line));
-                }
+            series.push(Series::line(l, value_line(&pts), speed_color(k)).with_mark(Mark::Dashed));
+        }
+        for (m, c) in flows {
+            let pts = curve(points, m, "default", q);
+            if !pts.is_empty() {
+                let l = if labels {
+                    m.to_uppercase()
+                } else {
+                    String::new()
+                };
+                series.push(Series::line(l, value_line(&pts), c).with_mark(Mark::LinePoints));
             }
         }
-        let vlines = s
-            .mu_star
+        let intact = q == Quantity::SOverS0;
+        let mut vlines: Vec<(f64, String)> = ["dem", "gcf", "csf"]
             .iter()
-            .filter_map(|(m, b)| {
-                let which = if q == Quantity::SOverS0 {
-                    &b.intact
-                } else {
-                    &b.bilinear
-                };
-                which.as_ref().map(|x| (x.value, format!("{m} μ*")))
-            })
-            .chain(std::iter::once((0.34, "paper 0.34".to_string())))
+            .filter_map(|m| mark(m, intact))
+            .chain(std::iter::once(paper.clone()))
             .collect();
-        panels.push(Panel {
-            title: format!("{} against μ", q.name()),
+        if intact {
+            if let Some(f) = gcf_faces {
+                vlines.push((f[0], format!("gcf a faces {:.2}", f[0])));
+                vlines.push((f[1], format!("gcf b faces {:.2}", f[1])));
+            }
+        }
+        let (title, y_range, legend) = match q {
+            Quantity::SOverS0 => (
+                "S/S0: μ* (A) where it vanishes, GCF faces (colours above)",
+                (0.0, 1.02),
+                LegendAt::UpperRight,
+            ),
+            Quantity::COverA => ("c/a: abrasion phase", (0.35, 1.02), LegendAt::LowerRight),
+            Quantity::BOverA => (
+                "b/a: abrasion phase, μ* (B) = bilinear break",
+                (0.5, 1.02),
+                LegendAt::LowerRight,
+            ),
+            Quantity::R => (
+                "R: abrasion phase (μ* (B) marked)",
+                (0.5, 1.02),
+                LegendAt::LowerRight,
+            ),
+        };
+        Panel {
+            title: title.into(),
             x_label: "relative abraded mass μ = 1 − m_r".into(),
             y_label: q.name().into(),
             series,
             x_range: Some((0.0, 1.0)),
-            // Room under the curves for the legend (c/a starts lowest, at 0.71).
-            y_range: Some(match q {
-                Quantity::SOverS0 => (0.0, 1.02),
-                Quantity::COverA => (0.35, 1.02),
-                _ => (0.5, 1.02),
-            }),
+            y_range: Some(y_range),
             vlines,
-            // Where the curves leave room: above the falling S/S0, below the rising ratios.
-            legend: match q {
-                Quantity::SOverS0 => LegendAt::UpperRight,
-                _ => LegendAt::LowerRight,
-            },
+            legend,
             ..Panel::default()
-        });
-    }
+        }
+    };
+    let cleavage_panel = |q: Quantity| -> Panel {
+        let mut series = Vec::new();
+        let pooled = curve(points, "dem", "abrasion", q);
+        if !pooled.is_empty() {
+            series.push(Series::line(
+                "abrasion pooled (reference)",
+                value_line(&pooled),
+                c_dem,
+            ));
+        }
+        for (k, v) in s.cleavage_speeds.iter().enumerate() {
+            let pts = curve(points, "dem", &speed(*v), q);
+            let c = speed_color(s.abrasion_speeds.len() + k);
+            series.push(
+                Series::line(format!("DEM {v:.1} m/s"), value_line(&pts), c)
+                    .with_mark(Mark::LinePoints),
+            );
+        }
+        Panel {
+            title: format!(
+                "{}: DEM cleavage-phase speeds{}",
+                q.name(),
+                if s.cleavage_speeds.is_empty() {
+                    " (none in this sweep)"
+                } else {
+                    ""
+                }
+            ),
+            x_label: "relative abraded mass μ = 1 − m_r".into(),
+            y_label: q.name().into(),
+            series,
+            x_range: Some((0.0, 1.0)),
+            y_range: Some((0.5, 1.02)),
+            legend: LegendAt::LowerRight,
+            ..Panel::default()
+        }
+    };
+    let panels = vec![
+        abrasion_panel(Quantity::BOverA, true),
+        abrasion_panel(Quantity::R, true),
+        abrasion_panel(Quantity::SOverS0, false),
+        abrasion_panel(Quantity::COverA, true),
+        cleavage_panel(Quantity::BOverA),
+        cleavage_panel(Quantity::R),
+    ];
     Figure::new(panels, 2).write_png(path)?;
     Ok(())
 }

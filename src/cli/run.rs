@@ -248,7 +248,7 @@ fn summary_md(out: &Path, wall: f64) -> Result<String> {
     for (p, what) in [
         (
             "compare/compare.png",
-            "b/a, R, c/a, S/S0 against μ, every model, μ* marked",
+            "b/a, R, S/S0, c/a against μ, every model, μ* of each marked with its value, the GCF face extinctions, the DEM cleavage speeds apart",
         ),
         (
             "dem/sequences.png",
