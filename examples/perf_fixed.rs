@@ -276,6 +276,9 @@ fn restitution(p: &DemParams, r: f64, rho: f64) -> f64 {
     fail("restitution: the bounce did not end")
 }
 
+/// One LAMMPS bond type: its coefficients, mean rest length \[m\] and number of beams.
+type BondType = ([f64; 12], f64, usize);
+
 /// bpm/rotational coefficients of one beam (or the mean of a bin), in bond_coeff order
 /// K_r K_s K_t K_b F_rc F_sc τ_tc τ_bc γ_n γ_s γ_r γ_t.
 fn beam_coeffs(p: &DemParams, rb: f64, l: f64, m_star: f64) -> [f64; 12] {
@@ -337,7 +340,7 @@ fn export(a: &Args) {
         })
         .collect();
     // Bond types: one per beam, or equal-count bins by rest length (mean coefficients).
-    let (btype, types): (Vec<usize>, Vec<([f64; 12], f64, usize)>) = if per_beam {
+    let (btype, types): (Vec<usize>, Vec<BondType>) = if per_beam {
         (
             (0..nb).collect(),
             (0..nb).map(|k| (coeffs[k], l[k], 1)).collect(),
