@@ -21,6 +21,8 @@
 #   PRESET       attrition parameter preset (default paper; table1-beams)
 #   BINS=16 | PER_BEAM=1   LAMMPS bond types: length bins (default 16) or one per beam
 #   NS="12000 2000", REPS=3, STEPS=4000, DT=2.5e-8, V0=20, STAB_N=2000, STAB_STEPS=4000
+#   GATE_MAX_WAIT  seconds the load gate waits for a quiet machine before each run (1800;
+#                QUICK: 60), then runs anyway and records gate_passed = false
 #   CARGO_TARGET_DIR  where cargo builds (default target/)
 set -euo pipefail
 
@@ -43,12 +45,13 @@ STAB_N=${STAB_N:-2000}
 if [ "${QUICK:-0}" = 1 ]; then
   REPS=${REPS:-1}; STEPS=${STEPS:-200}; STAB_STEPS=${STAB_STEPS:-200}
   LOGDIR=$WORK/quick/logs; SUMMARY=$WORK/quick/perf_summary.json; TABLES=$WORK/quick/summary_tables.md
-  STAB_ARGS=(--attr-factors 1.0,1.05 --lammps-dts 2.5e-8,5e-8 --refine 0 --gate-max-wait 60)
-  BENCH_ARGS=(--gate-max-wait 60)
+  GATE_MAX_WAIT=${GATE_MAX_WAIT:-60}
+  STAB_ARGS=(--attr-factors 1.0,1.05 --lammps-dts 2.5e-8,5e-8 --refine 0)
 else
   REPS=${REPS:-3}; STEPS=${STEPS:-4000}; STAB_STEPS=${STAB_STEPS:-4000}
   LOGDIR=validation/perf/logs; SUMMARY=validation/perf/perf_summary.json; TABLES=validation/perf/summary_tables.md
-  STAB_ARGS=(); BENCH_ARGS=()
+  GATE_MAX_WAIT=${GATE_MAX_WAIT:-1800}
+  STAB_ARGS=()
 fi
 DT=${DT:-2.5e-8}
 V0=${V0:-20}
@@ -87,13 +90,13 @@ samples() {
 bench() {
   echo "== bench -> $LOGDIR/bench.jsonl"
   python3 validation/perf/bench.py bench --out "$LOGDIR" --ns "$(echo $NS | tr ' ' ,)" \
-    --reps "$REPS" --steps "$STEPS" --dt "$DT" --v0 "$V0" "${BENCH_ARGS[@]}"
+    --reps "$REPS" --steps "$STEPS" --dt "$DT" --v0 "$V0" --gate-max-wait "$GATE_MAX_WAIT"
 }
 
 stab() {
   echo "== stability -> $LOGDIR/stab.jsonl"
   python3 validation/perf/bench.py stab --out "$LOGDIR" --n "$STAB_N" --steps "$STAB_STEPS" \
-    --v0 0.5 "${STAB_ARGS[@]}"
+    --v0 0.5 --gate-max-wait "$GATE_MAX_WAIT" "${STAB_ARGS[@]}"
 }
 
 summary() {
