@@ -399,7 +399,8 @@ def main():
     ap.add_argument("--n", type=int, default=2000)
     ap.add_argument("--attr-factors", type=floats, default=[0.9, 0.95, 1.0, 1.02, 1.05])
     ap.add_argument("--lammps-dts", type=floats,
-                    default=[2.5e-8, 3e-8, 3.5e-8, 4e-8, 5e-8, 6e-8, 8e-8, 1e-7, 1.2e-7, 1.5e-7])
+                    default=[2.5e-8, 3e-8, 3.5e-8, 4e-8, 5e-8, 6e-8, 8e-8, 1e-7, 1.2e-7, 1.5e-7,
+                             2e-7, 2.5e-7, 3e-7])
     ap.add_argument("--refine", type=int, default=2,
                     help="bisections of the LAMMPS limit after the coarse scan")
     ap.add_argument("--gate-pct", type=float, default=20.0)

@@ -159,6 +159,9 @@ def main():
     ba = largest_stable(sa, "dt_factor") if sa else None
     bl = largest_stable(sl, "dt") if sl else None
     stable_dt = dict(attrition=ba["dt"] if ba else None, lammps=bl["dt"] if bl else None)
+    # The largest tested step was stable: the limit is only a lower bound.
+    lower_bound = dict(attrition=bool(sa) and all(stable(r) for r in sa),
+                       lammps=bool(sl) and all(stable(r) for r in sl))
     p("\n## Largest stable step (resting sample at {} m/s toward the wall, {} steps)\n".format(
         (sa or sl or [{}])[0].get("v0"), (sa or sl or [{}])[0].get("steps")))
     p("| code | N | step [s] | step / attrition dt_crit | stable | broken | max KE / KE0 | atoms lost |")
@@ -171,6 +174,9 @@ def main():
     p(f"\nstable_dt: attrition {fmt(stable_dt['attrition'], '.4g')} s "
       f"({fmt(ba['dt_factor'] if ba else None)} x its estimate {fmt(crit_stab, '.4g')} s), "
       f"LAMMPS {fmt(stable_dt['lammps'], '.4g')} s; ratio {fmt(ratio(stable_dt['attrition'], stable_dt['lammps']))}")
+    for code, lb in lower_bound.items():
+        if lb:
+            p(f"\n**{code}: every tested step was stable; its stable_dt is only a lower bound.**")
 
     # Simulated time per wall-second at each code's stable step.
     sim = {}
@@ -208,6 +214,7 @@ def main():
                            tested=[[r["dt_factor"], r["dt"], stable(r)] for r in sorted(sa, key=lambda r: r["dt"])]),
             lammps=dict(N=sl[0]["N"] if sl else None,
                         tested=[[r["dt"], stable(r)] for r in sorted(sl, key=lambda r: r["dt"])]),
+            lower_bound=lower_bound,
             test="no beam/bond broken, no atom lost, max KE <= 1.1 x initial"),
         ratio_per_wall=ratio_wall,
         sim_time_per_wall_s=sim,
