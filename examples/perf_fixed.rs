@@ -236,6 +236,11 @@ fn run(a: &Args) {
             "broken": w.bonds.broken_count(), "ke0": ke0, "ke_end": ke1, "ke_max": ke_max,
             "ke_every": ke_every, "zmin_centre": zmin, "rebuilds": w.neighbors.builds(),
             "setup_s": setup_s,
+            "step_parts_s": {
+                "beams": w.timings.beams, "pairs": w.timings.pairs, "gather": w.timings.gather,
+                "integrate": w.timings.integrate, "neighbors": w.timings.neighbors,
+                "breaking": w.timings.breaking, "total": w.timings.total,
+            },
         })
     );
 }

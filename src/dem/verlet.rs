@@ -17,7 +17,7 @@ use crate::math::{Quat, Vec3};
 use nalgebra::Quaternion;
 use rayon::prelude::*;
 
-const MIN_LEN: usize = 1024;
+const MIN_LEN: usize = 256;
 
 /// `|φ|²` below which [`exp_rotation`] uses its series (`|φ| < 0.02`).
 const EXP_SERIES_LIMIT: f64 = 4e-4;

@@ -196,7 +196,7 @@ pub struct DemWorld {
     pub timings: StepTimings,
 }
 
-const MIN_LEN: usize = 1024;
+const MIN_LEN: usize = 256;
 
 impl DemWorld {
     /// Particles touching the wall at the last force evaluation.
