@@ -51,6 +51,9 @@ pub struct AnalyzeArgs {
     /// Output directory (default: SWEEP_DIR).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Print nothing (the files only): for callers that redraw the figures.
+    #[arg(skip)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Serialize)]
@@ -209,7 +212,9 @@ pub fn run(a: &AnalyzeArgs) -> Result<()> {
         &mass_rows(&groups, laws.n_max),
     )?;
     plots(&out, &groups, &laws)?;
-    print(&json, &out);
+    if !a.quiet {
+        print(&json, &out);
+    }
     Ok(())
 }
 

@@ -65,6 +65,9 @@ pub struct CompareArgs {
     /// Output directory.
     #[arg(long, default_value = "out/compare")]
     pub out: PathBuf,
+    /// Print nothing (the files only): for callers that redraw the figures.
+    #[arg(skip)]
+    pub quiet: bool,
 }
 
 /// How far the window end moves for the window's share of the bilinear error.
@@ -349,7 +352,9 @@ pub fn run(a: &CompareArgs) -> Result<()> {
     )?;
     plot(&a.out.join("compare.png"), &points, &summary, faces)
         .context("cannot draw compare.png")?;
-    print(&summary, &a.out);
+    if !a.quiet {
+        print(&summary, &a.out);
+    }
     Ok(())
 }
 

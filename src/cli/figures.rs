@@ -109,6 +109,7 @@ fn analyze_n2000(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
                 partial: false,
                 threads: 0,
                 out: Some(tmp.to_path_buf()),
+                quiet: true,
             })
         },
         &[
@@ -142,6 +143,7 @@ fn compare_n2000(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
                 bootstrap: 200,
                 seed: 1,
                 out: tmp.to_path_buf(),
+                quiet: true,
             })
         },
         &[("compare.png", "compare_n2000.png")],

@@ -94,6 +94,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
         partial: false,
         threads: a.threads,
         out: None,
+        quiet: false,
     })?;
     let cmp = a.out.join("compare");
     super::compare::run(&CompareArgs {
@@ -105,6 +106,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
         bootstrap: 200,
         seed: 1,
         out: cmp.clone(),
+        quiet: false,
     })?;
     let md = summary_md(&a.out, t0.elapsed().as_secs_f64())?;
     write_atomic(&a.out.join("summary.md"), md.as_bytes())?;
