@@ -57,13 +57,9 @@ const USAGE: &str = "usage:
       DT: seconds, or F*crit (F times the critical-step estimate)
   perf_fixed export SAMPLE OUT.lmpdata OUT_coeffs.lmp [--preset P] [--params FILE] [--bins K | --per-beam] [--gap G]";
 
-/// CPU time of the whole process (all threads) from /proc/self/stat \[s\] (100 ticks/s).
+/// CPU time of the whole process (all threads) \[s\]; 0 where it cannot be read.
 fn cpu_time() -> f64 {
-    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    let after = stat.rsplit(')').next().unwrap_or("");
-    let f: Vec<&str> = after.split_whitespace().collect();
-    let tick = |k: usize| f.get(k).and_then(|x| x.parse::<f64>().ok()).unwrap_or(0.0);
-    (tick(11) + tick(12)) / 100.0
+    attrition::clock::cpu_seconds().unwrap_or(0.0)
 }
 
 fn fail(msg: &str) -> ! {

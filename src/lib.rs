@@ -17,6 +17,7 @@
 //! under impacts", *Sci. Rep.* 11 (2021), doi:10.1038/s41598-021-00030-1.
 
 pub mod analysis;
+pub mod clock;
 pub mod compare;
 pub mod dem;
 pub mod error;

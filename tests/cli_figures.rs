@@ -2,25 +2,27 @@
 //! the redrawn files are the committed ones, byte for byte (the gallery cannot drift from the
 //! data it claims to show).
 
-use std::path::Path;
-use std::process::Command;
+mod util;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_attrition"))
-}
+use std::path::Path;
+use util::{run_in, stderr};
 
 #[test]
 fn every_committed_figure_is_redrawn_identically_from_the_committed_data() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let out = tempfile::tempdir().unwrap();
-    let o = bin()
-        .args(["figures", "--gallery", "--root"])
-        .arg(root)
-        .arg("--out")
-        .arg(out.path())
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = run_in(
+        out.path(),
+        &[
+            "figures",
+            "--gallery",
+            "--root",
+            root.to_str().unwrap(),
+            "--out",
+            ".",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
     let mut committed: Vec<String> = std::fs::read_dir(root.join("figures"))
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())
@@ -58,12 +60,10 @@ fn every_committed_figure_is_redrawn_identically_from_the_committed_data() {
 
 #[test]
 fn an_unknown_figure_is_refused_with_the_list_of_figures() {
-    let o = bin()
-        .args(["figures", "--only", "no_such_figure", "--list"])
-        .output()
-        .unwrap();
+    let d = tempfile::tempdir().unwrap();
+    let o = run_in(d.path(), &["figures", "--only", "no_such_figure", "--list"]);
     assert!(!o.status.success());
-    let e = String::from_utf8_lossy(&o.stderr);
+    let e = stderr(&o);
     assert!(
         e.contains("--only no_such_figure") && e.contains("compare_n2000.png"),
         "{e}"
@@ -73,12 +73,8 @@ fn an_unknown_figure_is_refused_with_the_list_of_figures() {
 #[test]
 fn a_root_without_validation_data_is_refused() {
     let d = tempfile::tempdir().unwrap();
-    let o = bin()
-        .args(["figures", "--root"])
-        .arg(d.path())
-        .output()
-        .unwrap();
+    let o = run_in(d.path(), &["figures", "--root", "."]);
     assert!(!o.status.success());
-    let e = String::from_utf8_lossy(&o.stderr);
+    let e = stderr(&o);
     assert!(e.contains("--root") && e.contains("validation"), "{e}");
 }

@@ -207,15 +207,7 @@ struct ImpactJson<'a> {
     sample: String,
 }
 
-/// CPU time of this process (user + system) \[s\], from /proc/self/stat (Linux); `None` elsewhere.
-pub fn cpu_seconds() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/self/stat").ok()?;
-    let rest = &text[text.rfind(')')? + 2..];
-    let f: Vec<&str> = rest.split_whitespace().collect();
-    let ut: f64 = f.get(11)?.parse().ok()?;
-    let st: f64 = f.get(12)?.parse().ok()?;
-    Some((ut + st) / 100.0)
-}
+pub use attrition::clock::cpu_seconds;
 
 fn write_frame(dir: &Path, w: &DemWorld) -> Result<(), OutputError> {
     let p = &w.particles;

@@ -21,7 +21,7 @@ use super::compare::CompareArgs;
 use super::dem_impact::{DemParamsSource, SampleSource};
 use super::dem_sweep::SweepArgs;
 use anyhow::{Context, Result};
-use attrition::io::{write_atomic, OutLock};
+use attrition::io::{read_json, write_atomic, OutLock};
 use clap::Args;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -114,12 +114,6 @@ pub fn run(a: &RunArgs) -> Result<()> {
     Ok(())
 }
 
-fn read_json(path: &Path) -> Result<serde_json::Value> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    serde_json::from_str(&text).with_context(|| format!("{} is corrupt", path.display()))
-}
-
 fn est(v: &serde_json::Value) -> String {
     match (v["value"].as_f64(), v["err"].as_f64()) {
         // An error below the third decimal (a flow's recorded μ step) keeps one digit.
@@ -137,9 +131,9 @@ const DEFAULT_BODY_VA_OVER_VF: (f64, f64) = (0.081, 0.018);
 
 /// `OUT/summary.md` from the files the run wrote.
 fn summary_md(out: &Path, wall: f64) -> Result<String> {
-    let c = read_json(&out.join("compare/compare_summary.json"))?;
-    let s = read_json(&out.join("dem/scaling.json"))?;
-    let w = read_json(&out.join("dem/sweep_summary.json"))?;
+    let c: serde_json::Value = read_json(&out.join("compare/compare_summary.json"))?;
+    let s: serde_json::Value = read_json(&out.join("dem/scaling.json"))?;
+    let w: serde_json::Value = read_json(&out.join("dem/sweep_summary.json"))?;
     let mut m = String::new();
     let _ = writeln!(m, "# attrition run — summary\n");
     let _ = writeln!(

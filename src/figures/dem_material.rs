@@ -3,7 +3,7 @@
 //! (`dem compress`'s `compress.png`) and the sample's wall profile and beam counts (`dem
 //! check --figures`'s `sample.png`), each drawn from the CSV and JSON the run wrote.
 
-use super::{cell, Drawn, Table};
+use super::{cell, Cells, Drawn};
 use crate::io::plot::{Figure, Mark, Panel, Series};
 use crate::io::{read_csv, OutputError};
 use serde::{Deserialize, Serialize};
@@ -32,9 +32,8 @@ type Quantity = (
 );
 
 fn read_sweep(path: &Path) -> Result<Vec<Row>, OutputError> {
-    let t = Table::read(path)?;
-    t.rows
-        .iter()
+    let rows: Vec<Cells> = read_csv(path)?;
+    rows.iter()
         .enumerate()
         .map(|(i, r)| {
             let f = |k: &str| cell(r, k, path, i);
@@ -314,7 +313,7 @@ pub fn draw_compress(curve: &[CurvePoint], label: &CompressLabel, png: &Path) ->
 pub fn draw_compress_dir(dir: &Path, png: &Path) -> Drawn {
     let curve: Vec<CurvePoint> = read_csv(&dir.join("compress.csv"))?;
     let sp = dir.join("compress_summary.json");
-    let s = super::read_json(&sp)?;
+    let s: serde_json::Value = crate::io::read_json(&sp)?;
     let num = |k: &str| {
         s.get(k)
             .and_then(serde_json::Value::as_f64)

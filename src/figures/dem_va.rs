@@ -85,13 +85,7 @@ pub struct SetSummary {
 /// Draws `dem_va_onsets.png` from `DIR/../va_summary.json` and, for every set there,
 /// `DIR/onsets_SET.csv` and `DIR/scan_SET.csv`.
 pub fn draw(dir: &Path, png: &Path) -> super::Drawn {
-    let summaries: Vec<SetSummary> = serde_json::from_value(super::read_json(
-        &dir.join("../va_summary.json"),
-    )?)
-    .map_err(|e| crate::io::OutputError::Read {
-        path: dir.join("../va_summary.json"),
-        message: e.to_string(),
-    })?;
+    let summaries: Vec<SetSummary> = crate::io::read_json(&dir.join("../va_summary.json"))?;
     let mut panels = Vec::new();
     for s in &summaries {
         let name = s.set.as_str();

@@ -2,8 +2,9 @@
 //! `run_caps.sh` and `gcf_study stability`): `gcf_convergence.png`, `gcf_work_precision.png`,
 //! `gcf_stability.png`, drawn from `convergence.csv`, `caps.csv` and `stability.csv` alone.
 
-use super::{num, png, Drawn, Table};
+use super::{num, png, Cells, Drawn};
 use crate::io::plot::{Figure, Mark, Panel, Series};
+use crate::io::read_csv;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -13,9 +14,9 @@ pub const REFERENCE: [f64; 3] = [0.313, 0.393, 0.504];
 /// Draws the three GCF study figures into `fig` from the CSVs in `dir`.
 pub fn draw(dir: &Path, fig: &Path) -> Drawn {
     let mut out = Vec::new();
-    let conv = Table::read(&dir.join("convergence.csv"))?.rows;
-    let caps = Table::read(&dir.join("caps.csv"))?.rows;
-    let stab = Table::read(&dir.join("stability.csv"))?.rows;
+    let conv: Vec<Cells> = read_csv(&dir.join("convergence.csv"))?;
+    let caps: Vec<Cells> = read_csv(&dir.join("caps.csv"))?;
+    let stab: Vec<Cells> = read_csv(&dir.join("stability.csv"))?;
     // Convergence: μ_e per pair against N (log x), one line per normal set.
     let mut sets: Vec<(String, Vec<&BTreeMap<String, String>>)> = Vec::new();
     for share in ["voronoi", "zero"] {

@@ -11,7 +11,7 @@ pub mod dem_va;
 pub mod dem_work_precision;
 pub mod gcf;
 
-use crate::io::{read_csv, OutputError};
+use crate::io::OutputError;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -37,19 +37,9 @@ pub(crate) fn groups<T>(rows: &[T], key: impl Fn(&T) -> String) -> Vec<String> {
     out
 }
 
-/// A CSV file read by column name, for the studies whose columns vary between files.
-pub(crate) struct Table {
-    pub rows: Vec<BTreeMap<String, String>>,
-}
-
-impl Table {
-    /// Reads `path` (every cell as text).
-    pub fn read(path: &Path) -> Result<Self, OutputError> {
-        Ok(Self {
-            rows: read_csv(path)?,
-        })
-    }
-}
+/// A CSV row by column name (every cell as text, `read_csv::<Cells>`), for the studies whose
+/// columns vary between files.
+pub(crate) type Cells = BTreeMap<String, String>;
 
 /// The cell `k` of `r` as a number; NaN when absent or empty (the plot skips the point).
 pub(crate) fn num(r: &BTreeMap<String, String>, k: &str) -> f64 {
@@ -65,17 +55,8 @@ pub(crate) fn cell(
 ) -> Result<f64, OutputError> {
     r.get(k)
         .and_then(|v| v.parse().ok())
-        .ok_or_else(|| OutputError::Plot {
+        .ok_or_else(|| OutputError::Read {
             path: path.to_path_buf(),
             message: format!("row {row}: column '{k}' is missing or not a number"),
         })
-}
-
-/// A JSON file read as a value (the summaries of several versions differ in their keys).
-pub(crate) fn read_json(path: &Path) -> Result<serde_json::Value, OutputError> {
-    let text = std::fs::read_to_string(path).map_err(|e| crate::io::read_error(path, &e))?;
-    serde_json::from_str(&text).map_err(|e| OutputError::Read {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })
 }

@@ -1,8 +1,17 @@
 //! Summary JSON and resolved-parameter TOML, atomically, refusing non-finite numbers.
 
-use super::{write_atomic, OutputError};
-use serde::Serialize;
+use super::{read_text, write_atomic, OutputError};
+use serde::{de::DeserializeOwned, Serialize};
 use std::path::Path;
+
+/// Reads a JSON file that attrition wrote (a `serde_json::Value` where versions of a summary
+/// differ in their keys); a missing file names the command that writes it.
+pub fn read_json<T: DeserializeOwned>(path: &Path) -> Result<T, OutputError> {
+    serde_json::from_str(&read_text(path)?).map_err(|e| OutputError::Read {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
+}
 
 /// Writes `value` as pretty JSON. Absent values must be `Option::None` (written as `null`);
 /// a NaN or infinite float is refused, naming its key, and nothing is written.

@@ -13,7 +13,7 @@ pub mod vtk;
 
 pub use atomic::write_atomic;
 pub use csv_out::{read_csv, write_csv};
-pub use json::{write_json, write_toml};
+pub use json::{read_json, write_json, write_toml};
 pub use lock::OutLock;
 
 use std::path::{Path, PathBuf};
