@@ -109,7 +109,7 @@ fn impact_loop(
     use attrition::dem::fragments::fragments_of;
     use attrition::dem::impact::impact_world;
     use attrition::dem::stop::stop_check;
-    use attrition::dem::verlet::{half_kick, half_kick_drift};
+    use attrition::dem::verlet::{half_kick, half_kick_drift, Kicks};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let rot = uniform_rotation(&mut rng);
     let mut w = impact_world(
@@ -125,14 +125,15 @@ fn impact_loop(
     let mut frag = fragments_of(&w);
     let mut frag_broken = 0usize;
     let dt = w.dt();
+    let kicks = Kicks::new(&w.particles, dt);
     loop {
-        half_kick_drift(&mut w.particles, dt);
+        half_kick_drift(&mut w.particles, &kicks);
         if w.neighbors.needs_rebuild(&w.particles.position) {
             let (x, r, b) = (&w.particles.position, &w.particles.radius, &w.bonds);
             w.neighbors.rebuild(x, r, b);
         }
         w.compute_forces();
-        half_kick(&mut w.particles, dt);
+        half_kick(&mut w.particles, &kicks);
         w.step += 1;
         w.time += dt;
         let ratios: Vec<f64> = (0..w.bonds.len())

@@ -40,14 +40,14 @@ fn load(xj: Vec3, qi: Quat, qj: Quat) -> (BeamLoad, BeamMaterial) {
         position: Vec3::zeros(),
         velocity: Vec3::zeros(),
         orientation: &qi,
-        rotation: &ri,
+        rotation: ri,
         mass: 1.0,
     };
     let ej = BeamEnd {
         position: xj,
         velocity: Vec3::zeros(),
         orientation: &qj,
-        rotation: &rj,
+        rotation: rj,
         mass: 1.0,
     };
     (beam_forces(&rest, &ei, &ej, &mat), mat)

@@ -53,7 +53,7 @@ fn pull_apart(dt_fraction: f64) -> (f64, f64, f64, f64, u64) {
                 position: pt.position[i],
                 velocity: pt.velocity[i],
                 orientation: &pt.orientation[i],
-                rotation: &pt.rotation[i],
+                rotation: *pt.orientation[i].to_rotation_matrix().matrix(),
                 mass: pt.mass[i],
             };
             let b = &w.bonds;

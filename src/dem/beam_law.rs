@@ -112,8 +112,8 @@ pub struct BeamEnd<'a> {
     pub velocity: Vec3,
     /// Orientation.
     pub orientation: &'a Quat,
-    /// Its rotation matrix.
-    pub rotation: &'a Matrix3<f64>,
+    /// Its rotation matrix (`orientation.to_rotation_matrix()`).
+    pub rotation: Matrix3<f64>,
     /// Mass \[kg\].
     pub mass: f64,
 }
@@ -564,13 +564,13 @@ mod tests {
                 position: xi,
                 velocity: Vec3::zeros(),
                 orientation: &qi,
-                rotation: &ri,
+                rotation: ri,
                 mass: 1.0,
             };
             let ej = BeamEnd {
                 position: xj,
                 orientation: &qj,
-                rotation: &rj,
+                rotation: rj,
                 ..ei
             };
             let k = BeamStiffness::new(&rest, mat);
@@ -673,7 +673,7 @@ mod tests {
             position: x,
             velocity: Vec3::zeros(),
             orientation: &q,
-            rotation: &r,
+            rotation: r,
             mass: 1.0,
         };
         let dl = 1e-6;
@@ -701,7 +701,7 @@ mod tests {
             position: x,
             velocity: Vec3::zeros(),
             orientation: &q,
-            rotation: &r,
+            rotation: r,
             mass: 1.0,
         };
         let mut p = BeamParams::default();

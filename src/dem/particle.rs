@@ -7,7 +7,6 @@
 //! `dq/dt = ½ (0, ω) q` (LAMMPS `fix nve/sphere`, `fix nve/bpm/sphere`).
 
 use crate::math::{Quat, Vec3};
-use nalgebra::Matrix3;
 
 /// Packed copy of one particle's centre and orientation quaternion
 /// (`x, y, z, w, q_x, q_y, q_z, 0`), 64 bytes on one cache line, refreshed after every drift:
@@ -36,8 +35,6 @@ pub struct ParticleSet {
     pub omega: Vec<Vec3>,
     /// Orientations (body → world).
     pub orientation: Vec<Quat>,
-    /// Rotation matrices of `orientation`, refreshed after every drift.
-    pub rotation: Vec<Matrix3<f64>>,
     /// Packed centre + quaternion per particle (see [`Frame`]).
     pub frame: Vec<Frame>,
     /// Forces of the last evaluation \[N\].
@@ -67,7 +64,6 @@ impl ParticleSet {
             velocity: vec![Vec3::zeros(); n],
             omega: vec![Vec3::zeros(); n],
             orientation: vec![Quat::identity(); n],
-            rotation: vec![Matrix3::identity(); n],
             frame: positions
                 .iter()
                 .map(|x| Frame::new(x, &Quat::identity()))
@@ -109,11 +105,8 @@ impl ParticleSet {
         0.4 * self.mass[i] * self.radius[i] * self.radius[i]
     }
 
-    /// Refreshes the rotation matrices and packed frames from positions and quaternions.
-    pub fn refresh_rotations(&mut self) {
-        for (r, q) in self.rotation.iter_mut().zip(&self.orientation) {
-            *r = *q.to_rotation_matrix().matrix();
-        }
+    /// Refreshes the packed frames from positions and quaternions.
+    pub fn refresh_frames(&mut self) {
         for ((f, x), q) in self
             .frame
             .iter_mut()
@@ -176,7 +169,6 @@ impl ParticleSet {
             velocity: pick(&self.velocity, keep),
             omega: pick(&self.omega, keep),
             orientation: pick(&self.orientation, keep),
-            rotation: pick(&self.rotation, keep),
             frame: pick(&self.frame, keep),
             force: pick(&self.force, keep),
             torque: pick(&self.torque, keep),
@@ -194,6 +186,6 @@ impl ParticleSet {
             self.omega[i] = rot * self.omega[i];
             self.orientation[i] = rot * self.orientation[i];
         }
-        self.refresh_rotations();
+        self.refresh_frames();
     }
 }

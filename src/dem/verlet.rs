@@ -17,6 +17,8 @@ use crate::math::{Quat, Vec3};
 use nalgebra::Quaternion;
 use rayon::prelude::*;
 
+/// Particles per parallel piece (each piece is a plain loop: the compiler sees through it,
+/// and a step of a few thousand particles still splits over two threads).
 const MIN_LEN: usize = 256;
 
 /// `|φ|²` below which [`exp_rotation`] uses its series (`|φ| < 0.02`).
@@ -40,53 +42,84 @@ pub fn exp_rotation(phi: Vec3) -> Quaternion<f64> {
     }
 }
 
-/// First half: kick by half a step, drift a full step, rotate; refreshes rotation matrices
-/// and packed frames (one pass over the particles).
-pub fn half_kick_drift(p: &mut ParticleSet, dt: f64) {
-    let h = 0.5 * dt;
+/// Half-step kick factors of every particle for a step `dt`: `(dt/2)/m` and `(dt/2)/I`
+/// (`I = (2/5) m r²`), computed once per step size and particle set (the same values, to the
+/// bit, as computing them in every kick).
+#[derive(Debug, Clone, Default)]
+pub struct Kicks {
+    dt: f64,
+    /// `[(dt/2)/m, (dt/2)/I]` per particle.
+    factor: Vec<[f64; 2]>,
+}
+
+impl Kicks {
+    /// The factors of `p` for step `dt`.
+    pub fn new(p: &ParticleSet, dt: f64) -> Self {
+        let h = 0.5 * dt;
+        let factor = p
+            .mass
+            .iter()
+            .zip(&p.radius)
+            .map(|(m, r)| [h / m, h / (0.4 * m * r * r)])
+            .collect();
+        Self { dt, factor }
+    }
+
+    /// Whether these are the factors of step `dt` for `n` particles.
+    pub fn matches(&self, n: usize, dt: f64) -> bool {
+        self.dt == dt && self.factor.len() == n
+    }
+}
+
+/// First half: kick by half a step, drift a full step, rotate; refreshes the packed frames
+/// (one pass over the particles).
+pub fn half_kick_drift(p: &mut ParticleSet, k: &Kicks) {
+    let dt = k.dt;
     (
-        p.position.par_iter_mut(),
-        p.velocity.par_iter_mut(),
-        p.omega.par_iter_mut(),
-        p.orientation.par_iter_mut(),
-        p.rotation.par_iter_mut(),
-        p.frame.par_iter_mut(),
-        p.force.par_iter(),
-        p.torque.par_iter(),
-        p.mass.par_iter(),
-        p.radius.par_iter(),
-        p.driven.par_iter(),
+        p.position.par_chunks_mut(MIN_LEN),
+        p.velocity.par_chunks_mut(MIN_LEN),
+        p.omega.par_chunks_mut(MIN_LEN),
+        p.orientation.par_chunks_mut(MIN_LEN),
+        p.frame.par_chunks_mut(MIN_LEN),
+        p.force.par_chunks(MIN_LEN),
+        p.torque.par_chunks(MIN_LEN),
+        k.factor.par_chunks(MIN_LEN),
+        p.driven.par_chunks(MIN_LEN),
     )
         .into_par_iter()
-        .with_min_len(MIN_LEN)
-        .for_each(|(x, v, w, q, rot, fr, f, t, m, r, d)| {
-            if !*d {
-                *v += f * (h / m);
-                *w += t * (h / (0.4 * m * r * r));
-                *q = Quat::new_normalize(exp_rotation(*w * dt) * q.into_inner());
-                *rot = *q.to_rotation_matrix().matrix();
+        .for_each(|(x, v, w, q, fr, f, t, hk, d)| {
+            for i in 0..x.len() {
+                let [hm, hi] = hk[i];
+                if !d[i] {
+                    v[i] += f[i] * hm;
+                    w[i] += t[i] * hi;
+                    q[i] = Quat::new_normalize(exp_rotation(w[i] * dt) * q[i].into_inner());
+                }
+                x[i] += v[i] * dt;
+                fr[i] = Frame::new(&x[i], &q[i]);
             }
-            *x += *v * dt;
-            *fr = Frame::new(x, q);
         });
 }
 
 /// Second half: kick by half a step with the new forces.
-pub fn half_kick(p: &mut ParticleSet, dt: f64) {
-    let h = 0.5 * dt;
-    p.velocity
-        .par_iter_mut()
-        .zip(p.omega.par_iter_mut())
-        .zip(p.force.par_iter().zip(p.torque.par_iter()))
-        .zip(p.mass.par_iter().zip(p.radius.par_iter()))
-        .zip(p.driven.par_iter())
-        .with_min_len(MIN_LEN)
-        .for_each(|((((v, w), (f, t)), (m, r)), d)| {
-            if *d {
-                return;
+pub fn half_kick(p: &mut ParticleSet, k: &Kicks) {
+    (
+        p.velocity.par_chunks_mut(MIN_LEN),
+        p.omega.par_chunks_mut(MIN_LEN),
+        p.force.par_chunks(MIN_LEN),
+        p.torque.par_chunks(MIN_LEN),
+        k.factor.par_chunks(MIN_LEN),
+        p.driven.par_chunks(MIN_LEN),
+    )
+        .into_par_iter()
+        .for_each(|(v, w, f, t, hk, d)| {
+            for i in 0..v.len() {
+                if !d[i] {
+                    let [hm, hi] = hk[i];
+                    v[i] += f[i] * hm;
+                    w[i] += t[i] * hi;
+                }
             }
-            *v += f * (h / m);
-            *w += t * (h / (0.4 * m * r * r));
         });
 }
 

@@ -377,10 +377,13 @@ impl DemWorld {
         let avx2 = simd && avx2;
         let by_rank: &[u32] = by_rank;
         rank_frames
-            .par_iter_mut()
-            .zip(by_rank.par_iter())
-            .with_min_len(MIN_LEN)
-            .for_each(|(f, &i)| *f = p.frame[i as usize]);
+            .par_chunks_mut(MIN_LEN)
+            .zip(by_rank.par_chunks(MIN_LEN))
+            .for_each(|(fs, is)| {
+                for (f, &i) in fs.iter_mut().zip(is) {
+                    *f = p.frame[i as usize];
+                }
+            });
         let frames: &[Frame] = rank_frames;
         let (chunks, chunk_map): (&[BeamChunk], &[ChunkMap]) = (chunks, chunk_map);
         ratios

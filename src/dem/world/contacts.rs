@@ -80,25 +80,29 @@ impl DemWorld {
         let nl: &NeighborList = neighbors;
         let active: &[u32] = active;
         let contacts: usize = active_out
-            .par_iter_mut()
-            .enumerate()
-            .with_min_len(MIN_LEN)
-            .map(|(slot, out)| {
-                let k = active[slot] as usize;
-                let [i, j] = nl.pairs[k];
-                let (i, j) = (i as usize, j as usize);
-                let c = Self::reach(bonds_ro, p_ro, i, j, nl.bond[k]).and_then(|reach| {
-                    law.sphere_sphere(&Self::body(p_ro, i), &Self::body(p_ro, j), reach)
-                });
-                *out = c.map(PairOut::from).unwrap_or_default();
-                usize::from(c.is_some())
+            .par_chunks_mut(MIN_LEN)
+            .zip(active.par_chunks(MIN_LEN))
+            .map(|(outs, ks)| {
+                let mut n = 0;
+                for (out, &k) in outs.iter_mut().zip(ks) {
+                    let k = k as usize;
+                    let [i, j] = nl.pairs[k];
+                    let (i, j) = (i as usize, j as usize);
+                    let c = Self::reach(bonds_ro, p_ro, i, j, nl.bond[k]).and_then(|reach| {
+                        law.sphere_sphere(&Self::body(p_ro, i), &Self::body(p_ro, j), reach)
+                    });
+                    *out = c.map(PairOut::from).unwrap_or_default();
+                    n += usize::from(c.is_some());
+                }
+                n
             })
             .sum();
         let tc = Instant::now();
         let wall = params.wall.enabled;
         // Beam sums in rank order: the records a particle reads are near each other.
+        // Beam sums in rank order: the records a particle reads are near each other.
         let records: &[[f64; 9]] = records;
-        sum_beam_records(beam_sum, records, sums.offsets(), sums.entries());
+        sum_beam_records(beam_sum, records, sums);
         let beam_sum: &[[f64; 6]] = beam_sum;
         let rank: &[u32] = rank;
         let active_out: &[PairOut] = active_out;
@@ -113,49 +117,62 @@ impl DemWorld {
             torque,
             ..
         } = p;
-        let wall_contacts: usize = force
-            .par_iter_mut()
-            .zip(torque.par_iter_mut())
+        // One pass per particle: its beams, its pairs, the wall; the wall contacts' dissipative
+        // forces are kept, in particle order, for the dissipation account.
+        let pieces: Vec<Vec<WallOut>> = force
+            .par_chunks_mut(MIN_LEN)
+            .zip(torque.par_chunks_mut(MIN_LEN))
             .enumerate()
-            .with_min_len(MIN_LEN)
-            .map(|(i, (f, t))| {
-                let s = &beam_sum[rank[i] as usize];
-                let mut sf = Vec3::new(s[0], s[1], s[2]);
-                let mut st = Vec3::new(s[3], s[4], s[5]);
-                for &(slot, is_j) in active_pairs.row(i) {
-                    let o = &active_out[slot as usize];
-                    if is_j {
-                        sf += o.force;
-                        st += o.torque_j;
-                    } else {
-                        sf -= o.force;
-                        st += o.torque_i;
+            .map(|(c, (fs, ts))| {
+                let mut walls = Vec::new();
+                for (k, (f, t)) in fs.iter_mut().zip(ts.iter_mut()).enumerate() {
+                    let i = c * MIN_LEN + k;
+                    let s = &beam_sum[rank[i] as usize];
+                    let mut sf = Vec3::new(s[0], s[1], s[2]);
+                    let mut st = Vec3::new(s[3], s[4], s[5]);
+                    for &(slot, is_j) in active_pairs.row(i) {
+                        let o = &active_out[slot as usize];
+                        if is_j {
+                            sf += o.force;
+                            st += o.torque_j;
+                        } else {
+                            sf -= o.force;
+                            st += o.torque_i;
+                        }
                     }
-                }
-                let mut touching = 0;
-                if wall && position[i].z < radius[i] {
-                    let b = Body {
-                        position: position[i],
-                        velocity: velocity[i],
-                        omega: omega[i],
-                        radius: radius[i],
-                        mass: mass[i],
-                    };
-                    if let Some(c) = law.sphere_wall(&b) {
-                        sf += c.force;
-                        st += c.torque_i;
-                        touching = 1;
+                    let mut touching = None;
+                    if wall && position[i].z < radius[i] {
+                        let b = Body {
+                            position: position[i],
+                            velocity: velocity[i],
+                            omega: omega[i],
+                            radius: radius[i],
+                            mass: mass[i],
+                        };
+                        if let Some(c) = law.sphere_wall(&b) {
+                            sf += c.force;
+                            st += c.torque_i;
+                            touching = Some(WallOut {
+                                particle: i as u32,
+                                damping: c.damping_force,
+                                friction: c.friction_force,
+                                torque: c.torque_i,
+                            });
+                        }
                     }
+                    *f = sf;
+                    *t = st;
+                    walls.extend(touching);
                 }
-                *f = sf;
-                *t = st;
-                touching
+                walls
             })
-            .sum();
+            .collect();
+        let wall_out = pieces.concat();
         let td = Instant::now();
-        self.store_dissipative(wall_contacts > 0);
         self.contacts = contacts;
-        self.wall_contacts = wall_contacts;
+        self.wall_contacts = wall_out.len();
+        self.wall_out = wall_out;
+        self.store_beam_damping();
         self.timings.pairs += (tc - tb2).as_secs_f64();
         self.timings.gather += (td - tc).as_secs_f64();
     }
@@ -174,32 +191,29 @@ impl From<ContactForce> for PairOut {
 }
 
 /// The beam force and torque on every particle, in rank order (`beam_sum[rank]`), from the
-/// beams' load records: per rank the CSR `offsets`/`links` lists its records as
-/// `record · 2 + (1 if the particle is the beam's j end)`, in a fixed order (the same bytes
-/// on any number of threads).
-fn sum_beam_records(
-    beam_sum: &mut [[f64; 6]],
-    records: &[[f64; 9]],
-    offsets: &[u32],
-    links: &[u32],
-) {
+/// beams' load records: `sums` lists the records of every rank as
+/// `record · 2 + (1 if the particle is the beam's j end)`, in the fixed order of
+/// [`BondSet::links`] (the same bytes on any number of threads): `−F_j, T_i` at end `i`,
+/// `F_j, T_j` at end `j`.
+fn sum_beam_records(beam_sum: &mut [[f64; 6]], records: &[[f64; 9]], sums: &Csr<u32>) {
     beam_sum
-        .par_iter_mut()
+        .par_chunks_mut(MIN_LEN)
         .enumerate()
-        .with_min_len(MIN_LEN)
-        .for_each(|(r, out)| {
-            let mut sf = Vec3::zeros();
-            let mut st = Vec3::zeros();
-            for &e in &links[offsets[r] as usize..offsets[r + 1] as usize] {
-                let o = &records[(e >> 1) as usize];
-                if e & 1 == 0 {
-                    sf -= Vec3::new(o[0], o[1], o[2]);
-                    st += Vec3::new(o[3], o[4], o[5]);
-                } else {
-                    sf += Vec3::new(o[0], o[1], o[2]);
-                    st += Vec3::new(o[6], o[7], o[8]);
+        .for_each(|(c, outs)| {
+            for (k, out) in outs.iter_mut().enumerate() {
+                let mut sf = Vec3::zeros();
+                let mut st = Vec3::zeros();
+                for &e in sums.row(c * MIN_LEN + k) {
+                    let o = &records[(e >> 1) as usize];
+                    // Without a branch (which end is as good as random): `s + (−1) f` is
+                    // `s − f` to the bit, and the torque is picked by offset.
+                    let j = (e & 1) as usize;
+                    let sign = [-1.0, 1.0][j];
+                    let t = 3 + 3 * j;
+                    sf += Vec3::new(o[0], o[1], o[2]) * sign;
+                    st += Vec3::new(o[t], o[t + 1], o[t + 2]);
                 }
+                *out = [sf.x, sf.y, sf.z, st.x, st.y, st.z];
             }
-            *out = [sf.x, sf.y, sf.z, st.x, st.y, st.z];
         });
 }

@@ -59,25 +59,11 @@ impl DemWorld {
         self.dissipated
     }
 
-    /// Keeps the dissipative forces of the wall contacts and (if damped) of the beams of the
-    /// current force evaluation; the pair loop keeps those of the pairs.
-    pub(super) fn store_dissipative(&mut self, wall: bool) {
+    /// Keeps the axial damping forces of the beams of the current force evaluation (if
+    /// damped); the pair loop keeps the dissipative forces of the pairs, the per-particle
+    /// gather those of the wall contacts.
+    pub(super) fn store_beam_damping(&mut self) {
         let p = &self.particles;
-        self.wall_out.clear();
-        if wall {
-            for i in 0..p.len() {
-                if p.position[i].z < p.radius[i] {
-                    if let Some(c) = self.contact.sphere_wall(&Self::body(p, i)) {
-                        self.wall_out.push(WallOut {
-                            particle: i as u32,
-                            damping: c.damping_force,
-                            friction: c.friction_force,
-                            torque: c.torque_i,
-                        });
-                    }
-                }
-            }
-        }
         let zeta = self.beam_mat.damping_ratio;
         if zeta > 0.0 {
             let bonds = &self.bonds;

@@ -23,7 +23,7 @@
 //! quaternion are one 64-byte [`Frame`], copied into rank order before the beam law reads
 //! them; the law writes one record `(F_j, T_i, T_j)` per beam, contiguously; the beam sum of
 //! each particle is formed in rank order (its records lie close together) and read once by
-//! the per-particle loop.
+//! the per-particle loop (its pairs, the wall, and the wall contacts' dissipative forces).
 //!
 //! Determinism: each beam and each pair has its own record / slot; each particle sums its own
 //! ones in a fixed order (its beams sorted by the other particle, its pairs in list order,
@@ -192,6 +192,9 @@ pub struct DemWorld {
     beam_damp: Vec<Vec3>,
     /// Energy dissipated by the steps so far \[J\].
     dissipated: Dissipation,
+    /// Half-kick factors `(dt/2)/m`, `(dt/2)/I` (particle masses and radii are fixed once the
+    /// world is built).
+    kicks: verlet::Kicks,
     /// Time spent per part of the step.
     pub timings: StepTimings,
 }
@@ -325,6 +328,7 @@ impl DemWorld {
             beam_damp: Vec::new(),
             dissipated: Dissipation::default(),
             timings: StepTimings::default(),
+            kicks: verlet::Kicks::default(),
         };
         w.beam_k = (0..nb)
             .map(|b| BeamStiffness::new(&Self::rest(&w.bonds, b), &w.beam_mat))
@@ -396,7 +400,7 @@ impl DemWorld {
     /// Rebuilds the neighbour list and recomputes the forces after an outside change of the
     /// state (e.g. a rigid rotation of the body before an impact).
     pub fn refresh(&mut self) {
-        self.particles.refresh_rotations();
+        self.particles.refresh_frames();
         self.neighbors.rebuild(
             &self.particles.position,
             &self.particles.radius,
@@ -412,7 +416,10 @@ impl DemWorld {
         // Second half-kick of the last forces: mean velocity v + (h/2) a.
         let w = self.kick_work(0.5 * dt, 1.0);
         self.dissipated += w;
-        verlet::half_kick_drift(&mut self.particles, dt);
+        if !self.kicks.matches(self.particles.len(), dt) {
+            self.kicks = verlet::Kicks::new(&self.particles, dt);
+        }
+        verlet::half_kick_drift(&mut self.particles, &self.kicks);
         let t1 = Instant::now();
         let rebuilt = self.neighbors.needs_rebuild(&self.particles.position);
         if rebuilt {
@@ -425,7 +432,7 @@ impl DemWorld {
         let t2 = Instant::now();
         self.compute_forces();
         let t3 = Instant::now();
-        verlet::half_kick(&mut self.particles, dt);
+        verlet::half_kick(&mut self.particles, &self.kicks);
         // First half-kick of the new forces: mean velocity v_{n+1} − (h/2) a.
         let w = self.kick_work(0.5 * dt, -1.0);
         self.dissipated += w;
@@ -489,7 +496,7 @@ impl DemWorld {
             position: p.position[i],
             velocity: p.velocity[i],
             orientation: &p.orientation[i],
-            rotation: &p.rotation[i],
+            rotation: *p.orientation[i].to_rotation_matrix().matrix(),
             mass: p.mass[i],
         }
     }
