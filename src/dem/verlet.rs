@@ -17,9 +17,17 @@ use crate::math::{Quat, Vec3};
 use nalgebra::Quaternion;
 use rayon::prelude::*;
 
-/// Particles per parallel piece (each piece is a plain loop: the compiler sees through it,
-/// and a step of a few thousand particles still splits over two threads).
+/// Fewest particles per parallel piece.
 const MIN_LEN: usize = 256;
+
+/// Items per parallel piece of a per-particle loop over `n` items: one contiguous piece per
+/// thread (at least [`MIN_LEN`]), the same pieces in every loop of every step, so that each
+/// thread keeps working on the particles (and cache lines) it worked on before: data that
+/// one core writes and another reads is the dearest access there is on a two-core machine
+/// (validation/perf/RESULTS.md §6). Each piece is a plain loop.
+pub fn piece(n: usize) -> usize {
+    n.div_ceil(rayon::current_num_threads()).max(MIN_LEN)
+}
 
 /// `|φ|²` below which [`exp_rotation`] uses its series (`|φ| < 0.02`).
 const EXP_SERIES_LIMIT: f64 = 4e-4;
@@ -75,16 +83,17 @@ impl Kicks {
 /// (one pass over the particles).
 pub fn half_kick_drift(p: &mut ParticleSet, k: &Kicks) {
     let dt = k.dt;
+    let piece = piece(p.len());
     (
-        p.position.par_chunks_mut(MIN_LEN),
-        p.velocity.par_chunks_mut(MIN_LEN),
-        p.omega.par_chunks_mut(MIN_LEN),
-        p.orientation.par_chunks_mut(MIN_LEN),
-        p.frame.par_chunks_mut(MIN_LEN),
-        p.force.par_chunks(MIN_LEN),
-        p.torque.par_chunks(MIN_LEN),
-        k.factor.par_chunks(MIN_LEN),
-        p.driven.par_chunks(MIN_LEN),
+        p.position.par_chunks_mut(piece),
+        p.velocity.par_chunks_mut(piece),
+        p.omega.par_chunks_mut(piece),
+        p.orientation.par_chunks_mut(piece),
+        p.frame.par_chunks_mut(piece),
+        p.force.par_chunks(piece),
+        p.torque.par_chunks(piece),
+        k.factor.par_chunks(piece),
+        p.driven.par_chunks(piece),
     )
         .into_par_iter()
         .for_each(|(x, v, w, q, fr, f, t, hk, d)| {
@@ -103,13 +112,14 @@ pub fn half_kick_drift(p: &mut ParticleSet, k: &Kicks) {
 
 /// Second half: kick by half a step with the new forces.
 pub fn half_kick(p: &mut ParticleSet, k: &Kicks) {
+    let piece = piece(p.len());
     (
-        p.velocity.par_chunks_mut(MIN_LEN),
-        p.omega.par_chunks_mut(MIN_LEN),
-        p.force.par_chunks(MIN_LEN),
-        p.torque.par_chunks(MIN_LEN),
-        k.factor.par_chunks(MIN_LEN),
-        p.driven.par_chunks(MIN_LEN),
+        p.velocity.par_chunks_mut(piece),
+        p.omega.par_chunks_mut(piece),
+        p.force.par_chunks(piece),
+        p.torque.par_chunks(piece),
+        k.factor.par_chunks(piece),
+        p.driven.par_chunks(piece),
     )
         .into_par_iter()
         .for_each(|(v, w, f, t, hk, d)| {

@@ -376,9 +376,10 @@ impl DemWorld {
         let (avx2, avx512) = simd_available();
         let avx2 = simd && avx2;
         let by_rank: &[u32] = by_rank;
+        let piece = verlet::piece(by_rank.len());
         rank_frames
-            .par_chunks_mut(MIN_LEN)
-            .zip(by_rank.par_chunks(MIN_LEN))
+            .par_chunks_mut(piece)
+            .zip(by_rank.par_chunks(piece))
             .for_each(|(fs, is)| {
                 for (f, &i) in fs.iter_mut().zip(is) {
                     *f = p.frame[i as usize];
@@ -386,12 +387,16 @@ impl DemWorld {
             });
         let frames: &[Frame] = rank_frames;
         let (chunks, chunk_map): (&[BeamChunk], &[ChunkMap]) = (chunks, chunk_map);
+        // One contiguous run of chunks per thread (the same every step: see `verlet::piece`).
+        let group = chunks
+            .len()
+            .div_ceil(rayon::current_num_threads())
+            .max(GROUP);
         ratios
-            .par_chunks_mut(GROUP)
-            .zip(records.par_chunks_mut(GROUP * LANES))
-            .zip(chunks.par_chunks(GROUP))
-            .zip(chunk_map.par_chunks(GROUP))
-            .with_min_len(MIN_LEN / (GROUP * LANES))
+            .par_chunks_mut(group)
+            .zip(records.par_chunks_mut(group * LANES))
+            .zip(chunks.par_chunks(group))
+            .zip(chunk_map.par_chunks(group))
             .map(|(((r, rec), c), m)| {
                 if avx2 {
                     #[cfg(target_arch = "x86_64")]

@@ -119,14 +119,15 @@ impl DemWorld {
         } = p;
         // One pass per particle: its beams, its pairs, the wall; the wall contacts' dissipative
         // forces are kept, in particle order, for the dissipation account.
+        let piece = verlet::piece(force.len());
         let pieces: Vec<Vec<WallOut>> = force
-            .par_chunks_mut(MIN_LEN)
-            .zip(torque.par_chunks_mut(MIN_LEN))
+            .par_chunks_mut(piece)
+            .zip(torque.par_chunks_mut(piece))
             .enumerate()
             .map(|(c, (fs, ts))| {
                 let mut walls = Vec::new();
                 for (k, (f, t)) in fs.iter_mut().zip(ts.iter_mut()).enumerate() {
-                    let i = c * MIN_LEN + k;
+                    let i = c * piece + k;
                     let s = &beam_sum[rank[i] as usize];
                     let mut sf = Vec3::new(s[0], s[1], s[2]);
                     let mut st = Vec3::new(s[3], s[4], s[5]);
@@ -196,14 +197,15 @@ impl From<ContactForce> for PairOut {
 /// [`BondSet::links`] (the same bytes on any number of threads): `−F_j, T_i` at end `i`,
 /// `F_j, T_j` at end `j`.
 fn sum_beam_records(beam_sum: &mut [[f64; 6]], records: &[[f64; 9]], sums: &Csr<u32>) {
+    let piece = verlet::piece(beam_sum.len());
     beam_sum
-        .par_chunks_mut(MIN_LEN)
+        .par_chunks_mut(piece)
         .enumerate()
         .for_each(|(c, outs)| {
             for (k, out) in outs.iter_mut().enumerate() {
                 let mut sf = Vec3::zeros();
                 let mut st = Vec3::zeros();
-                for &e in sums.row(c * MIN_LEN + k) {
+                for &e in sums.row(c * piece + k) {
                     let o = &records[(e >> 1) as usize];
                     // Without a branch (which end is as good as random): `s + (−1) f` is
                     // `s − f` to the bit, and the torque is picked by offset.
