@@ -110,6 +110,20 @@ impl CellList {
         (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
     }
 
+    /// The slots of `members` in the 27 cells around the cell of `p`, as up to 9 runs (each run
+    /// is 3 cells along x, contiguous in `members`), in the order of [`Self::for_each_near`].
+    pub fn near_runs(&self, p: &Vec3) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
+        let c = self.coords(p);
+        let lo = move |k: usize| c[k].saturating_sub(1);
+        let hi = move |k: usize| (c[k] + 1).min(self.dims[k] - 1);
+        (lo(2)..=hi(2)).flat_map(move |z| {
+            (lo(1)..=hi(1)).map(move |y| {
+                let row = (z * self.dims[1] + y) * self.dims[0];
+                self.start[row + lo(0)] as usize..self.start[row + hi(0) + 1] as usize
+            })
+        })
+    }
+
     /// Calls `f(j)` for every particle in the 27 cells around the cell of `p`, in a fixed order.
     pub fn for_each_near(&self, p: &Vec3, mut f: impl FnMut(usize)) {
         let c = self.coords(p);

@@ -106,19 +106,28 @@ impl NeighborList {
         // particles land in cell 0 and find no partner); at most ~2 cells per particle.
         let cells = CellList::build_around(x, 2.0 * r_max + self.skin, 2 * n + 64);
         let skin = self.skin;
+        // Centres and radii in cell order: the candidates of a particle are then read in runs
+        // of consecutive memory instead of one random access each.
+        let by_cell: Vec<(Vec3, f64, u32)> = cells
+            .members
+            .iter()
+            .map(|&j| (x[j as usize], r[j as usize], j))
+            .collect();
         let per: Vec<Vec<u32>> = (0..n)
             .into_par_iter()
             .with_min_len(256)
             .map(|i| {
                 let mut js = Vec::new();
-                cells.for_each_near(&x[i], |j| {
-                    if j > i {
-                        let cut = r[i] + r[j] + skin;
-                        if (x[j] - x[i]).norm_squared() < cut * cut {
-                            js.push(j as u32);
+                for run in cells.near_runs(&x[i]) {
+                    for &(xj, rj, j) in &by_cell[run] {
+                        if j as usize > i {
+                            let cut = r[i] + rj + skin;
+                            if (xj - x[i]).norm_squared() < cut * cut {
+                                js.push(j);
+                            }
                         }
                     }
-                });
+                }
                 js.sort_unstable();
                 js
             })
