@@ -4,34 +4,12 @@
 
 mod util;
 
-use util::{assert_refused, run_in, stderr};
+use util::{assert_refused, run_in, stderr, SMALL_PHASES};
 
 fn phases(dir: &std::path::Path, out: &str, threads: &str) {
-    let o = run_in(
-        dir,
-        &[
-            "dem",
-            "phases",
-            "--particles",
-            "150",
-            "--v0-min",
-            "3",
-            "--v0-max",
-            "200",
-            "--velocities",
-            "4",
-            "--samples",
-            "2",
-            "--va-tolerance",
-            "0.2",
-            "--seed",
-            "9",
-            "--threads",
-            threads,
-            "--out",
-            out,
-        ],
-    );
+    let mut args: Vec<&str> = SMALL_PHASES.to_vec();
+    args.extend_from_slice(&["--threads", threads, "--out", out]);
+    let o = run_in(dir, &args);
     assert!(o.status.success(), "{}", stderr(&o));
 }
 

@@ -5,7 +5,7 @@
 mod util;
 
 use std::path::Path;
-use util::{assert_refused, run_in, stderr, stdout};
+use util::{assert_refused, ok, run_in, stderr, stdout};
 
 const COLUMNS: &str =
     "v0,sample,impact,m_r,mu,c_over_a,b_over_a,R,S_over_S0,n_fragments,broken_beams,";
@@ -29,11 +29,6 @@ fn sweep(dir: &Path, out: &str, extra: &[&str]) -> std::process::Output {
     ];
     args.extend_from_slice(extra);
     run_in(dir, &args)
-}
-
-fn ok(o: std::process::Output) -> std::process::Output {
-    assert!(o.status.success(), "{}", stderr(&o));
-    o
 }
 
 #[test]

@@ -7,7 +7,7 @@
 mod util;
 
 use std::path::Path;
-use util::{run_in, stderr};
+use util::{ok, run_in, stderr, SMALL_PHASES};
 
 const SWEEP: [&str; 12] = [
     "dem",
@@ -29,11 +29,6 @@ fn sweep(dir: &Path, out: &str, seed: &str, extra: &[&str]) -> std::process::Out
     args.extend_from_slice(&["--seed", seed, "--out", out]);
     args.extend_from_slice(extra);
     run_in(dir, &args)
-}
-
-fn ok(o: std::process::Output) -> std::process::Output {
-    assert!(o.status.success(), "{}", stderr(&o));
-    o
 }
 
 fn refused(o: std::process::Output, needles: &[&str]) -> String {
@@ -162,28 +157,8 @@ fn copy_dir(from: &Path, to: &Path) {
 }
 
 fn phases(dir: &Path, out: &str, extra: &[&str]) -> std::process::Output {
-    let mut args = vec![
-        "dem",
-        "phases",
-        "--particles",
-        "150",
-        "--v0-min",
-        "3",
-        "--v0-max",
-        "200",
-        "--velocities",
-        "4",
-        "--samples",
-        "2",
-        "--va-tolerance",
-        "0.2",
-        "--seed",
-        "9",
-        "--threads",
-        "1",
-        "--out",
-        out,
-    ];
+    let mut args: Vec<&str> = SMALL_PHASES.to_vec();
+    args.extend_from_slice(&["--threads", "1", "--out", out]);
     args.extend_from_slice(extra);
     run_in(dir, &args)
 }

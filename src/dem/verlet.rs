@@ -79,6 +79,13 @@ impl Kicks {
     }
 }
 
+/// One particle's half-kick `v ← v + F (dt/2)/m`, `ω ← ω + T (dt/2)/I` (`hk` from [`Kicks`]).
+#[inline(always)]
+fn kick(v: &mut Vec3, w: &mut Vec3, f: &Vec3, t: &Vec3, [hm, hi]: [f64; 2]) {
+    *v += f * hm;
+    *w += t * hi;
+}
+
 /// First half: kick by half a step, drift a full step, rotate; refreshes the packed frames
 /// (one pass over the particles).
 pub fn half_kick_drift(p: &mut ParticleSet, k: &Kicks) {
@@ -98,10 +105,8 @@ pub fn half_kick_drift(p: &mut ParticleSet, k: &Kicks) {
         .into_par_iter()
         .for_each(|(x, v, w, q, fr, f, t, hk, d)| {
             for i in 0..x.len() {
-                let [hm, hi] = hk[i];
                 if !d[i] {
-                    v[i] += f[i] * hm;
-                    w[i] += t[i] * hi;
+                    kick(&mut v[i], &mut w[i], &f[i], &t[i], hk[i]);
                     q[i] = Quat::new_normalize(exp_rotation(w[i] * dt) * q[i].into_inner());
                 }
                 x[i] += v[i] * dt;
@@ -125,9 +130,7 @@ pub fn half_kick(p: &mut ParticleSet, k: &Kicks) {
         .for_each(|(v, w, f, t, hk, d)| {
             for i in 0..v.len() {
                 if !d[i] {
-                    let [hm, hi] = hk[i];
-                    v[i] += f[i] * hm;
-                    w[i] += t[i] * hi;
+                    kick(&mut v[i], &mut w[i], &f[i], &t[i], hk[i]);
                 }
             }
         });

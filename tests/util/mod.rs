@@ -5,6 +5,33 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+/// A small `dem phases` grid (150 particles, 4 speeds × 2 orientations, seed 9), shared by the
+/// phase-diagram and shard tests; callers add `--threads` and `--out`.
+pub const SMALL_PHASES: [&str; 16] = [
+    "dem",
+    "phases",
+    "--particles",
+    "150",
+    "--v0-min",
+    "3",
+    "--v0-max",
+    "200",
+    "--velocities",
+    "4",
+    "--samples",
+    "2",
+    "--va-tolerance",
+    "0.2",
+    "--seed",
+    "9",
+];
+
+/// `o`, after asserting that the command succeeded (its stderr otherwise).
+pub fn ok(o: Output) -> Output {
+    assert!(o.status.success(), "{}", stderr(&o));
+    o
+}
+
 /// The built `attrition` binary.
 pub fn bin() -> PathBuf {
     PathBuf::from(env!("CARGO_BIN_EXE_attrition"))
