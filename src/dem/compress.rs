@@ -378,8 +378,17 @@ fn elastic_fit(
     (slope(&se), slope(&sl), fit.len())
 }
 
-/// Runs the test on `sample` with the mechanics `dem` (the wall is switched off).
+/// Runs the test on `sample` with the mechanics `dem` (the wall is switched off), on a worker
+/// of the thread pool ([`super::verlet::on_pool`]).
 pub fn compress(
+    sample: &Sample,
+    dem: &DemParams,
+    params: &CompressParams,
+) -> Result<CompressResult, DemError> {
+    super::verlet::on_pool(|| compress_on_pool(sample, dem, params))
+}
+
+fn compress_on_pool(
     sample: &Sample,
     dem: &DemParams,
     params: &CompressParams,

@@ -489,7 +489,7 @@ pub fn impact_with(
     spec: &Specimen,
     ip: &ImpactParams,
     seed: u64,
-    observe: impl FnMut(&DemWorld),
+    observe: impl FnMut(&DemWorld) + Send,
 ) -> Result<ImpactResult, ImpactError> {
     impact_outcome(spec, ip, seed, observe).map(|(r, _)| r)
 }
@@ -498,6 +498,16 @@ pub fn impact_with(
 /// specimen in its order, every beam with its breaking record): what a sequence cuts the next
 /// residue from ([`super::sequence`]).
 pub fn impact_outcome(
+    spec: &Specimen,
+    ip: &ImpactParams,
+    seed: u64,
+    observe: impl FnMut(&DemWorld) + Send,
+) -> Result<(ImpactResult, DemWorld), ImpactError> {
+    super::verlet::on_pool(|| impact_on_pool(spec, ip, seed, observe))
+}
+
+/// [`impact_outcome`] on a worker of the pool.
+fn impact_on_pool(
     spec: &Specimen,
     ip: &ImpactParams,
     seed: u64,

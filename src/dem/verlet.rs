@@ -29,6 +29,17 @@ pub fn piece(n: usize) -> usize {
     n.div_ceil(rayon::current_num_threads()).max(MIN_LEN)
 }
 
+/// Runs `f` on a worker of the thread pool it is called from (the global pool, called from
+/// outside any) and returns its result; on a worker already, a plain call. A parallel loop
+/// started from a thread outside the pool hands its pieces to the workers and sleeps until
+/// they are done: ≈ 14 µs per loop on two threads here, against < 1 µs from a worker, and a
+/// step runs about ten such loops (validation/perf/RESULTS.md §6c). So every stepping loop
+/// (an impact, a compression test, [`super::world::DemWorld::run`], a packing's relaxation)
+/// enters the pool once, here. The pieces, hence the results, are the same either way.
+pub fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    rayon::scope(|_| f())
+}
+
 /// `|φ|²` below which [`exp_rotation`] uses its series (`|φ| < 0.02`).
 const EXP_SERIES_LIMIT: f64 = 4e-4;
 

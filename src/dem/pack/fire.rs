@@ -217,10 +217,10 @@ fn reductions(f: &[Vec3], v: &[Vec3]) -> [f64; 4] {
 
 /// Minimises the overlap energy of spheres `radii` at `x` in the box, in place.
 ///
-/// Runs on a rayon worker (one `join` from outside the pool), so the many small parallel loops
+/// Runs on a rayon worker ([`crate::dem::verlet::on_pool`]), so the many small parallel loops
 /// of a step do not each pay the cost of entering the pool.
 pub fn relax(x: &mut [Vec3], radii: &[f64], box_sides: [f64; 3], p: &FireParams) -> FireInfo {
-    rayon::join(|| relax_in_pool(x, radii, box_sides, p), || ()).0
+    crate::dem::verlet::on_pool(|| relax_in_pool(x, radii, box_sides, p))
 }
 
 fn relax_in_pool(x: &mut [Vec3], radii: &[f64], box_sides: [f64; 3], p: &FireParams) -> FireInfo {

@@ -473,9 +473,11 @@ impl DemWorld {
     /// Runs `n` steps; returns the number of beams broken meanwhile.
     pub fn run(&mut self, n: u64) -> usize {
         let before = self.bonds.broken_count();
-        for _ in 0..n {
-            self.step();
-        }
+        verlet::on_pool(|| {
+            for _ in 0..n {
+                self.step();
+            }
+        });
         self.bonds.broken_count() - before
     }
 
