@@ -484,7 +484,9 @@ fn contact_energy_of(w: &DemWorld, b: usize) -> f64 {
 }
 
 /// Runs one impact of the specimen at `ip.v0` with the orientation drawn from `seed`
-/// (ChaCha8). `observe(world)` is called after set-up and after every step (for VTK frames).
+/// (ChaCha8). `observe(world)` is called after set-up and after every step (for VTK frames),
+/// on the worker of the thread pool that runs the impact ([`super::verlet::on_pool`]), hence
+/// `Send`.
 pub fn impact_with(
     spec: &Specimen,
     ip: &ImpactParams,
