@@ -100,7 +100,6 @@ impl DemWorld {
         let tc = Instant::now();
         let wall = params.wall.enabled;
         // Beam sums in rank order: the records a particle reads are near each other.
-        // Beam sums in rank order: the records a particle reads are near each other.
         let records: &[[f64; 9]] = records;
         sum_beam_records(beam_sum, records, sums);
         let beam_sum: &[[f64; 6]] = beam_sum;
