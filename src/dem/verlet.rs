@@ -156,6 +156,24 @@ pub fn max_drift(p: &ParticleSet, dt: f64) -> f64 {
 mod tests {
     use super::*;
 
+    /// `on_pool` moves a call from outside the pool onto a worker, and from a worker it stays
+    /// where it is (nested calls do not hop threads).
+    #[test]
+    fn on_pool_runs_on_a_worker() {
+        assert!(
+            rayon::current_thread_index().is_none(),
+            "a test thread is not a worker"
+        );
+        let outer = on_pool(rayon::current_thread_index);
+        assert!(outer.is_some());
+        let (a, b) = on_pool(|| {
+            let a = rayon::current_thread_index();
+            (a, on_pool(rayon::current_thread_index))
+        });
+        assert!(a.is_some());
+        assert_eq!(a, b);
+    }
+
     /// The series equals libm's exponential to round-off below its limit and the rotation
     /// stays unit: 1e6 steps of 1e-3 rad keep `|q|` within 1e-15 of 1 and compose to the
     /// exact total rotation (1000 rad about a fixed axis) to the accumulated round-off of
