@@ -111,7 +111,7 @@ impl CellList {
     }
 
     /// The slots of `members` in the 27 cells around the cell of `p`, as up to 9 runs (each run
-    /// is 3 cells along x, contiguous in `members`), in the order of [`Self::for_each_near`].
+    /// is up to 3 cells along x, contiguous in `members`), z-major, then y, then x.
     pub fn near_runs(&self, p: &Vec3) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
         let c = self.coords(p);
         let lo = move |k: usize| c[k].saturating_sub(1);
@@ -126,18 +126,9 @@ impl CellList {
 
     /// Calls `f(j)` for every particle in the 27 cells around the cell of `p`, in a fixed order.
     pub fn for_each_near(&self, p: &Vec3, mut f: impl FnMut(usize)) {
-        let c = self.coords(p);
-        let lo = |k: usize| c[k].saturating_sub(1);
-        let hi = |k: usize| (c[k] + 1).min(self.dims[k] - 1);
-        for z in lo(2)..=hi(2) {
-            for y in lo(1)..=hi(1) {
-                for x in lo(0)..=hi(0) {
-                    let cell = (z * self.dims[1] + y) * self.dims[0] + x;
-                    let (a, b) = (self.start[cell] as usize, self.start[cell + 1] as usize);
-                    for &j in &self.members[a..b] {
-                        f(j as usize);
-                    }
-                }
+        for run in self.near_runs(p) {
+            for &j in &self.members[run] {
+                f(j as usize);
             }
         }
     }
