@@ -94,8 +94,9 @@ fn variant(text: &str) -> DemParams {
 /// `dem_impact_balance` (below 4e-3 of the initial energy at a quarter of the critical step
 /// with breaking, and below 4e-3/2.2 at half that step). Measured on this scene (seed 3),
 /// `dt = 0.25 / 0.125 dt_crit`, 40 m/s: viscous (the default) 1.27e-3 / 3.7e-4, spring
-/// 1.33e-3 / 3.5e-4, rate 1.19e-3 / 4.2e-4, wall modulus 2.06e-3 / 5.3e-4; 80 m/s: never
-/// 2.1e-5 / 5.1e-7, offset 6.0e-5 / 3.5e-5.
+/// 1.33e-3 / 3.5e-4, rate 1.19e-3 / 4.2e-4, wall modulus 2.06e-3 / 5.3e-4, bonded Hertz
+/// 1.44e-3 / 4.3e-4; 80 m/s: never 2.1e-5 / 5.1e-7, offset 6.0e-5 / 3.5e-5, threshold (f = 3)
+/// 1.94e-3 / 9.9e-4.
 #[test]
 fn energy_balance_closes_with_every_variant() {
     // The break rules that spare compressed beams break nothing at 40 m/s on this scene
@@ -106,6 +107,8 @@ fn energy_balance_closes_with_every_variant() {
         ("[wall]\nhertz_modulus = \"wall\"", 40.0),
         ("[beam]\ncompressed_bending = \"never\"", 80.0),
         ("[beam]\ncompressed_bending = \"offset\"", 80.0),
+        ("[beam]\ncompressed_bending = \"threshold\"", 80.0),
+        ("[contact]\nbonded_hertz = true", 40.0),
     ] {
         let mut errs = Vec::new();
         for fraction in [0.25, 0.125] {
@@ -162,9 +165,18 @@ fn energy_balance_closes_with_every_variant() {
 fn variant_fields_are_parsed_recorded_and_refused() {
     let p = variant(
         "[beam]\ncompressed_bending = \"offset\"\n[contact]\ntangential = \"spring\"\n\
-         damping = \"rate\"\ntangential_stiffness_ratio = 0.4\n[wall]\nhertz_modulus = \"wall\"\n\
+         damping = \"rate\"\ntangential_stiffness_ratio = 0.4\nbonded_hertz = true\n[wall]\nhertz_modulus = \"wall\"\n\
          [sequence]\nresidue = \"healed\"",
     );
+    let q =
+        variant("[beam]\ncompressed_bending = \"threshold\"\ncompressed_threshold_factor = 2.5");
+    let text_q = toml::to_string(&q).unwrap();
+    for field in [
+        "compressed_bending = \"threshold\"",
+        "compressed_threshold_factor = 2.5",
+    ] {
+        assert!(text_q.contains(field), "{field} not recorded in\n{text_q}");
+    }
     let text = toml::to_string(&p).unwrap();
     for field in [
         "compressed_bending = \"offset\"",
@@ -173,6 +185,7 @@ fn variant_fields_are_parsed_recorded_and_refused() {
         "tangential_stiffness_ratio = 0.4",
         "hertz_modulus = \"wall\"",
         "residue = \"healed\"",
+        "bonded_hertz = true",
     ] {
         assert!(text.contains(field), "{field} not recorded in\n{text}");
     }
@@ -192,6 +205,11 @@ fn variant_fields_are_parsed_recorded_and_refused() {
         "compressed_bending",
     );
     bad("[sequence]\nresidue = \"new\"", "residue");
+    bad(
+        "[beam]\ncompressed_bending = \"threshold\"\ncompressed_threshold_factor = 0.5",
+        "beam.compressed_threshold_factor",
+    );
+    bad("[contact]\nbonded_hertz = 2", "bonded_hertz");
     bad(
         "[beam]\ncompression_breaks = true\ncompressed_bending = \"never\"",
         "beam.compressed_bending",

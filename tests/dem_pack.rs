@@ -119,3 +119,55 @@ fn small_and_odd_boxes_pack() {
         }
     }
 }
+
+/// `extra_beam_reach` (issue 22's denser network): every pair within `λ (r_i + r_j)` gets a
+/// beam, on top of the Delaunay beams, which all stay; the list stays sorted and valid; 1.63
+/// gives the paper's 8.75 beams per particle within 3 % (measured at N = 2,000, seed 1:
+/// 8.53 at 1.62, 8.88 at 1.64; N = 600 here has more surface, hence fewer). Out of range is
+/// refused by name.
+#[test]
+fn extra_beams_bond_every_pair_within_the_reach() {
+    let base = params(600, 2);
+    let (s0, r0) = pack_sample(&base).unwrap();
+    let dense = PackParams {
+        extra_beam_reach: 1.63,
+        ..base.clone()
+    };
+    let (s1, r1) = pack_sample(&dense).unwrap();
+    s1.validate().unwrap();
+    assert_eq!(s0.positions, s1.positions);
+    assert!(s0.beams.iter().all(|b| s1.beams.binary_search(b).is_ok()));
+    assert_eq!(r1.beams.extra_beams, s1.beams.len() - s0.beams.len());
+    assert_eq!(r0.beams.extra_beams, 0);
+    let lambda = |i: usize, j: usize| {
+        (Vec3::from(s1.positions[i]) - Vec3::from(s1.positions[j])).norm()
+            / (s1.radii[i] + s1.radii[j])
+    };
+    // Every pair within the reach is bonded (brute force over all pairs).
+    for i in 0..s1.len() {
+        for j in i + 1..s1.len() {
+            if lambda(i, j) <= 1.63 {
+                assert!(
+                    s1.beams.binary_search(&[i as u32, j as u32]).is_ok(),
+                    "pair ({i}, {j}) at {} (r_i + r_j) has no beam",
+                    lambda(i, j)
+                );
+            }
+        }
+    }
+    let per = r1.beams.beams_per_particle;
+    assert!(
+        per > r0.beams.beams_per_particle + 1.0 && per < 9.0,
+        "{per}"
+    );
+    for bad in [0.5, 2.5, f64::NAN] {
+        let e = PackParams {
+            extra_beam_reach: bad,
+            ..base.clone()
+        }
+        .validate()
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("--extra-beam-reach"), "{e}");
+    }
+}

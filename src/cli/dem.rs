@@ -97,6 +97,10 @@ pub struct PackArgs {
     /// Delaunay edges longer than this times (r_i + r_j) get no beam (slivers along the surface); >= 1.
     #[arg(long, default_value_t = PackParams::default().beam_cutoff, allow_hyphen_values = true)]
     pub beam_cutoff: f64,
+    /// Also bond every non-Delaunay pair whose centres lie within this times (r_i + r_j): a
+    /// denser beam network (0 = none, the default; else 1 to --beam-cutoff).
+    #[arg(long, default_value_t = PackParams::default().extra_beam_reach, allow_hyphen_values = true)]
+    pub extra_beam_reach: f64,
     /// Exponent of the overlap energy in the final relaxation (2 = harmonic, up to 6); larger
     /// evens the overlaps out.
     #[arg(long, default_value_t = PackParams::default().overlap_exponent, allow_hyphen_values = true)]
@@ -164,6 +168,7 @@ impl PackArgs {
             spread: self.spread,
             density: self.density,
             beam_cutoff: self.beam_cutoff,
+            extra_beam_reach: self.extra_beam_reach,
             overlap_exponent: self.overlap_exponent,
         };
         p.validate()?;

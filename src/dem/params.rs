@@ -240,8 +240,15 @@ pub struct BeamParams {
     ///   continuous at `ε = 0`, and pure stretching and pure bending break at `ε_th`, `Θ_th`).
     ///   A beam shortened by `|ε|` breaks at `Θ ≥ Θ_th (1 + |ε|/ε_th)`.
     ///
-    /// `never` and `offset` need `compression_breaks = false`.
+    /// * `threshold`: a compressed beam breaks by bending at its own, larger threshold,
+    ///   `ρ = Θ / (f Θ_th)` while `ε < 0`, `f` = `compressed_threshold_factor` (a separate
+    ///   compressive threshold, as rock is several times stronger in compression).
+    ///
+    /// `never`, `offset` and `threshold` need `compression_breaks = false`.
     pub compressed_bending: CompressedBending,
+    /// `f`, the factor on `Θ_th` for a compressed beam under `compressed_bending =
+    /// "threshold"` (dimensionless; unused by the other rules). Default 3. Range: ≥ 1.
+    pub compressed_threshold_factor: f64,
 }
 
 /// How a compressed beam can break by bending ([`BeamParams::compressed_bending`]).
@@ -255,6 +262,8 @@ pub enum CompressedBending {
     Never,
     /// Axial compression offsets bending: `max(0, Θ/Θ_th + ε/ε_th)` while `ε < 0`.
     Offset,
+    /// A compressed beam breaks by bending at `f Θ_th`.
+    Threshold,
 }
 
 impl CompressedBending {
@@ -264,6 +273,7 @@ impl CompressedBending {
             Self::Breaks => "breaks",
             Self::Never => "never",
             Self::Offset => "offset",
+            Self::Threshold => "threshold",
         }
     }
 }
@@ -279,6 +289,7 @@ impl Default for BeamParams {
             damping_ratio: 0.0,
             compression_breaks: false,
             compressed_bending: CompressedBending::Breaks,
+            compressed_threshold_factor: 3.0,
         }
     }
 }
@@ -334,6 +345,13 @@ pub struct ContactParams {
     /// Absent (default): Mindlin's ratio for like spheres, `2(1 − ν^p)/(2 − ν^p)` (0.857 for
     /// ν^p = 0.25; Johnson §7.2). Range: > 0.
     pub tangential_stiffness_ratio: Option<f64>,
+    /// Whether the contact law also acts between two spheres still joined by an intact beam
+    /// when they overlap (`r_i + r_j`, or the rest length if shorter, as for a formerly
+    /// bonded pair): `false` (default) leaves a bonded pair to its beam alone (Carmona et al.,
+    /// Phys. Rev. E 77, 051302 (2008): beams between bonded neighbours, Hertz between the
+    /// others); `true` adds the Hertz repulsion (with its damping and tangential law) on top
+    /// of the beam, so a compressed beam is helped by the spheres' own elasticity.
+    pub bonded_hertz: bool,
 }
 
 /// The tangential law of the contacts (`[contact] tangential`).
@@ -377,6 +395,7 @@ impl Default for ContactParams {
             damping: ContactDamping::Ratio,
             tangential: Default::default(),
             tangential_stiffness_ratio: None,
+            bonded_hertz: false,
         }
     }
 }
@@ -473,6 +492,26 @@ fn find_string(t: &toml::Table, value: &str, prefix: &str) -> Option<String> {
     })
 }
 
+/// The first key of `over` whose value has another TOML type than the same key of `base`
+/// (an integer where a float is expected is fine), as a dotted path with the bad value.
+fn find_type_mismatch(
+    base: &toml::Table,
+    over: &toml::Table,
+    prefix: &str,
+) -> Option<(String, String)> {
+    over.iter().find_map(|(k, v)| {
+        let b = base.get(k)?;
+        match (b, v) {
+            (toml::Value::Table(bt), toml::Value::Table(ot)) => {
+                find_type_mismatch(bt, ot, &format!("{prefix}{k}."))
+            }
+            (toml::Value::Float(_), toml::Value::Integer(_)) => None,
+            (b, v) if b.type_str() != v.type_str() => Some((format!("{prefix}{k}"), v.to_string())),
+            _ => None,
+        }
+    })
+}
+
 /// Overwrites in `base` every key that `over` names, descending into tables.
 fn merge(base: &mut toml::Table, over: toml::Table) {
     for (k, v) in over {
@@ -536,9 +575,15 @@ impl DemParams {
         let mut table =
             toml::Table::try_from(base.params()).map_err(|e| file_error(&e.to_string()))?;
         let named = over.clone();
+        let base_table = table.clone();
         merge(&mut table, over);
         let p: Self = table.try_into().map_err(|e| {
             let m = e.message();
+            if m.starts_with("invalid type") {
+                if let Some((field, value)) = find_type_mismatch(&base_table, &named, "") {
+                    return InputError::new(field, value, m.replace('\n', " "));
+                }
+            }
             // serde names the bad value of an enum but not its field: find it in the file.
             let bad = m
                 .strip_prefix("unknown variant `")
@@ -572,7 +617,14 @@ impl DemParams {
                 b.compressed_bending.name(),
                 "must be \"breaks\" when beam.compression_breaks = true (the signed axial term \
                  already breaks a compressed beam); set compression_breaks = false to use \
-                 \"never\" or \"offset\"",
+                 \"never\", \"offset\" or \"threshold\"",
+            ));
+        }
+        if !(b.compressed_threshold_factor.is_finite() && b.compressed_threshold_factor >= 1.0) {
+            return Err(InputError::new(
+                "beam.compressed_threshold_factor",
+                b.compressed_threshold_factor,
+                "must be a finite factor >= 1 on the bending threshold of a compressed beam",
             ));
         }
         let c = &self.contact;

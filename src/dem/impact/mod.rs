@@ -478,6 +478,10 @@ pub fn impact_world(
 /// Contact energy of the formerly bonded pair of beam `b` in the world's current state, overlap
 /// from `min(r_i + r_j, l0)` (0 if the spheres do not overlap) \[J\].
 fn contact_energy_of(w: &DemWorld, b: usize) -> f64 {
+    if w.params.contact.bonded_hertz {
+        // The pair's contact acted (and was counted) while the beam held: no new source.
+        return 0.0;
+    }
     let p = &w.particles;
     let [i, j] = w.bonds.pairs[b];
     let (i, j) = (i as usize, j as usize);

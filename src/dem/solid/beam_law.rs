@@ -52,6 +52,9 @@ pub struct BeamMaterial {
     /// How a compressed beam breaks by bending
     /// ([`crate::dem::params::BeamParams::compressed_bending`]).
     pub compressed_bending: CompressedBending,
+    /// `1/(f Θ_th)`, the bending threshold of a compressed beam under
+    /// [`CompressedBending::Threshold`] \[1/rad\].
+    pub inv_compressed_bending_threshold: f64,
 }
 
 impl BeamMaterial {
@@ -93,6 +96,14 @@ impl BeamMaterial {
                     e * e + theta * self.inv_bending_threshold
                 }
             }
+            CompressedBending::Threshold => {
+                if dl < 0.0 {
+                    theta * self.inv_compressed_bending_threshold
+                } else {
+                    let e = dl * inv_l0_strain;
+                    e * e + theta * self.inv_bending_threshold
+                }
+            }
         }
     }
 
@@ -106,6 +117,8 @@ impl BeamMaterial {
             damping_ratio: p.damping_ratio,
             compression_breaks: p.compression_breaks,
             compressed_bending: p.compressed_bending,
+            inv_compressed_bending_threshold: 1.0
+                / (p.compressed_threshold_factor * p.bending_threshold()),
         }
     }
 
@@ -569,7 +582,10 @@ mod tests {
         assert_eq!(ratio(C::Offset, -0.0375, 1.5), 0.0);
         // A beam shortened by |ε| breaks at Θ_th (1 + |ε|/ε_th) under `offset`.
         assert!(close(ratio(C::Offset, -0.02, 2.0), 1.0));
-        for rule in [C::Breaks, C::Never, C::Offset] {
+        // `threshold`: a compressed beam breaks at f Θ_th (f = 3 by default), whatever |ε|.
+        assert!(close(ratio(C::Threshold, -0.0375, 2.0), 2.0 / 3.0));
+        assert!(close(ratio(C::Threshold, -0.001, 3.0), 1.0));
+        for rule in [C::Breaks, C::Never, C::Offset, C::Threshold] {
             assert!(close(ratio(rule, 0.01, 0.5), 0.75), "{rule:?}");
             assert!(close(ratio(rule, 0.0, 1.0), 1.0), "{rule:?}");
         }

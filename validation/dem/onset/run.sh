@@ -6,6 +6,10 @@
 #
 #   validation/dem/onset/run.sh VARIANT          # VARIANT: a file validation/dem/variants/VARIANT.toml
 #
+# A variant of the beam network is a property of the sample, not of the parameter file: a
+# file validation/dem/variants/VARIANT.pack holds extra `dem pack` flags (e.g.
+# `--beam-cutoff 1.5`), and its samples are packed into samples/VARIANT/nN.
+#
 # Outputs under validation/dem/onset/VARIANT/ (phases/nN, sequences/, onset_summary.json).
 # Resumable: every phase and sweep run resumes from its task files; rerun the same command.
 # Environment: BIN (default target/release/attrition), THREADS (2), SIZES, SKIP_SEQ=1.
@@ -18,15 +22,20 @@ sizes=${SIZES:-"300 1000 2000"}
 params=validation/dem/variants/$v.toml
 out=validation/dem/onset/$v
 samples=validation/dem/onset/samples
+pack_flags=""
+if [ -f "validation/dem/variants/$v.pack" ]; then
+  pack_flags=$(grep -v '^#' "validation/dem/variants/$v.pack" | tr '\n' ' ')
+  samples=$samples/$v
+fi
 mkdir -p "$out/phases" "$samples"
 for n in $sizes; do
-  [ -f "$samples/n$n/sample.json" ] || "$bin" dem pack --particles "$n" --seed 1 --out "$samples/n$n" > /dev/null
+  [ -f "$samples/n$n/sample.json" ] || "$bin" dem pack --particles "$n" --seed 1 $pack_flags --out "$samples/n$n" > /dev/null
   "$bin" dem phases --sample "$samples/n$n/sample.json" --params "$params" \
     --v0-min 2 --v0-max 400 --velocities 10 --samples 8 --va-tolerance 0.03 --seed 1 \
     --threads "$threads" --out "$out/phases/n$n" > "$out/phases/n$n.log" 2>&1
 done
 if [ -z "${SKIP_SEQ:-}" ]; then
-  [ -f "$samples/n2000/sample.json" ] || "$bin" dem pack --particles 2000 --seed 1 --out "$samples/n2000" > /dev/null
+  [ -f "$samples/n2000/sample.json" ] || "$bin" dem pack --particles 2000 --seed 1 $pack_flags --out "$samples/n2000" > /dev/null
   "$bin" dem sweep --sample "$samples/n2000/sample.json" --params "$params" \
     --v0 22.4,29,37.4 --samples 4 --impacts 200 --seed 1 --threads "$threads" \
     --out "$out/sequences" > "$out/sequences.log" 2>&1

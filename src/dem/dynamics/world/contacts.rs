@@ -36,8 +36,9 @@ impl DemWorld {
         let nl = &self.neighbors;
         let bonds = &self.bonds;
         self.active.clear();
+        let bonded_hertz = self.params.contact.bonded_hertz;
         for (k, &b) in nl.bond.iter().enumerate() {
-            if b == NO_BOND || bonds.broken[b as usize] {
+            if b == NO_BOND || bonded_hertz || bonds.broken[b as usize] {
                 self.active.push(k as u32);
             }
         }
@@ -106,6 +107,7 @@ impl DemWorld {
         } = self;
         let advance = *advance;
         let springs = *springs;
+        let bonded_hertz = params.contact.bonded_hertz;
         let p_ro: &ParticleSet = p;
         let bonds_ro: &BondSet = bonds;
         let law = *contact;
@@ -121,15 +123,17 @@ impl DemWorld {
                     let k = k as usize;
                     let [i, j] = nl.pairs[k];
                     let (i, j) = (i as usize, j as usize);
-                    let c = Self::reach(bonds_ro, p_ro, i, j, nl.bond[k]).and_then(|reach| {
-                        law.sphere_sphere(
-                            &Self::body(p_ro, i),
-                            &Self::body(p_ro, j),
-                            reach,
-                            xi,
-                            advance,
-                        )
-                    });
+                    let c = Self::reach(bonds_ro, p_ro, i, j, nl.bond[k], bonded_hertz).and_then(
+                        |reach| {
+                            law.sphere_sphere(
+                                &Self::body(p_ro, i),
+                                &Self::body(p_ro, j),
+                                reach,
+                                xi,
+                                advance,
+                            )
+                        },
+                    );
                     *out = c.map(PairOut::from).unwrap_or_default();
                     n += usize::from(c.is_some());
                 }

@@ -64,7 +64,14 @@ impl DemWorld {
         let mut contact = 0.0;
         for (k, &[i, j]) in self.neighbors.pairs.iter().enumerate() {
             let (i, j) = (i as usize, j as usize);
-            if let Some(reach) = Self::reach(&self.bonds, p, i, j, self.neighbors.bond[k]) {
+            if let Some(reach) = Self::reach(
+                &self.bonds,
+                p,
+                i,
+                j,
+                self.neighbors.bond[k],
+                self.params.contact.bonded_hertz,
+            ) {
                 let d = (p.position[j] - p.position[i]).norm();
                 if d < reach {
                     let r_star = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);

@@ -552,14 +552,21 @@ impl DemWorld {
         }
     }
 
-    /// Reach `r_i + r_j`, or `min(r_i + r_j, l0)` for a formerly bonded pair; `None` while an
-    /// intact beam joins the pair.
+    /// Reach `r_i + r_j`, or `min(r_i + r_j, l0)` for a (formerly) bonded pair; `None` while an
+    /// intact beam joins the pair, unless `bonded_hertz` ([`crate::dem::params::ContactParams::bonded_hertz`]).
     #[inline(always)]
-    fn reach(bonds: &BondSet, p: &ParticleSet, i: usize, j: usize, bond: u32) -> Option<f64> {
+    fn reach(
+        bonds: &BondSet,
+        p: &ParticleSet,
+        i: usize,
+        j: usize,
+        bond: u32,
+        bonded_hertz: bool,
+    ) -> Option<f64> {
         let rs = p.radius[i] + p.radius[j];
         if bond == NO_BOND {
             Some(rs)
-        } else if bonds.broken[bond as usize] {
+        } else if bonded_hertz || bonds.broken[bond as usize] {
             Some(rs.min(bonds.rest_length[bond as usize]))
         } else {
             None

@@ -45,6 +45,8 @@ pub struct BeamStats {
     pub length_ratio_mean: f64,
     /// Largest `l / (r_i + r_j)` of a beam.
     pub length_ratio_max: f64,
+    /// Beams added between pairs that are not Delaunay edges ([`add_near_pairs`]).
+    pub extra_beams: usize,
 }
 
 /// Beams of `del` over `points` with `radii` (same order), dropping edges longer than
@@ -108,6 +110,73 @@ pub fn select_beams(
             sum_ratio / beams.len() as f64
         },
         length_ratio_max: max_ratio,
+        extra_beams: 0,
     };
     (beams, stats)
+}
+
+/// Adds a beam between every pair `i < j` that has none yet and whose centres lie within
+/// `reach · (r_i + r_j)` (second neighbours of the Delaunay graph: a denser beam network,
+/// issue 22), keeping `beams` sorted, and updates `stats` (counts, lengths, the interior
+/// statistic). `box_sides` bounds the centres (for the cell list).
+pub fn add_near_pairs(
+    beams: Vec<[u32; 2]>,
+    stats: &mut BeamStats,
+    points: &[Vec3],
+    radii: &[f64],
+    box_sides: [f64; 3],
+    reach: f64,
+    interior: &[bool],
+) -> Vec<[u32; 2]> {
+    let n = points.len();
+    let rmax = radii.iter().cloned().fold(0.0, f64::max);
+    let near =
+        super::cells::NeighbourList::build(points, radii, box_sides, (reach - 1.0) * 2.0 * rmax);
+    let mut all = beams;
+    let had: std::collections::HashSet<[u32; 2]> = all.iter().copied().collect();
+    let mut added = 0;
+    for i in 0..n {
+        for &j in near.row(i) {
+            let (a, b) = (i as u32, j);
+            if a < b && !had.contains(&[a, b]) {
+                let ratio =
+                    (points[i] - points[j as usize]).norm() / (radii[i] + radii[j as usize]);
+                if ratio <= reach {
+                    all.push([a, b]);
+                    added += 1;
+                }
+            }
+        }
+    }
+    all.sort_unstable();
+    let mut degree = vec![0u32; n];
+    let (mut sum_ratio, mut max_ratio) = (0.0, 0.0f64);
+    for &[i, j] in &all {
+        let (i, j) = (i as usize, j as usize);
+        let ratio = (points[i] - points[j]).norm() / (radii[i] + radii[j]);
+        sum_ratio += ratio;
+        max_ratio = max_ratio.max(ratio);
+        degree[i] += 1;
+        degree[j] += 1;
+    }
+    let (mut deg_in, mut n_in) = (0u64, 0usize);
+    for i in 0..n {
+        if interior[i] {
+            deg_in += degree[i] as u64;
+            n_in += 1;
+        }
+    }
+    stats.extra_beams = added;
+    stats.beams = all.len();
+    stats.beams_per_particle = all.len() as f64 / n as f64;
+    stats.interior_beams_per_particle = if n_in > 0 {
+        0.5 * deg_in as f64 / n_in as f64
+    } else {
+        0.0
+    };
+    if !all.is_empty() {
+        stats.length_ratio_mean = sum_ratio / all.len() as f64;
+    }
+    stats.length_ratio_max = max_ratio;
+    all
 }

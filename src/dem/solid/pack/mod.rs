@@ -71,6 +71,11 @@ pub struct PackParams {
     /// Delaunay edges longer than `beam_cutoff · (r_i + r_j)` are not bonded (slivers along the surface),
     /// `≥ 1`. Default 2 (as the peers, reference/peers.md).
     pub beam_cutoff: f64,
+    /// Also bond every pair that is not a Delaunay edge but whose centres lie within
+    /// `extra_beam_reach · (r_i + r_j)`: a denser beam network (the paper has 8.75 beams per
+    /// particle, the Delaunay graph of our packings ≈ 6.9 at most). Default 0: none (the
+    /// Delaunay beams only); else `1 ≤ extra_beam_reach ≤ beam_cutoff`.
+    pub extra_beam_reach: f64,
     /// Exponent `α` of the overlap energy of the refinement stage, `2 ≤ α ≤ 6`
     /// (see [`fire`]); 2 keeps the harmonic quench. Default 4: it halves the largest overlap
     /// for a slightly larger mean overlap (validation/dem/sample/RESULTS.md).
@@ -88,6 +93,7 @@ impl Default for PackParams {
             spread: 0.05,
             density: 3000.0,
             beam_cutoff: 2.0,
+            extra_beam_reach: 0.0,
             overlap_exponent: 4.0,
         }
     }
@@ -143,6 +149,17 @@ impl PackParams {
                 "--beam-cutoff",
                 self.beam_cutoff,
                 "must be a finite number >= 1 (in units of r_i + r_j)",
+            ));
+        }
+        let x = self.extra_beam_reach;
+        if !(x == 0.0 || (x.is_finite() && x >= 1.0 && x <= self.beam_cutoff)) {
+            return Err(InputError::new(
+                "--extra-beam-reach",
+                x,
+                format!(
+                    "must be 0 (Delaunay beams only) or lie in [1, --beam-cutoff = {}] (in units of r_i + r_j)",
+                    self.beam_cutoff
+                ),
             ));
         }
         let e = self.overlap_exponent;
@@ -335,8 +352,19 @@ pub fn pack_sample(params: &PackParams) -> Result<(Sample, SampleReport), PackEr
         .into_iter()
         .map(|o| !o)
         .collect::<Vec<_>>();
-    let (beam_list, stats) =
+    let (mut beam_list, mut stats) =
         beams::select_beams(&del, &pts, &packing.radii, params.beam_cutoff, &interior);
+    if params.extra_beam_reach > 0.0 {
+        beam_list = beams::add_near_pairs(
+            beam_list,
+            &mut stats,
+            &pts,
+            &packing.radii,
+            packing.box_sides,
+            params.extra_beam_reach,
+            &interior,
+        );
+    }
     let delaunay_seconds = t1.elapsed().as_secs_f64();
     let outer = outer_layer(&pts, Vec3::zeros(), hi, params.mean_diameter);
     let sample = Sample {
