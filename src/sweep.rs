@@ -379,7 +379,38 @@ pub fn check_shard_params<P: Serialize>(dir: &Path, params: &P) -> Result<(), St
     ))
 }
 
-/// The dotted keys where `old` and `new` differ, as `key: was A, now B`.
+/// Fields added to the parameter records after records existed, with the value every older
+/// record implies (the default when the field was added: older runs all ran that way).
+/// A record that lacks one of these keys (matched as the end of the dotted key) matches a
+/// new record that holds exactly this value, so a study written before the field existed
+/// still resumes and merges when nothing physical changed, and is refused when it did.
+pub const IMPLIED_BY_OLDER_RECORDS: &[(&str, &str)] = &[
+    ("beam.compressed_bending", "\"breaks\""),
+    ("beam.compressed_threshold_factor", "3.0"),
+    ("contact.tangential", "\"viscous\""),
+    ("contact.damping", "\"ratio\""),
+    ("contact.bonded_hertz", "false"),
+    ("wall.hertz_modulus", "\"combined\""),
+    ("sequence.residue", "\"damaged\""),
+    ("extra_beam_reach", "0.0"),
+];
+
+/// Whether an older record that lacks `key` implies the value `new`
+/// ([`IMPLIED_BY_OLDER_RECORDS`]; a table is implied when every leaf of it is).
+fn implied_by_older(key: &str, new: &toml::Value) -> bool {
+    if let toml::Value::Table(t) = new {
+        return t
+            .iter()
+            .all(|(k, v)| implied_by_older(&format!("{key}.{k}"), v));
+    }
+    IMPLIED_BY_OLDER_RECORDS.iter().any(|(path, value)| {
+        (key == *path || key.ends_with(&format!(".{path}"))) && new.to_string() == *value
+    })
+}
+
+/// The dotted keys where `old` and `new` differ, as `key: was A, now B` (a key absent from
+/// `old` is no difference when older records imply its new value:
+/// [`IMPLIED_BY_OLDER_RECORDS`]).
 pub fn param_diff(old: &toml::Value, new: &toml::Value) -> Vec<String> {
     let mut out = Vec::new();
     diff_into("", old, new, &mut out);
@@ -404,6 +435,7 @@ fn diff_into(key: &str, old: &toml::Value, new: &toml::Value, out: &mut Vec<Stri
                 match (a.get(k), b.get(k)) {
                     (Some(x), Some(y)) => diff_into(&join(k), x, y, out),
                     (Some(x), None) => out.push(format!("{}: was {x}, now absent", join(k))),
+                    (None, Some(y)) if implied_by_older(&join(k), y) => {}
                     (None, Some(y)) => out.push(format!("{}: was absent, now {y}", join(k))),
                     (None, None) => {}
                 }
@@ -495,6 +527,35 @@ mod tests {
         assert!(e.to_string().contains("30 and 30.0000001"), "{e}");
         assert!(check_distinct_speeds("--v0", &[30.0, 30.0001]).is_ok());
     }
+
+    /// A record written before a field existed matches a new record holding the value older
+    /// runs implied, and differs from one holding another value; whole tables too.
+    #[test]
+    fn fields_added_later_match_the_value_older_records_imply() {
+        let old: toml::Value = toml::from_str("[dem.beam]\nmodulus = 1.0\n").unwrap();
+        let new = |rule: &str, residue: &str| -> toml::Value {
+            toml::from_str(&format!(
+                "[dem.beam]\nmodulus = 1.0\ncompressed_bending = \"{rule}\"\n\
+                 [dem.sequence]\nresidue = \"{residue}\"\n"
+            ))
+            .unwrap()
+        };
+        assert!(param_diff(&old, &new("breaks", "damaged")).is_empty());
+        let d = param_diff(&old, &new("offset", "damaged"));
+        assert_eq!(d.len(), 1, "{d:?}");
+        assert!(
+            d[0].contains("dem.beam.compressed_bending: was absent"),
+            "{d:?}"
+        );
+        let d = param_diff(&old, &new("breaks", "healed"));
+        assert!(d[0].contains("dem.sequence"), "{d:?}");
+        // Present in both: compared as always.
+        assert_eq!(
+            param_diff(&new("offset", "healed"), &new("breaks", "healed")).len(),
+            1
+        );
+    }
+
     use std::sync::atomic::AtomicUsize;
 
     struct T(u32);

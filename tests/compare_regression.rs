@@ -193,11 +193,20 @@ fn mu_star_at_levels_and_by_the_onset_keep_the_old_keys() {
 fn a_small_live_sweep_runs_through_the_same_pipeline() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
+    // The model before issue 22 (validation/dem/variants/stock.toml), whose small body wears
+    // through its outer layer at 70 m/s: with the default `offset` rule and healed residue a
+    // 300-particle body hardly abrades at 30 m/s (m_r 0.995 after 80 impacts) and is cleaved
+    // rather than worn at 90 m/s (m_r 0.26, its outer layer never lost), so no intact μ* on
+    // this budget (measured, seed 5).
+    let stock =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("validation/dem/variants/stock.toml");
     let o = run_in(
         d,
         &[
             "dem",
             "sweep",
+            "--params",
+            stock.to_str().unwrap(),
             "--particles",
             "300",
             "--v0",

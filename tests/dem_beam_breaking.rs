@@ -46,8 +46,16 @@ fn compression_counts_only_in_the_literal_rule() {
     // Default: the axial term counts stretching only, so twice the threshold strain in
     // compression leaves the beam intact.
     assert!(!breaks(-0.02 * 2.0, 0.0));
+    // The literal signed rule, with the bending rule it allows (`breaks`; the default
+    // `offset` is refused with it, and a parameter file naming only compression_breaks gets
+    // `breaks`).
     let mut literal = DemParams::default();
     literal.beam.compression_breaks = true;
+    literal.beam.compressed_bending = attrition::dem::params::CompressedBending::Breaks;
+    assert_eq!(
+        DemParams::from_toml_str("[beam]\ncompression_breaks = true").unwrap(),
+        literal
+    );
     assert!(breaks_with(-0.02 * (1.0 + 1e-6), 0.0, literal.clone()));
     assert!(!breaks_with(-0.02 * (1.0 - 1e-6), 0.0, literal));
 }

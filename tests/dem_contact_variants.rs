@@ -113,6 +113,10 @@ fn energy_balance_closes_with_every_variant() {
         let mut errs = Vec::new();
         for fraction in [0.25, 0.125] {
             let mut p = variant(text);
+            if !text.contains("compressed_bending") {
+                // The contact variants on the rule they were measured with (dem_common::stock).
+                p.beam.compressed_bending = attrition::dem::params::CompressedBending::Breaks;
+            }
             p.time.dt_fraction = fraction;
             let r = impact(
                 sample(),
@@ -229,7 +233,7 @@ fn healed_residue_restores_every_beam() {
     };
     let sp = SequenceParams { impacts: 3 };
     for healed in [false, true] {
-        let mut p = DemParams::default();
+        let mut p = dem_common::stock();
         if healed {
             p.sequence.residue = attrition::dem::params::ResidueBeams::Healed;
         }
@@ -245,4 +249,25 @@ fn healed_residue_restores_every_beam() {
             assert!(!residue.broken.is_empty());
         }
     }
+}
+
+/// Every variant file of validation/dem/variants parses, and names its break rule and its
+/// residue, so it means the same model whatever the defaults are.
+#[test]
+fn every_variant_file_parses_and_names_its_rule_and_residue() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("validation/dem/variants");
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let path = e.unwrap().path();
+        if path.extension().and_then(|x| x.to_str()) != Some("toml") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        DemParams::from_toml_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        for key in ["compressed_bending", "residue"] {
+            assert!(text.contains(key), "{} does not name {key}", path.display());
+        }
+        n += 1;
+    }
+    assert!(n >= 10, "{n} variant files");
 }

@@ -42,7 +42,7 @@ fn sample() -> &'static Sample {
 }
 
 fn run(v0: f64, seed: u64, dt_fraction: f64) -> ImpactResult {
-    let mut p = DemParams::default();
+    let mut p = dem_common::stock();
     p.time.dt_fraction = dt_fraction;
     impact(
         sample(),
@@ -145,7 +145,7 @@ fn a_balance_outside_its_bound_is_an_error_not_a_result() {
     let err = ok.energies.balance_error_relative.abs();
     let r = impact(
         sample(),
-        &DemParams::default(),
+        &dem_common::stock(),
         &ImpactParams {
             v0: 40.0,
             max_balance_error: 0.5 * err,

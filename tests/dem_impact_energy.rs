@@ -31,7 +31,7 @@ use attrition::dem::params::DemParams;
 use attrition::dem::solid::sample::Sample;
 
 fn conservative(dt_fraction: f64) -> DemParams {
-    let mut p = DemParams::default();
+    let mut p = dem_common::stock();
     p.contact.damping_normal = 0.0;
     p.contact.damping_tangential = 0.0;
     p.contact.friction = 0.0;

@@ -58,6 +58,9 @@ fn unknown_fields_are_refused_by_name() {
     refused("[beams]\nmodulus = 6e9", "parameter file", "beams");
     refused("seed = 3\n[time]\ndtt = 1e-8", "parameter file", "seed");
     refused("[beam]\nmodulus = \"six\"", "parameter file", "string");
+    // A value of the wrong type names its field.
+    refused("[beam]\nmodulus = \"six\"", "beam.modulus", "six");
+    refused("[contact]\nbonded_hertz = 2", "contact.bonded_hertz", "2");
 }
 
 #[test]

@@ -41,7 +41,7 @@ fn ip(v0: f64, retire: bool) -> ImpactParams {
 
 #[test]
 fn a_subset_of_everything_steps_like_the_world() {
-    let dem = DemParams::default();
+    let dem = dem_common::stock();
     let rot = Quat::from_axis_angle(&Vec3::x_axis(), 0.3);
     let mut w = impact_world(
         &attrition::dem::impact::specimen::Specimen::new(sample(), &dem).unwrap(),
@@ -75,7 +75,7 @@ fn a_subset_of_everything_steps_like_the_world() {
 
 #[test]
 fn retirement_keeps_the_fragments_and_closes_the_balance() {
-    let dem = DemParams::default();
+    let dem = dem_common::stock();
     let mut retired_any = false;
     for (v0, seed) in [(150.0, 1), (300.0, 2), (300.0, 3), (600.0, 4)] {
         let a = impact(sample(), &dem, &ip(v0, true), seed).unwrap();

@@ -125,7 +125,7 @@ fn the_residue_keeps_exactly_its_intact_beams_and_rests_without_energy() {
 #[test]
 fn mass_and_intact_surface_never_increase_and_mu_is_one_minus_m_r() {
     let sample = dem_common::packed(300, 2);
-    let dem = DemParams::default();
+    let dem = dem_common::stock();
     let spec = Specimen::new(&sample, &dem).unwrap();
     let ip = ImpactParams {
         v0: 60.0,

@@ -153,9 +153,11 @@ pub struct DemParams {
 pub struct SequenceRules {
     /// The residue's beams (DESIGN.md §4.7; the paper: the residue "is replaced by its
     /// counterpart cut out of the initial sample, to ensure an undeformed, relaxed initial
-    /// state", which allows both): `damaged` (default) keeps only the beams that survived
-    /// every impact so far; `healed` restores every beam of the initial sample between the
-    /// residue's particles before the next impact.
+    /// state", which allows both): `healed` (default since issue 22) restores every beam of
+    /// the initial sample between the residue's particles before the next impact; `damaged`
+    /// (the default before) keeps only the beams that survived every impact so far. With the
+    /// `offset` break rule the healed residue levels off below `v_c` and the damaged one keeps
+    /// abrading (validation/dem/variants/RESULTS.md).
     pub residue: ResidueBeams,
 }
 
@@ -164,9 +166,9 @@ pub struct SequenceRules {
 #[serde(rename_all = "lowercase")]
 pub enum ResidueBeams {
     /// Broken beams stay broken.
-    #[default]
     Damaged,
-    /// Every beam of the initial sample between the residue's particles is restored.
+    /// Every beam of the initial sample between the residue's particles is restored (default).
+    #[default]
     Healed,
 }
 
@@ -230,10 +232,10 @@ pub struct BeamParams {
     pub compression_breaks: bool,
     /// How a compressed beam (`ε < 0`) can break by bending (issue 22: with `breaks` the
     /// beams under the contact break compressed, by bending, at every impact):
-    /// * `breaks` (default today): the bending term counts whatever the strain,
+    /// * `breaks` (the default before issue 22): the bending term counts whatever the strain,
     ///   `ρ = (max(ε,0)/ε_th)² + Θ/Θ_th` (the paper's rule read literally for the bending term);
     /// * `never`: a compressed beam never breaks (`ρ = 0` while `ε < 0`);
-    /// * `offset`: axial compression offsets bending tension, as in a real beam whose
+    /// * `offset` (default): axial compression offsets bending tension, as in a real beam whose
     ///   extreme fibre strain is `ε + r κ` (Potyondy & Cundall 2004's parallel bond; LAMMPS
     ///   `bpm/rotational`'s signed axial term), written in the paper's thresholds:
     ///   `ρ = max(0, Θ/Θ_th + ε/ε_th)` while `ε < 0`, the paper's rule for `ε ≥ 0` (so it is
@@ -255,12 +257,12 @@ pub struct BeamParams {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum CompressedBending {
-    /// The bending term counts whatever the strain (today's rule).
-    #[default]
+    /// The bending term counts whatever the strain (the rule before issue 22).
     Breaks,
     /// A compressed beam never breaks.
     Never,
-    /// Axial compression offsets bending: `max(0, Θ/Θ_th + ε/ε_th)` while `ε < 0`.
+    /// Axial compression offsets bending: `max(0, Θ/Θ_th + ε/ε_th)` while `ε < 0` (default).
+    #[default]
     Offset,
     /// A compressed beam breaks by bending at `f Θ_th`.
     Threshold,
@@ -288,7 +290,7 @@ impl Default for BeamParams {
             bending_threshold_deg: 3.0,
             damping_ratio: 0.0,
             compression_breaks: false,
-            compressed_bending: CompressedBending::Breaks,
+            compressed_bending: CompressedBending::Offset,
             compressed_threshold_factor: 3.0,
         }
     }
@@ -338,7 +340,7 @@ pub struct ContactParams {
     /// LAMMPS `pair gran` convention, `F = −γ m* v`; at 0.25 s⁻¹ practically no damping).
     pub damping: ContactDamping,
     /// The tangential law ([`crate::dem::dynamics::contact::tangential`]): `viscous`
-    /// (default today: `c_t v_t` capped by `μ F_n`, no spring, so μ hardly ever acts) or
+    /// (default: `c_t v_t` capped by `μ F_n`, no spring, so μ hardly ever acts) or
     /// `spring` (Cundall–Strack spring `k_t` with the Coulomb cap, history per contact).
     pub tangential: Tangential,
     /// `k_t/k_n` of the tangential spring, `k_n = 2E*√(R*δ)` the tangent normal stiffness.
@@ -581,7 +583,11 @@ impl DemParams {
             let m = e.message();
             if m.starts_with("invalid type") {
                 if let Some((field, value)) = find_type_mismatch(&base_table, &named, "") {
-                    return InputError::new(field, value, m.replace('\n', " "));
+                    return InputError::new(
+                        field,
+                        value,
+                        format!("{} in the parameter file", m.replace('\n', " ")),
+                    );
                 }
             }
             // serde names the bad value of an enum but not its field: find it in the file.
@@ -595,6 +601,17 @@ impl DemParams {
                 None => file_error(m),
             }
         })?;
+        let mut p = p;
+        let names_rule = named
+            .get("beam")
+            .and_then(|b| b.as_table())
+            .is_some_and(|b| b.contains_key("compressed_bending"));
+        if p.beam.compression_breaks && !names_rule {
+            // The literal signed rule breaks a compressed beam by its axial term already;
+            // it goes with the old bending rule (the only one it allows), so files written for
+            // it before `offset` became the default keep their meaning.
+            p.beam.compressed_bending = CompressedBending::Breaks;
+        }
         p.validate()?;
         Ok(p)
     }

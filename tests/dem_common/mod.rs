@@ -27,6 +27,19 @@ pub fn block(nx: usize, ny: usize, nz: usize, seed: u64) -> Sample {
     lattice_sample(&LatticeParams::new(nx, ny, nz, seed))
 }
 
+/// The model before issue 22 (`validation/dem/variants/stock.toml`): compressed beams break
+/// by bending, the residue keeps its broken beams. The scenes of the numerics tests (energy
+/// balance, retirement, subsets, sequences on a 300-particle body at 40–60 m/s) were
+/// measured with it; under the default `offset` rule the same body breaks nothing below
+/// ≈ 70 m/s (its first-crack speed), and the default rule's balance is checked in
+/// `dem_contact_variants` at 80 m/s.
+pub fn stock() -> DemParams {
+    let mut p = DemParams::default();
+    p.beam.compressed_bending = attrition::dem::params::CompressedBending::Breaks;
+    p.sequence.residue = attrition::dem::params::ResidueBeams::Damaged;
+    p
+}
+
 /// Parameters without any damping (beams, contacts).
 pub fn undamped() -> DemParams {
     let mut p = DemParams::default();

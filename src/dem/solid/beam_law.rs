@@ -785,7 +785,11 @@ mod tests {
             rotation: r,
             mass: 1.0,
         };
-        let mut p = BeamParams::default();
+        // The signed axial term goes with the `breaks` bending rule (the only one it allows).
+        let mut p = BeamParams {
+            compressed_bending: CompressedBending::Breaks,
+            ..BeamParams::default()
+        };
         for (counts, expected) in [(true, 2.25), (false, 0.0)] {
             p.compression_breaks = counts;
             let mat = BeamMaterial::new(&p);
