@@ -134,23 +134,16 @@ fn compare_n2000(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
     keep_pngs(
         fig,
         |tmp| {
-            super::compare::run(&super::compare::CompareArgs {
-                csf: Some(cmp.join("csf")),
-                gcf: Some(cmp.join("gcf")),
-                dem: root.join(SWEEP_N2000),
-                grid_step: 0.01,
-                window: 0.5,
-                intact_levels: super::compare::DEFAULT_INTACT_LEVELS.into(),
-                onset_threshold: super::compare::DEFAULT_ONSET_THRESHOLD,
-                fit: false,
-                fit_powers: super::compare::DEFAULT_FIT_POWERS.into(),
-                fit_floor: super::compare::DEFAULT_FIT_FLOOR,
-                fit_normals: super::compare::DEFAULT_FIT_NORMALS,
-                bootstrap: 200,
-                seed: 1,
-                out: tmp.to_path_buf(),
-                quiet: true,
-            })
+            super::compare::run_params(
+                &attrition::compare::CompareParams {
+                    csf: Some(cmp.join("csf")),
+                    gcf: Some(cmp.join("gcf")),
+                    dem: root.join(SWEEP_N2000),
+                    ..Default::default()
+                },
+                tmp,
+                true,
+            )
         },
         &[("compare.png", "compare_n2000.png")],
     )

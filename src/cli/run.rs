@@ -17,10 +17,10 @@
 //!    paper's 0.34 beside them, the DEM's scaling numbers and the figure paths.
 
 use super::analyze::AnalyzeArgs;
-use super::compare::CompareArgs;
 use super::dem_impact::{DemParamsSource, SampleSource};
 use super::dem_sweep::SweepArgs;
 use anyhow::{bail, Context, Result};
+use attrition::compare::CompareParams;
 use attrition::io::{read_json, write_atomic, OutLock};
 use clap::Args;
 use std::fmt::Write as _;
@@ -158,23 +158,17 @@ pub fn run(a: &RunArgs) -> Result<()> {
         quiet: false,
     })?;
     let cmp = a.out.join("compare");
-    super::compare::run(&CompareArgs {
-        csf: Some(a.out.join("csf")),
-        gcf: Some(a.out.join("gcf")),
-        dem: dem.clone(),
-        grid_step: 0.01,
-        window: 0.5,
-        intact_levels: super::compare::DEFAULT_INTACT_LEVELS.into(),
-        onset_threshold: super::compare::DEFAULT_ONSET_THRESHOLD,
-        fit: true,
-        fit_powers: super::compare::DEFAULT_FIT_POWERS.into(),
-        fit_floor: super::compare::DEFAULT_FIT_FLOOR,
-        fit_normals: super::compare::DEFAULT_FIT_NORMALS,
-        bootstrap: 200,
-        seed: 1,
-        out: cmp.clone(),
-        quiet: false,
-    })?;
+    super::compare::run_params(
+        &CompareParams {
+            csf: Some(a.out.join("csf")),
+            gcf: Some(a.out.join("gcf")),
+            dem: dem.clone(),
+            fit: true,
+            ..CompareParams::default()
+        },
+        &cmp,
+        false,
+    )?;
     let md = summary_md(&a.out, t0.elapsed().as_secs_f64())?;
     write_atomic(&a.out.join("summary.md"), md.as_bytes())?;
     println!("wrote {}", a.out.join("summary.md").display());

@@ -1,5 +1,6 @@
-//! The comparator (DESIGN.md §1, §5, §6): every model's recorded series on one axis, the
-//! relative abraded mass `μ`, and the transition `μ*` of each by both definitions of §5.
+//! The alignment and the readings of `μ*` (DESIGN.md §1, §5, §6): every model's recorded
+//! series on one axis, the relative abraded mass `μ`, and the transition `μ*` of each by both
+//! definitions of §5.
 //!
 //! * **Alignment.** A series is read at the points of a common `μ` grid by linear
 //!   interpolation in `μ` between its rows ([`value_at`]); a grid point outside the series'

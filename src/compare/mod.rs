@@ -1,0 +1,26 @@
+//! The comparator (DESIGN.md §1, §5, §6): every model's recorded series on one axis, the
+//! relative abraded mass `μ`, and the transition `μ*` of each by both definitions of §5.
+//!
+//! * [`align`] — the common grid, a series read on it, ensembles of DEM sequences, and the
+//!   readings of `μ*`: (A) where `S/S0` vanishes or falls to a level, (B) the bilinear break of
+//!   `b/a` or its onset;
+//! * [`study`] — the whole comparison: [`CompareParams`] in, a [`Comparison`] out (the rows
+//!   of `compare.csv`, the summary `compare_summary.json`, `params.toml`), the fit of
+//!   `V = K^P` to the DEM ([`fit`]);
+//! * [`figure`] — `compare.png` and `compare_fit.png`, drawn from the rows and the summary.
+//!
+//! May import `series`, `analysis`, `flow` (the fit's runs), `fit`, `io`; never `cli`.
+
+pub mod align;
+pub mod figure;
+pub mod study;
+
+pub use align::*;
+pub use study::{
+    compare, fit, list_text, parse_levels, parse_powers, BothWays, CompareError, CompareParams,
+    Comparison, FitOutcome, Resolved, Summary, WINDOW_MOVE,
+};
+
+/// The paper's transition between the two geometric phases, `μ* ≈ 0.34` (Pál, Domokos, Kun,
+/// *Sci. Rep.* 11, 2021): the reference every model's `μ*` is set against.
+pub const PAPER_MU_STAR: f64 = 0.34;

@@ -1,0 +1,963 @@
+//! The comparison as one study: a [`CompareParams`] in, a [`Comparison`] out — the common grid,
+//! every model aligned on it, `μ*` of each by every reading, the summary and its figure
+//! ([`super::figure`]); with `fit` the power `P` of `V = K^P` that best matches the DEM
+//! ([`FitOutcome`]). `attrition compare` only maps its flags to a [`CompareParams`].
+//!
+//! The DEM speeds are split into the abrasion phase and the cleavage phase as `attrition
+//! analyze` does ([`crate::analysis::scaling::Laws::abrasion`]); the abrasion speeds are pooled
+//! (`variant = abrasion`). Files (written by [`Comparison::write`] into the output directory):
+//!
+//! * `compare.csv` — `model,variant,mu,quantity,value,err,n` on the grid `0, d, 2d, …`: the
+//!   flows (`err` 0), every DEM speed (`v0=…`, mean ± standard error over its sequences) and
+//!   the abrasion speeds pooled (`abrasion`);
+//! * `compare_summary.json` — [`Summary`]: `mu_star.<model>.{intact,bilinear}` as `{value,
+//!   err, err_is}` for `csf`, `gcf`, `dem` (the DEM's from the pooled abrasion sequences), at
+//!   every intact level, by the onset, per DEM speed, the DEM's by each reading of its intact
+//!   surface; whether the abrasion-phase shape evolution depends on the speed;
+//! * `compare.png` ([`super::figure::plot`]) and `params.toml` (the resolved parameters).
+
+use super::figure;
+use super::{
+    bilinear_with_window, ensemble, ensemble_level_crossing, ensemble_mu_star_bilinear,
+    ensemble_mu_star_intact, ensemble_onset, first_rise, grid, level_crossing, mean_b_over_a,
+    mu_star_intact, speed_independence, MuStar, Point, Quantity, Spread, PAPER_MU_STAR,
+};
+use crate::analysis::scaling::{group, scaling_laws, SpeedGroup};
+use crate::dem::sequence::SequenceRow;
+use crate::error::InputError;
+use crate::fit::{FitResult, Member};
+use crate::flow::csf::CsfRow;
+use crate::flow::gcf::GcfRow;
+use crate::io::{read_csv, write_csv, write_json, write_toml, OutputError};
+use crate::series::ShapeSeries;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// What the comparison needs to know. Every field has the default of `attrition compare`; the
+/// errors of [`CompareParams::validate`] name the flag of the field (`--grid-step`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CompareParams {
+    /// A `csf` run directory (its `csf.csv`); `None`: the default CSF scene, which the caller
+    /// runs into `OUT/csf` ([`CompareParams::flow_dir`]). Default `None`.
+    pub csf: Option<PathBuf>,
+    /// A `gcf` run directory (its `gcf.csv`, and `gcf_summary.json` for the face extinctions);
+    /// `None`: the default GCF scene into `OUT/gcf`. Default `None`.
+    pub gcf: Option<PathBuf>,
+    /// A `dem sweep` directory (its `sequences.csv`). Required; default empty.
+    pub dem: PathBuf,
+    /// Step `d` of the common μ grid `0, d, 2d, … ≤ 1` [-]. Default 0.01; in `[1e-4, 0.1]`
+    /// (at most 10,001 grid points: finer than any model resolves).
+    pub grid_step: f64,
+    /// Upper end `hi` of the window `0 ≤ μ ≤ hi` of the bilinear fit of `b/a(μ)` (`μ*` (B))
+    /// [-]; its error includes the change of the break when `hi` moves by ± [`WINDOW_MOVE`].
+    /// Default 0.5; in `(0.1, 1)`.
+    pub window: f64,
+    /// `μ*` (A) at levels: the μ where `S/S0` first falls to each level, for every model; 0 is
+    /// `mu_star.<model>.intact`. Default `[0, 0.01, 0.05]`; each in `[0, 1)`, no repeats, at
+    /// least one.
+    pub intact_levels: Vec<f64>,
+    /// `μ*` (B) by the onset: where `b/a` first exceeds its value at `μ = 0` by this much
+    /// (absolute) [-]. Default 0.01 (about 1 % of the initial 0.857: far above the scatter of
+    /// the DEM's pooled `b/a` before it rises, a standard error below 1e-4 per grid point on
+    /// the 2,000-particle sweep of validation/dem/sequences; small against the rise that
+    /// follows); in `(0, 0.5)`.
+    pub onset_threshold: f64,
+    /// Fit the power `P` of `V = K^P` (polytope scheme) to the DEM's pooled descriptors
+    /// ([`fit`]). Default false.
+    pub fit: bool,
+    /// The powers at which the fit runs the flow; between them the descriptors are
+    /// interpolated linearly in P. Default `[0.5, 0.75, 1, 1.25, 1.5, 2, 2.5, 3]`; increasing,
+    /// each in `[0.1, 5]`, at least two.
+    pub fit_powers: Vec<f64>,
+    /// Error floor of the fit, added in quadrature to every DEM standard error (absolute) [-]:
+    /// the flows' resolution and the DEM's particle granularity. Default 0.005; in `[0, 0.1]`.
+    pub fit_floor: f64,
+    /// Base normals of the fit's flow runs (the polytope's `normals`; with the default caps
+    /// 250 gives about 1,900). Default 250; in `[26, 1000000]`.
+    pub fit_normals: usize,
+    /// Bootstrap resamplings of the DEM sequences. Default 200; 2 to 100,000.
+    pub bootstrap: usize,
+    /// Seed of the bootstrap (ChaCha8). Default 1.
+    pub seed: u64,
+}
+
+impl Default for CompareParams {
+    fn default() -> Self {
+        Self {
+            csf: None,
+            gcf: None,
+            dem: PathBuf::new(),
+            grid_step: 0.01,
+            window: 0.5,
+            intact_levels: vec![0.0, 0.01, 0.05],
+            onset_threshold: 0.01,
+            fit: false,
+            fit_powers: vec![0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0],
+            fit_floor: 0.005,
+            fit_normals: 250,
+            bootstrap: 200,
+            seed: 1,
+        }
+    }
+}
+
+/// How far the window end moves for the window's share of the bilinear error.
+pub const WINDOW_MOVE: f64 = 0.1;
+
+/// Why the comparison could not be made.
+#[derive(Debug, Error)]
+pub enum CompareError {
+    /// A parameter or an input directory is not usable.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// A file could not be read or written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    /// A flow run of the fit failed.
+    #[error("the --fit flow at P = {p} failed: {cause}")]
+    FitFlow {
+        /// The power.
+        p: f64,
+        /// The flow's error.
+        cause: crate::flow::gcf::GcfError,
+    },
+}
+
+/// A comma-separated list of numbers as the flags take it (`0,0.01,0.05`): each number in its
+/// shortest decimal form, so that `list_text(&CompareParams::default().intact_levels)` is the
+/// flag's default.
+pub fn list_text(v: &[f64]) -> String {
+    v.iter().map(f64::to_string).collect::<Vec<_>>().join(",")
+}
+
+/// The `--intact-levels` list: each in [0, 1), at least one, no repeats.
+pub fn parse_levels(s: &str) -> Result<Vec<f64>, InputError> {
+    let mut v: Vec<f64> = Vec::new();
+    for part in s.split(',').map(str::trim) {
+        let x: f64 = part.parse().map_err(|_| {
+            InputError::new(
+                "--intact-levels",
+                s,
+                format!("'{part}' is not a number: give comma-separated levels in [0, 1), e.g. 0,0.01,0.05"),
+            )
+        })?;
+        if !(0.0..1.0).contains(&x) {
+            return Err(InputError::new(
+                "--intact-levels",
+                s,
+                format!("level {part} is outside [0, 1): every level is a value of S/S0 below its start 1"),
+            ));
+        }
+        if v.contains(&x) {
+            return Err(InputError::new(
+                "--intact-levels",
+                s,
+                format!("level {part} is given twice"),
+            ));
+        }
+        v.push(x);
+    }
+    Ok(v)
+}
+
+fn check_levels(v: &[f64], text: &str) -> Result<(), InputError> {
+    if v.is_empty() {
+        return Err(InputError::new(
+            "--intact-levels",
+            text,
+            "give at least one level in [0, 1), e.g. 0,0.01,0.05",
+        ));
+    }
+    for (k, &x) in v.iter().enumerate() {
+        if !(0.0..1.0).contains(&x) {
+            return Err(InputError::new(
+                "--intact-levels",
+                text,
+                format!(
+                    "level {x} is outside [0, 1): every level is a value of S/S0 below its start 1"
+                ),
+            ));
+        }
+        if v[..k].contains(&x) {
+            return Err(InputError::new(
+                "--intact-levels",
+                text,
+                format!("level {x} is given twice"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The `--fit-powers` list: increasing, each in the range of `gcf --power`, at least two.
+pub fn parse_powers(s: &str) -> Result<Vec<f64>, InputError> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|x| {
+            x.trim().parse::<f64>().map_err(|_| {
+                InputError::new("--fit-powers", s, format!("'{}' is not a number", x.trim()))
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    check_powers(&v, s)?;
+    Ok(v)
+}
+
+fn check_powers(v: &[f64], text: &str) -> Result<(), InputError> {
+    let bad = |why: String| InputError::new("--fit-powers", text, why);
+    if v.len() < 2 {
+        return Err(bad("needs at least two powers".into()));
+    }
+    let (lo, hi) = (crate::flow::gcf::MIN_POWER, crate::flow::gcf::MAX_POWER);
+    if let Some(x) = v.iter().find(|x| !(**x >= lo && **x <= hi)) {
+        return Err(bad(format!("power {x} is outside [{lo}, {hi}]")));
+    }
+    if v.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(bad("the powers must increase".into()));
+    }
+    Ok(())
+}
+
+impl CompareParams {
+    /// Checks every field; the error names its flag, the value and what is allowed.
+    pub fn validate(&self) -> Result<(), InputError> {
+        if !(self.grid_step >= 1e-4 && self.grid_step <= 0.1) {
+            return Err(InputError::new(
+                "--grid-step",
+                self.grid_step,
+                "must be in [1e-4, 0.1] (a finer grid than 1e-4 in mu resolves nothing more and \
+                 its memory grows as 1/step)",
+            ));
+        }
+        if !(self.window > 0.1 && self.window < 1.0) {
+            return Err(InputError::new(
+                "--window",
+                self.window,
+                "must be in (0.1, 1)",
+            ));
+        }
+        check_levels(&self.intact_levels, &list_text(&self.intact_levels))?;
+        if self.fit {
+            check_powers(&self.fit_powers, &list_text(&self.fit_powers))?;
+            if !(self.fit_floor >= 0.0 && self.fit_floor <= 0.1) {
+                return Err(InputError::new(
+                    "--fit-floor",
+                    self.fit_floor,
+                    "must be in [0, 0.1] (an absolute error of the descriptors)",
+                ));
+            }
+            let (lo, hi) = (crate::flow::gcf::MIN_NORMALS, crate::flow::gcf::MAX_NORMALS);
+            if !(lo..=hi).contains(&self.fit_normals) {
+                return Err(InputError::new(
+                    "--fit-normals",
+                    self.fit_normals,
+                    format!("must be in [{lo}, {hi}]"),
+                ));
+            }
+        }
+        if !(self.onset_threshold > 0.0 && self.onset_threshold < 0.5) {
+            return Err(InputError::new(
+                "--onset-threshold",
+                self.onset_threshold,
+                "must be in (0, 0.5): a rise of b/a above its initial value",
+            ));
+        }
+        if !(2..=100_000).contains(&self.bootstrap) {
+            return Err(InputError::new(
+                "--bootstrap",
+                self.bootstrap,
+                "must be 2 to 100,000 resamplings",
+            ));
+        }
+        if !self.dem.join("sequences.csv").exists() {
+            return Err(InputError::new(
+                "--dem",
+                self.dem.display(),
+                "no sequences.csv (a finished `attrition dem sweep` directory)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The run directory of flow `which` (`csf` or `gcf`): the given one, or `OUT/<which>`
+    /// where the caller runs the default scene; `true` when it must run.
+    pub fn flow_dir(&self, which: &str, out: &Path) -> (PathBuf, bool) {
+        let given = if which == "csf" { &self.csf } else { &self.gcf };
+        match given {
+            Some(d) => (d.clone(), false),
+            None => (out.join(which), true),
+        }
+    }
+
+    /// The rows of the DEM sweep (`sequences.csv` of `dem`).
+    pub fn read_sweep(&self) -> Result<Vec<SequenceRow>, OutputError> {
+        read_csv(&self.dem.join("sequences.csv"))
+    }
+}
+
+/// The resolved parameters (`params.toml` of the comparison).
+#[derive(Debug, Clone, Serialize)]
+pub struct Resolved {
+    /// The CSF run directory read.
+    pub csf: String,
+    /// The GCF run directory read.
+    pub gcf: String,
+    /// The DEM sweep read.
+    pub dem: String,
+    /// [`CompareParams::grid_step`].
+    pub grid_step: f64,
+    /// [`CompareParams::window`].
+    pub window: f64,
+    /// [`WINDOW_MOVE`].
+    pub window_move: f64,
+    /// [`CompareParams::bootstrap`].
+    pub bootstrap: usize,
+    /// [`CompareParams::seed`].
+    pub seed: u64,
+    /// [`CompareParams::intact_levels`].
+    pub intact_levels: Vec<f64>,
+    /// [`CompareParams::onset_threshold`].
+    pub onset_threshold: f64,
+    /// The DEM speeds of the abrasion phase [m/s].
+    pub abrasion_speeds: Vec<f64>,
+}
+
+/// `μ*` of one model or variant by both definitions; `None` with the reason when it has none.
+#[derive(Debug, Clone, Serialize, Default)]
+pub struct BothWays {
+    /// `μ*` (A): `S/S0 = 0`.
+    pub intact: Option<MuStar>,
+    /// Why there is no `intact`.
+    pub intact_none: Option<String>,
+    /// `μ*` (B): the bilinear break of `b/a`.
+    pub bilinear: Option<MuStar>,
+    /// Why there is no `bilinear`.
+    pub bilinear_none: Option<String>,
+    /// μ* (A) at each `--intact-levels` level, keyed by the level (`"0"`, `"0.01"`, …).
+    pub intact_levels: BTreeMap<String, Option<MuStar>>,
+    /// Why a level has none.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub intact_levels_none: BTreeMap<String, String>,
+    /// μ* (B) by the onset of b/a (`--onset-threshold`).
+    pub onset: Option<MuStar>,
+    /// Why there is no `onset`.
+    pub onset_none: Option<String>,
+    /// DEM (pooled) only: μ* (A) (S/S0 = 0) by each reading of the intact surface
+    /// (`detached`, the default `S_over_S0`; `undamaged`; `first_layer`), and at every level.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub intact_by_definition: Option<BTreeMap<String, Option<MuStar>>>,
+    /// The same at every level.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub intact_by_definition_levels: Option<BTreeMap<String, BTreeMap<String, Option<MuStar>>>>,
+    /// Why a reading has none.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub intact_by_definition_none: BTreeMap<String, String>,
+}
+
+/// `compare_summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// `csf`, `gcf`, `dem` (the pooled abrasion sequences).
+    pub mu_star: BTreeMap<String, BothWays>,
+    /// Every DEM speed on its own.
+    pub mu_star_dem_speeds: BTreeMap<String, BothWays>,
+    /// The DEM speeds of the abrasion phase [m/s].
+    pub abrasion_speeds: Vec<f64>,
+    /// The other DEM speeds [m/s].
+    pub cleavage_speeds: Vec<f64>,
+    /// How far the abrasion speeds' curves lie from the pooled one, per quantity.
+    pub speed_independence: BTreeMap<String, Option<Spread>>,
+    /// The paper's `μ*` ([`PAPER_MU_STAR`]).
+    pub paper_mu_star: f64,
+    /// The window of the bilinear fit.
+    pub window: [f64; 2],
+    /// The grid step.
+    pub grid_step: f64,
+    /// `--onset-threshold`.
+    pub onset_threshold: f64,
+}
+
+/// The readings of the DEM's intact surface: name and its column of `sequence.csv`
+/// (`None`: a file written before the column existed).
+type Reading = (&'static str, fn(&SequenceRow) -> Option<f64>);
+const READINGS: [Reading; 3] = [
+    ("detached", |r| Some(r.s_over_s0)),
+    ("undamaged", |r| r.s_over_s0_undamaged),
+    ("first_layer", |r| r.s_over_s0_first_layer),
+];
+
+/// The key of a level in `intact_levels`: its shortest decimal form (`0`, `0.01`).
+fn level_key(level: f64) -> String {
+    format!("{level}")
+}
+
+/// μ* (A) of the pooled sequences by every reading of `S/S0` ([`READINGS`]), at level 0 and
+/// at every level, into `b`.
+fn by_definition(raw: &[Vec<SequenceRow>], p: &CompareParams, b: &mut BothWays) {
+    let mut at0 = BTreeMap::new();
+    let mut all = BTreeMap::new();
+    for (name, col) in READINGS {
+        let series: Option<Vec<ShapeSeries>> = raw
+            .iter()
+            .map(|rows| {
+                let mut s = ShapeSeries::from_sequence(name, rows);
+                for (row, r) in s.rows.iter_mut().zip(rows) {
+                    row.s_over_s0 = col(r)?;
+                }
+                Some(s)
+            })
+            .collect();
+        let Some(series) = series else {
+            b.intact_by_definition_none.insert(
+                name.into(),
+                format!("sequences.csv has no S_over_S0_{name} column (written before it existed): rerun the sweep"),
+            );
+            at0.insert(name.to_string(), None);
+            continue;
+        };
+        at0.insert(name.to_string(), ensemble_mu_star_intact(&series).0);
+        let per: BTreeMap<String, Option<MuStar>> = p
+            .intact_levels
+            .iter()
+            .map(|&l| (level_key(l), ensemble_level_crossing(&series, l).0))
+            .collect();
+        all.insert(name.to_string(), per);
+    }
+    b.intact_by_definition = Some(at0);
+    b.intact_by_definition_levels = Some(all);
+}
+
+/// The recorded series of a flow run directory (`which` = `csf` or `gcf`).
+fn flow_series(dir: &Path, which: &str) -> Result<ShapeSeries, CompareError> {
+    let path = dir.join(format!("{which}.csv"));
+    if !path.exists() {
+        return Err(InputError::new(
+            format!("--{which}"),
+            dir.display(),
+            format!("no {which}.csv in it (a directory written by `attrition {which}`)"),
+        )
+        .into());
+    }
+    Ok(if which == "csf" {
+        ShapeSeries::from_csf("default", &read_csv::<CsfRow>(&path)?)
+    } else {
+        ShapeSeries::from_gcf("default", &read_csv::<GcfRow>(&path)?)
+    })
+}
+
+/// The μ at which the GCF's a, b, c face pairs vanish (`gcf_summary.json`), if recorded.
+fn gcf_faces(dir: &Path) -> Option<[f64; 3]> {
+    let text = std::fs::read_to_string(dir.join("gcf_summary.json")).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let f = &v["face_extinction_mu"];
+    Some([f["a"].as_f64()?, f["b"].as_f64()?, f["c"].as_f64()?])
+}
+
+fn flow_mu_star(s: &ShapeSeries, g: &[f64], p: &CompareParams) -> BothWays {
+    let mut b = BothWays::default();
+    for &level in &p.intact_levels {
+        let key = level_key(level);
+        let m = level_crossing(s, level).map(|(m, step)| MuStar {
+            value: m,
+            err: step,
+            err_is: "the recorded μ step across the crossing".into(),
+        });
+        if m.is_none() {
+            b.intact_levels_none.insert(
+                key.clone(),
+                format!("S/S0 never falls to {level} in the run"),
+            );
+        }
+        b.intact_levels.insert(key, m);
+    }
+    match first_rise(&s.column(|r| Some(r.b_over_a)), p.onset_threshold) {
+        Some((m, step)) => {
+            b.onset = Some(MuStar {
+                value: m,
+                err: step,
+                err_is: "the recorded μ step across the rise".into(),
+            })
+        }
+        None => {
+            b.onset_none = Some(format!(
+                "b/a never exceeds its initial value by {} in the run",
+                p.onset_threshold
+            ))
+        }
+    }
+    match mu_star_intact(s) {
+        Some(m) => {
+            // The resolution: the μ step to the row before.
+            let k = s.rows.iter().position(|r| r.mu == m).unwrap_or(0);
+            let step = if k > 0 { m - s.rows[k - 1].mu } else { 0.0 };
+            b.intact = Some(MuStar {
+                value: m,
+                err: step,
+                err_is: "the recorded μ step at the vanishing".into(),
+            });
+        }
+        None => b.intact_none = Some("S/S0 never reaches 0 in the run".into()),
+    }
+    let pts = mean_b_over_a(std::slice::from_ref(s), g, 1);
+    let hi = p.window;
+    match bilinear_with_window(&pts, hi, WINDOW_MOVE) {
+        Ok((v, w)) => {
+            b.bilinear = Some(MuStar {
+                value: v,
+                err: w,
+                err_is: format!(
+                    "the change of the break when the window end {hi} moves by ± {WINDOW_MOVE}"
+                ),
+            })
+        }
+        Err(e) => b.bilinear_none = Some(e.to_string()),
+    }
+    b
+}
+
+fn dem_mu_star(series: &[ShapeSeries], g: &[f64], p: &CompareParams) -> BothWays {
+    let mut b = BothWays::default();
+    for &level in &p.intact_levels {
+        let key = level_key(level);
+        let (m, missing) = ensemble_level_crossing(series, level);
+        if m.is_none() {
+            b.intact_levels_none.insert(
+                key.clone(),
+                format!("no sequence fell to S/S0 = {level} ({missing} sequences)"),
+            );
+        }
+        b.intact_levels.insert(key, m);
+    }
+    match ensemble_onset(series, g, p.onset_threshold, p.bootstrap, p.seed) {
+        Ok(m) => b.onset = Some(m),
+        Err(e) => b.onset_none = Some(e),
+    }
+    let (intact, missing) = ensemble_mu_star_intact(series);
+    match intact {
+        Some(mut m) => {
+            if missing > 0 {
+                m.err_is = format!(
+                    "{} ({missing} sequences never lost their intact surface)",
+                    m.err_is
+                );
+            }
+            b.intact = Some(m)
+        }
+        None => {
+            b.intact_none = Some(format!(
+                "no sequence lost all of its intact surface ({missing})"
+            ))
+        }
+    }
+    match ensemble_mu_star_bilinear(series, g, p.window, WINDOW_MOVE, p.bootstrap, p.seed) {
+        Ok(m) => b.bilinear = Some(m),
+        Err(e) => b.bilinear_none = Some(e),
+    }
+    b
+}
+
+/// The DEM's points: every speed, and the abrasion speeds pooled; their `μ*` and the spread of
+/// the abrasion speeds around the pooled curves go into `summary`. Returns the pooled series
+/// and their rows.
+fn dem_part(
+    p: &CompareParams,
+    groups: &[SpeedGroup],
+    abrasion: &[f64],
+    g: &[f64],
+    points: &mut Vec<Point>,
+    summary: &mut Summary,
+) -> Result<(Vec<ShapeSeries>, Vec<Vec<SequenceRow>>), CompareError> {
+    let mut pooled_series = Vec::new();
+    let mut pooled_raw: Vec<Vec<SequenceRow>> = Vec::new();
+    let mut per_speed_points: BTreeMap<usize, Vec<Vec<Point>>> = BTreeMap::new();
+    for gr in groups {
+        let label = format!("v0={:.2}", gr.v0);
+        let series: Vec<ShapeSeries> = gr
+            .sequences
+            .iter()
+            .map(|s| ShapeSeries::from_sequence(&label, s))
+            .collect();
+        let min_n = (series.len() / 2).max(1);
+        for (k, q) in Quantity::ALL.iter().enumerate() {
+            let pts = ensemble("dem", &label, &series, *q, g, min_n);
+            if abrasion.contains(&gr.v0) {
+                per_speed_points.entry(k).or_default().push(pts.clone());
+            }
+            points.extend(pts);
+        }
+        summary
+            .mu_star_dem_speeds
+            .insert(label, dem_mu_star(&series, g, p));
+        if abrasion.contains(&gr.v0) {
+            pooled_series.extend(series);
+            pooled_raw.extend(gr.sequences.iter().cloned());
+        }
+    }
+    if pooled_series.is_empty() {
+        return Err(InputError::new(
+            "--dem",
+            p.dem.display(),
+            "no speed of the sweep is in the abrasion phase",
+        )
+        .into());
+    }
+    let min_n = (pooled_series.len() / 2).max(1);
+    for (k, q) in Quantity::ALL.iter().enumerate() {
+        let pooled = ensemble("dem", "abrasion", &pooled_series, *q, g, min_n);
+        let per = per_speed_points.get(&k).cloned().unwrap_or_default();
+        summary
+            .speed_independence
+            .insert(q.name().into(), speed_independence(&per, &pooled));
+        points.extend(pooled);
+    }
+    Ok((pooled_series, pooled_raw))
+}
+
+/// One comparison: every model on the grid, `μ*` of each, what was read.
+#[derive(Debug, Clone)]
+pub struct Comparison {
+    /// The rows of `compare.csv`.
+    pub points: Vec<Point>,
+    /// `compare_summary.json`.
+    pub summary: Summary,
+    /// `params.toml`.
+    pub resolved: Resolved,
+    /// The μ at which the GCF's a, b, c face pairs vanish, if its run recorded them.
+    pub gcf_faces: Option<[f64; 3]>,
+    /// The pooled abrasion-phase DEM sequences.
+    pub pooled: Vec<ShapeSeries>,
+    /// The common grid.
+    pub grid: Vec<f64>,
+}
+
+/// Compares the DEM sweep `rows` ([`CompareParams::read_sweep`]) with the flow runs in
+/// `csf_dir` and `gcf_dir` (see [`CompareParams::flow_dir`]) under `p` (validated by the
+/// caller, [`CompareParams::validate`]).
+pub fn compare(
+    p: &CompareParams,
+    rows: &[SequenceRow],
+    csf_dir: &Path,
+    gcf_dir: &Path,
+) -> Result<Comparison, CompareError> {
+    let groups = group(rows);
+    let abrasion = scaling_laws(&groups).abrasion;
+    let csf = flow_series(csf_dir, "csf")?;
+    let gcf = flow_series(gcf_dir, "gcf")?;
+    let faces = gcf_faces(gcf_dir);
+    let g = grid(p.grid_step, 1.0);
+    let mut points: Vec<Point> = Vec::new();
+    for q in Quantity::ALL {
+        points.extend(ensemble(
+            "csf",
+            "default",
+            std::slice::from_ref(&csf),
+            q,
+            &g,
+            1,
+        ));
+        points.extend(ensemble(
+            "gcf",
+            "default",
+            std::slice::from_ref(&gcf),
+            q,
+            &g,
+            1,
+        ));
+    }
+    let mut summary = Summary {
+        mu_star: BTreeMap::new(),
+        mu_star_dem_speeds: BTreeMap::new(),
+        abrasion_speeds: abrasion.clone(),
+        cleavage_speeds: groups
+            .iter()
+            .map(|g| g.v0)
+            .filter(|v| !abrasion.contains(v))
+            .collect(),
+        speed_independence: BTreeMap::new(),
+        paper_mu_star: PAPER_MU_STAR,
+        window: [0.0, p.window],
+        grid_step: p.grid_step,
+        onset_threshold: p.onset_threshold,
+    };
+    summary
+        .mu_star
+        .insert("csf".into(), flow_mu_star(&csf, &g, p));
+    summary
+        .mu_star
+        .insert("gcf".into(), flow_mu_star(&gcf, &g, p));
+    let (pooled, pooled_raw) = dem_part(p, &groups, &abrasion, &g, &mut points, &mut summary)?;
+    let mut dem = dem_mu_star(&pooled, &g, p);
+    by_definition(&pooled_raw, p, &mut dem);
+    summary.mu_star.insert("dem".into(), dem);
+    let resolved = Resolved {
+        csf: csf_dir.display().to_string(),
+        gcf: gcf_dir.display().to_string(),
+        dem: p.dem.display().to_string(),
+        grid_step: p.grid_step,
+        window: p.window,
+        window_move: WINDOW_MOVE,
+        bootstrap: p.bootstrap,
+        seed: p.seed,
+        intact_levels: p.intact_levels.clone(),
+        onset_threshold: p.onset_threshold,
+        abrasion_speeds: abrasion,
+    };
+    Ok(Comparison {
+        points,
+        summary,
+        resolved,
+        gcf_faces: faces,
+        pooled,
+        grid: g,
+    })
+}
+
+impl Comparison {
+    /// Writes `compare.csv`, `compare_summary.json` and `params.toml` into `out`.
+    pub fn write(&self, out: &Path) -> Result<(), OutputError> {
+        write_csv(&out.join("compare.csv"), &self.points)?;
+        write_json(&out.join("compare_summary.json"), &self.summary)?;
+        write_toml(&out.join("params.toml"), &self.resolved)
+    }
+
+    /// Draws `compare.png` into `out` ([`figure::plot`]).
+    pub fn draw(&self, out: &Path) -> Result<(), OutputError> {
+        figure::plot(
+            &out.join("compare.png"),
+            &self.points,
+            &self.summary,
+            self.gcf_faces,
+        )
+    }
+
+    /// The summary as text: `μ*` of every model by every reading, the DEM per speed, the
+    /// speed independence; the last line names `out`.
+    pub fn report(&self, out: &Path) -> String {
+        let s = &self.summary;
+        let mut lines = vec![
+            format!("μ* (paper: {PAPER_MU_STAR} for the DEM and the flows alike)"),
+            format!(
+                "model | intact surface S/S0 = 0 | bilinear break of b/a on [0, {}] | b/a onset (+{}) | S/S0 falls to",
+                s.window[1], s.onset_threshold
+            ),
+        ];
+        let line = |m: &str, b: &BothWays| {
+            format!(
+                "{m} | {} | {} | {} | {}",
+                fmt(&b.intact, &b.intact_none),
+                fmt(&b.bilinear, &b.bilinear_none),
+                fmt(&b.onset, &b.onset_none),
+                levels_text(b)
+            )
+        };
+        for (m, b) in &s.mu_star {
+            lines.push(line(m, b));
+        }
+        if let Some(d) = s
+            .mu_star
+            .get("dem")
+            .and_then(|b| b.intact_by_definition.as_ref())
+        {
+            let text: Vec<String> = d
+                .iter()
+                .map(|(k, m)| match m {
+                    Some(m) => format!("{k} {:.3} ± {:.3}", m.value, m.err),
+                    None => format!("{k} none"),
+                })
+                .collect();
+            lines.push(format!(
+                "dem μ* (A) by the reading of S/S0: {}",
+                text.join(", ")
+            ));
+        }
+        for (m, b) in &s.mu_star_dem_speeds {
+            lines.push(line(&format!("dem {m}"), b));
+        }
+        for (q, c) in &s.speed_independence {
+            if let Some(c) = c {
+                lines.push(format!(
+                    "abrasion speeds against their pooled curve, {q}: rms deviation {:.4}, largest {:.4} at μ = {:.2} (mean standard error {:.4}, {} points)",
+                    c.rms_deviation, c.max_deviation, c.max_at_mu, c.mean_err, c.points
+                ));
+            }
+        }
+        lines.push(format!("wrote {}", out.display()));
+        lines.join("\n")
+    }
+}
+
+fn fmt(m: &Option<MuStar>, none: &Option<String>) -> String {
+    match m {
+        Some(m) => format!("{:.3} ± {:.3}", m.value, m.err),
+        None => format!("none ({})", none.as_deref().unwrap_or("")),
+    }
+}
+
+fn levels_text(b: &BothWays) -> String {
+    b.intact_levels
+        .iter()
+        .map(|(k, m)| match m {
+            Some(m) => format!("{k}: {:.3} ± {:.3}", m.value, m.err),
+            None => format!("{k}: none"),
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// `fit.json`: the fit and what the family does not carry.
+#[derive(Debug, Serialize)]
+struct FitFile<'a> {
+    #[serde(flatten)]
+    fit: &'a FitResult,
+    /// The same fit on the shape descriptors alone (c/a, b/a, R), without S/S0.
+    shape_only: Option<&'a FitResult>,
+    /// The normals of the flow runs.
+    normals: usize,
+    /// Bloore's `V = 1 + 2bH + cK` is not fitted: why.
+    bloore: &'static str,
+}
+
+const BLOORE: &str = "not fitted: neither scheme carries V = 1 + 2bH + cK. The polytope scheme \
+moves fixed normals by a function of the facet's Gauss-image share over its area (K); a mean \
+curvature term needs the facet's crystalline mean curvature (sum over its edges of length times \
+dihedral angle, over its area) and a constant term moves every facet alike, both feasible on \
+fixed normals but not implemented; the mesh scheme has the angle-defect K only and would need a \
+cotangent-Laplacian H, and it tangles at mu ~ 0.15.";
+
+/// The flow runs of the fit: `V = K^P` at every power.
+fn fit_members(p: &CompareParams) -> Result<Vec<Member>, CompareError> {
+    faer::set_global_parallelism(faer::Par::Seq);
+    p.fit_powers
+        .iter()
+        .map(|&power| {
+            let params = crate::flow::gcf::GcfParams {
+                power,
+                normals: p.fit_normals,
+                ..Default::default()
+            };
+            let r = crate::flow::gcf::run(&params)
+                .map_err(|cause| CompareError::FitFlow { p: power, cause })?;
+            Ok(Member {
+                p: power,
+                series: ShapeSeries::from_gcf(format!("P={power}"), &r.samples),
+            })
+        })
+        .collect()
+}
+
+/// What the fit of `V = K^P` to the DEM gave.
+#[derive(Debug, Clone)]
+pub enum FitOutcome {
+    /// The fit on all four descriptors, and on the shape descriptors alone where it resolves.
+    Fitted {
+        /// The flow runs, one per power.
+        members: Vec<Member>,
+        /// On c/a, b/a, R, S/S0.
+        all: Box<FitResult>,
+        /// On c/a, b/a, R.
+        shape_only: Option<Box<FitResult>>,
+    },
+    /// No fit (e.g. the DEM has not abraded): why. Not a failure; `fit.json` says so.
+    None(String),
+}
+
+/// Fits the power `P` of `V = K^P` (polytope scheme, at every `p.fit_powers`) to the pooled
+/// DEM descriptors of `c` ([`crate::fit::fit`]).
+pub fn fit(p: &CompareParams, c: &Comparison) -> Result<FitOutcome, CompareError> {
+    let members = fit_members(p)?;
+    let run = |qs: &[Quantity]| {
+        crate::fit::fit(
+            "gcf_power",
+            qs,
+            &c.pooled,
+            &members,
+            &c.grid,
+            p.fit_floor,
+            p.bootstrap,
+            p.seed,
+        )
+    };
+    let shape_only = run(&crate::fit::SHAPE_QUANTITIES).ok().map(Box::new);
+    Ok(match run(&crate::fit::FIT_QUANTITIES) {
+        Ok(all) => FitOutcome::Fitted {
+            members,
+            all: Box::new(all),
+            shape_only,
+        },
+        Err(why) => FitOutcome::None(why),
+    })
+}
+
+impl FitOutcome {
+    /// Writes `fit.json` into `out` (the flow runs' `normals` are recorded with it).
+    pub fn write(&self, out: &Path, normals: usize) -> Result<(), OutputError> {
+        match self {
+            FitOutcome::Fitted {
+                all, shape_only, ..
+            } => write_json(
+                &out.join("fit.json"),
+                &FitFile {
+                    fit: all,
+                    shape_only: shape_only.as_deref(),
+                    normals,
+                    bloore: BLOORE,
+                },
+            ),
+            FitOutcome::None(why) => write_json(
+                &out.join("fit.json"),
+                &serde_json::json!({"family": "gcf_power", "p": null, "none": why}),
+            ),
+        }
+    }
+
+    /// Draws `compare_fit.png` into `out` ([`figure::plot_fit`]); nothing without a fit.
+    pub fn draw(&self, out: &Path, c: &Comparison) -> Result<(), OutputError> {
+        match self {
+            FitOutcome::Fitted { members, all, .. } => figure::plot_fit(
+                &out.join("compare_fit.png"),
+                &c.points,
+                members,
+                all,
+                &c.grid,
+            ),
+            FitOutcome::None(_) => Ok(()),
+        }
+    }
+
+    /// The fit as text (empty without a fit).
+    pub fn report(&self) -> String {
+        let FitOutcome::Fitted {
+            all: r, shape_only, ..
+        } = self
+        else {
+            return String::new();
+        };
+        let mut text = format!(
+            "fit of V = K^P to the DEM (c/a, b/a, R, S/S0; floor {}): P = {:.3} ± {:.3}{}, chi2/dof = {:.1} over {} points; rms residuals: {}",
+            r.floor,
+            r.p.value,
+            r.p.err,
+            if r.at_bound { " (at the end of the family's range: a bound)" } else { "" },
+            r.chi2_per_dof,
+            r.points,
+            r.residual
+                .iter()
+                .map(|(k, v)| format!("{k} {:.4} (mean {:+.4})", v.rms, v.mean))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        if let Some(s) = shape_only {
+            text.push_str(&format!(
+                "\nthe same on c/a, b/a, R alone: P = {:.3} ± {:.3}{}, chi2/dof = {:.1}",
+                s.p.value,
+                s.p.err,
+                if s.at_bound { " (a bound)" } else { "" },
+                s.chi2_per_dof
+            ));
+        }
+        text
+    }
+}
