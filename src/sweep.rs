@@ -22,6 +22,23 @@ pub fn speed_key(v0: f64) -> String {
     format!("{v0:.6e}")
 }
 
+/// `n ≥ 2` log-spaced speeds from `lo` to `hi`, ascending: `lo · (hi/lo)^(k/(n−1))`, the last
+/// one `hi` exactly (the one grid of `dem phases` and `dem sweep`). `n = 1` gives `[lo]`.
+pub fn log_speeds(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    let r = hi / lo;
+    (0..n)
+        .map(|k| {
+            if k + 1 == n && n > 1 {
+                hi
+            } else if k == 0 {
+                lo
+            } else {
+                lo * r.powf(k as f64 / (n - 1) as f64)
+            }
+        })
+        .collect()
+}
+
 /// Refuses speeds that share a task-file name ([`speed_key`]: equal to 7 significant digits),
 /// which would make two speeds' tasks one file (one speed's results lost, the other's written
 /// twice); the error names `field` and the two speeds.
@@ -491,6 +508,14 @@ mod tests {
     #[test]
     fn speeds_sharing_a_task_file_are_refused() {
         let e = check_distinct_speeds("--v0", &[30.0, 40.0, 30.0000001]).unwrap_err();
+        // One grid: ends exact, log-equal steps between.
+        let g = log_speeds(17.37, 104.2, 8);
+        assert_eq!((g[0], g[7], g.len()), (17.37, 104.2, 8));
+        assert_eq!(g[1], 22.43635875231176);
+        assert!(g
+            .windows(3)
+            .all(|w| (w[2] / w[1] - w[1] / w[0]).abs() < 1e-12));
+        assert_eq!(log_speeds(5.0, 5.0, 1), vec![5.0]);
         assert_eq!(e.field, "--v0");
         assert!(e.to_string().contains("30 and 30.0000001"), "{e}");
         assert!(check_distinct_speeds("--v0", &[30.0, 30.0001]).is_ok());

@@ -124,7 +124,7 @@ fn analyze_refuses_what_the_data_cannot_determine() {
     assert_refused(
         d,
         &["analyze", "one", "--out", "o"],
-        &["SWEEP_DIR", "one sequence per speed", "--samples >= 2"],
+        &["SWEEP_DIR", "one sequence per speed", "--sequences >= 2"],
         Some(&d.join("o")),
     );
     let o = run_in(

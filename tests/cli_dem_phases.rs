@@ -88,7 +88,7 @@ fn bad_grids_are_refused_by_name() {
         (&["--v0-min", "-1"], &["--v0-min", "-1"]),
         (&["--v0-min", "10", "--v0-max", "5"], &["--v0-max", "5"]),
         (&["--v0-min", "10", "--v0-max", "10"], &["--v0-max", "10"]),
-        (&["--samples", "0"], &["--samples", "0"]),
+        (&["--samples", "0"], &["--orientations", "0"]),
         (&["--velocities", "0"], &["--velocities", "0"]),
         (&["--velocities", "1"], &["--velocities", "1"]),
         (&["--shard", "2/2"], &["--shard", "2/2"]),

@@ -180,7 +180,7 @@ fn bad_input_is_refused_by_name() {
         (&["--v0", "20,-5"], &["--v0", "-5"]),
         (&["--v0", "20,20"], &["--v0", "at most once"]),
         (&["--impacts", "0"], &["--impacts", "0"]),
-        (&["--samples", "0"], &["--samples", "0"]),
+        (&["--samples", "0"], &["--sequences", "0"]),
         (&["--velocities", "1"], &["--velocities", "1"]),
         (&["--v0-min", "50", "--v0-max", "20"], &["--v0-max", "20"]),
         (&["--shard", "3/2"], &["--shard", "3/2"]),

@@ -433,7 +433,7 @@ fn absurd_sizes_are_refused_up_front() {
                 "--out",
                 "o",
             ],
-            "--samples",
+            "--orientations",
         ),
         (
             &[
@@ -465,7 +465,7 @@ fn absurd_sizes_are_refused_up_front() {
                 "--out",
                 "o",
             ],
-            "--samples",
+            "--sequences",
         ),
         (&["analyze", "o", "--bootstrap", "100000000"], "--bootstrap"),
     ] {

@@ -216,7 +216,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<()> {
             "SWEEP_DIR",
             a.sweep.display(),
             "has one sequence per speed: the errors (a bootstrap over each speed's sequences) \
-             cannot be estimated; run the sweep with --samples >= 2"
+             cannot be estimated; run the sweep with --sequences >= 2"
         ));
     }
     let longest = groups

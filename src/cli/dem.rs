@@ -56,7 +56,7 @@ pub enum DemCommand {
     /// sequence.csv (m_r, μ, c/a, b/a, R, S/S0 after every impact), timing.csv,
     /// sequence_summary.json, sequence.png, params.toml.
     Sequence(super::dem_sequence::SequenceArgs),
-    /// Impact sequences over speeds (--v0 A,B,… or a log range) x --samples sequences per
+    /// Impact sequences over speeds (--v0 A,B,… or a log range) x --sequences per
     /// speed, in parallel, resumable and shardable; writes sequences.csv (every row of every
     /// sequence), timing.csv, sweep_summary.json, sequences.png, params.toml. `attrition
     /// analyze DIR` fits the scaling laws.

@@ -62,9 +62,10 @@ pub struct PhasesArgs {
     /// Number of log-spaced impact speeds K_v, >= 2.
     #[arg(long, default_value_t = PhasesParams::default().velocities as i64, allow_hyphen_values = true)]
     pub velocities: i64,
-    /// Orientations per speed K (uniform on SO(3), one per sample index), >= 1.
-    #[arg(long, default_value_t = PhasesParams::default().samples as i64, allow_hyphen_values = true)]
-    pub samples: i64,
+    /// Orientations per speed K (uniform on SO(3), one per sample index), >= 1 (the old name
+    /// --samples still works).
+    #[arg(long, visible_alias = "samples", default_value_t = PhasesParams::default().samples as i64, allow_hyphen_values = true)]
+    pub orientations: i64,
     /// Relative tolerance of the v_a bisection (hi - lo <= tol * hi), in (0, 1).
     #[arg(long, default_value_t = PhasesParams::default().va_tolerance, allow_hyphen_values = true)]
     pub va_tolerance: f64,
@@ -236,10 +237,10 @@ impl PhasesArgs {
                 "must be 2 to 10,000 (log-spaced from --v0-min to --v0-max)"
             ));
         }
-        if !(1..=100_000).contains(&self.samples) {
+        if !(1..=100_000).contains(&self.orientations) {
             bail!(attrition::error::InputError::new(
-                "--samples",
-                self.samples,
+                "--orientations",
+                self.orientations,
                 "must be 1 to 100,000 orientations per velocity"
             ));
         }
@@ -247,7 +248,7 @@ impl PhasesArgs {
             v0_min: self.v0_min,
             v0_max: self.v0_max,
             velocities: self.velocities as usize,
-            samples: self.samples as usize,
+            samples: self.orientations as usize,
             va_tolerance: self.va_tolerance,
         };
         p.validate()?;

@@ -24,7 +24,7 @@ use super::dem_impact::{cpu_seconds, SampleSource};
 use super::dem_sequence::{impact_bar, plot_sequences, sequence_params, Resolved};
 use anyhow::{Context, Result};
 use attrition::dem::impact::specimen::Specimen;
-use attrition::dem::impact::ImpactParams;
+use attrition::dem::impact::{check_v0, ImpactParams};
 use attrition::dem::sequence::{run_sequence, SequenceEnd, SequenceResult, SequenceRow};
 use attrition::error::InputError;
 use attrition::io::{write_csv, write_json, write_toml, OutLock};
@@ -52,9 +52,15 @@ pub struct SweepArgs {
     /// Number of log-spaced speeds, >= 2 (or 1 with --v0-min = --v0-max).
     #[arg(long, default_value_t = 5, allow_hyphen_values = true)]
     pub velocities: i64,
-    /// Sequences per speed K (independent orientation streams of the sample), >= 1.
-    #[arg(long, default_value_t = 4, allow_hyphen_values = true)]
-    pub samples: i64,
+    /// Sequences per speed K (independent orientation streams of the sample), >= 1 (the old
+    /// name --samples still works).
+    #[arg(
+        long,
+        visible_alias = "samples",
+        default_value_t = 4,
+        allow_hyphen_values = true
+    )]
+    pub sequences: i64,
     /// Largest number of impacts per sequence N_max, >= 1.
     #[arg(long, default_value_t = 400, allow_hyphen_values = true)]
     pub impacts: i64,
@@ -154,12 +160,11 @@ pub(super) fn speeds(a: &SweepArgs) -> Result<Vec<f64>, InputError> {
             .map(str::trim)
             .filter(|s| !s.is_empty())
             .map(|s| {
-                s.parse::<f64>()
-                    .ok()
-                    .filter(|v| v.is_finite() && *v > 0.0)
-                    .ok_or_else(|| {
-                        InputError::new("--v0", s, "every speed must be a finite number > 0 [m/s]")
-                    })
+                let v = s.parse::<f64>().map_err(|_| {
+                    InputError::new("--v0", s, "every speed must be a number [m/s]")
+                })?;
+                check_v0("--v0", v)?;
+                Ok(v)
             })
             .collect::<Result<_, _>>()?;
         if v.is_empty() {
@@ -178,13 +183,7 @@ pub(super) fn speeds(a: &SweepArgs) -> Result<Vec<f64>, InputError> {
         attrition::sweep::check_distinct_speeds("--v0", &v)?;
         return Ok(v);
     }
-    if !(a.v0_min.is_finite() && a.v0_min > 0.0) {
-        return Err(InputError::new(
-            "--v0-min",
-            a.v0_min,
-            "must be a finite speed > 0 [m/s]",
-        ));
-    }
+    check_v0("--v0-min", a.v0_min)?;
     if a.velocities == 1 && a.v0_max == a.v0_min {
         return Ok(vec![a.v0_min]);
     }
@@ -202,10 +201,7 @@ pub(super) fn speeds(a: &SweepArgs) -> Result<Vec<f64>, InputError> {
             "must be 2 to 10,000 log-spaced speeds (or use --v0 A,B,…)",
         ));
     }
-    let n = a.velocities as usize;
-    let v: Vec<f64> = (0..n)
-        .map(|k| a.v0_min * (a.v0_max / a.v0_min).powf(k as f64 / (n - 1) as f64))
-        .collect();
+    let v = attrition::sweep::log_speeds(a.v0_min, a.v0_max, a.velocities as usize);
     attrition::sweep::check_distinct_speeds("--v0-min/--v0-max/--velocities", &v)?;
     Ok(v)
 }
@@ -213,15 +209,15 @@ pub(super) fn speeds(a: &SweepArgs) -> Result<Vec<f64>, InputError> {
 /// Runs `attrition dem sweep`.
 pub fn run(a: &SweepArgs) -> Result<()> {
     let speeds = speeds(a)?;
-    if !(1..=100_000).contains(&a.samples) {
+    if !(1..=100_000).contains(&a.sequences) {
         return Err(InputError::new(
-            "--samples",
-            a.samples,
+            "--sequences",
+            a.sequences,
             "must be 1 to 100,000 sequences per speed",
         )
         .into());
     }
-    let samples = a.samples as usize;
+    let samples = a.sequences as usize;
     let sp = sequence_params(a.impacts)?;
     let (shard, merge) = match a.shard.parse()? {
         ShardArg::Run(s) => (s, false),

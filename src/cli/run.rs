@@ -20,7 +20,7 @@ use super::analyze::AnalyzeArgs;
 use super::dem_impact::{DemParamsSource, SampleSource};
 use super::dem_sweep::SweepArgs;
 use anyhow::{bail, Context, Result};
-use attrition::compare::CompareParams;
+use attrition::compare::{CompareParams, PAPER_MU_STAR};
 use attrition::io::{read_json, write_atomic, OutLock};
 use clap::Args;
 use std::fmt::Write as _;
@@ -130,7 +130,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
         v0_min: 17.37,
         v0_max: 104.2,
         velocities: 8,
-        samples: if a.full { 8 } else { samples },
+        sequences: if a.full { 8 } else { samples },
         impacts: if a.full { 400 } else { impacts },
         seed: 1,
         max_steps: attrition::dem::impact::ImpactParams::default().max_steps,
@@ -236,7 +236,11 @@ fn summary_md(out: &Path, wall: f64) -> Result<String> {
                 est(v)
             }
         };
-        let paper = if model == "csf" { "—" } else { "0.34" };
+        let paper = if model == "csf" {
+            "—".to_string()
+        } else {
+            PAPER_MU_STAR.to_string()
+        };
         let _ = writeln!(
             m,
             "| {model} | {} | {} | {} | {} | {} | {paper} |",
@@ -269,7 +273,7 @@ fn summary_md(out: &Path, wall: f64) -> Result<String> {
     if let Some(defs) = c["mu_star"]["dem"]["intact_by_definition"].as_object() {
         let _ = writeln!(
             m,
-            "\nThe DEM's μ* (A) (S/S0 = 0) by the definition of the intact surface (`sequence.csv`; the paper's 0.34 beside them): {}.",
+            "\nThe DEM's μ* (A) (S/S0 = 0) by the definition of the intact surface (`sequence.csv`; the paper's {PAPER_MU_STAR} beside them): {}.",
             ["detached", "undamaged", "first_layer"]
                 .iter()
                 .filter_map(|k| defs.get(*k).map(|v| format!(

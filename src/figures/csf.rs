@@ -3,6 +3,7 @@
 //! `csf_stability.png`, drawn from the study's CSVs alone.
 
 use super::{groups, png, Drawn};
+use crate::compare::PAPER_MU_STAR;
 use crate::io::plot::{Figure, Mark, Panel, Series};
 use crate::io::read_csv;
 use serde::{Deserialize, Serialize};
@@ -90,7 +91,10 @@ pub fn draw(dir: &Path, fig: &Path) -> Drawn {
         .iter()
         .filter(|r| r.m == 400 && r.scheme == "bgn (BDF2)")
         .map(|r| (r.mu_star, format!(" μ* = {:.3} (bgn)", r.mu_star)))
-        .chain(std::iter::once((0.34, " paper μ* ≈ 0.34".to_string())))
+        .chain(std::iter::once((
+            PAPER_MU_STAR,
+            format!(" paper μ* ≈ {PAPER_MU_STAR}"),
+        )))
         .collect();
     let zoom = Panel {
         title: "b/a near the break (M = 400) and the paper's 3D μ*".into(),

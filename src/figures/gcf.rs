@@ -3,6 +3,7 @@
 //! `gcf_stability.png`, drawn from `convergence.csv`, `caps.csv` and `stability.csv` alone.
 
 use super::{num, png, Cells, Drawn};
+use crate::compare::PAPER_MU_STAR;
 use crate::io::plot::{Figure, Mark, Panel, Series};
 use crate::io::read_csv;
 use std::collections::BTreeMap;
@@ -82,8 +83,12 @@ pub fn draw(dir: &Path, fig: &Path) -> Drawn {
         })
         .collect();
     bil.push(
-        Series::line("paper μ* = 0.34", vec![(400.0, 0.34), (10000.0, 0.34)], 8)
-            .with_mark(Mark::Dashed),
+        Series::line(
+            format!("paper μ* = {PAPER_MU_STAR}"),
+            vec![(400.0, PAPER_MU_STAR), (10000.0, PAPER_MU_STAR)],
+            8,
+        )
+        .with_mark(Mark::Dashed),
     );
     panels.push(Panel {
         title: "μ* (bilinear break of b/a)".into(),

@@ -168,17 +168,7 @@ impl Default for ImpactParams {
 impl ImpactParams {
     /// Checks every field; the error names the field.
     pub fn validate(&self) -> Result<(), InputError> {
-        if !(self.v0.is_finite() && self.v0 >= V0_MIN) {
-            return Err(InputError::new(
-                "v0",
-                self.v0,
-                format!(
-                    "the impact speed must be a finite number >= {V0_MIN} m/s (below it the \
-                     rebound takes millions of steps and nothing can break: the onset of \
-                     damage is near 10 m/s)"
-                ),
-            ));
-        }
+        check_v0("v0", self.v0)?;
         use crate::error::{require_at_least, require_fraction, require_non_negative};
         require_non_negative("gap", self.gap)?;
         require_at_least("check_every", self.check_every, 1, "step")?;
@@ -191,6 +181,24 @@ impl ImpactParams {
         require_fraction("max_balance_error", self.max_balance_error)?;
         require_non_negative("retire_gap", self.retire_gap)
     }
+}
+
+/// The one rule for an impact speed, wherever it is given (`v0`, `dem sweep --v0`,
+/// `--v0-min` of `dem phases` and `dem sweep`): a finite number `≥ V0_MIN` [m/s]. The error
+/// names `field`.
+pub fn check_v0(field: &str, v0: f64) -> Result<(), InputError> {
+    if v0.is_finite() && v0 >= V0_MIN {
+        return Ok(());
+    }
+    Err(InputError::new(
+        field,
+        v0,
+        format!(
+            "the impact speed must be a finite number >= {V0_MIN} m/s (below it the \
+             rebound takes millions of steps and nothing can break: the onset of \
+             damage is near 10 m/s)"
+        ),
+    ))
 }
 
 /// Why an impact failed.

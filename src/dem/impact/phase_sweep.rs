@@ -50,13 +50,7 @@ impl Default for PhasesParams {
 impl PhasesParams {
     /// Checks every field; the error names the flag.
     pub fn validate(&self) -> Result<(), InputError> {
-        if !(self.v0_min.is_finite() && self.v0_min > 0.0) {
-            return Err(InputError::new(
-                "--v0-min",
-                self.v0_min,
-                "must be a finite impact speed > 0 [m/s]",
-            ));
-        }
+        super::check_v0("--v0-min", self.v0_min)?;
         if !(self.v0_max.is_finite() && self.v0_max > self.v0_min) {
             return Err(InputError::new(
                 "--v0-max",
@@ -76,7 +70,7 @@ impl PhasesParams {
         }
         if self.samples == 0 {
             return Err(InputError::new(
-                "--samples",
+                "--orientations",
                 0,
                 "must be >= 1 orientation per velocity",
             ));
@@ -93,17 +87,7 @@ impl PhasesParams {
 
     /// The log-spaced velocities, ascending.
     pub fn grid(&self) -> Vec<f64> {
-        let n = self.velocities;
-        let r = self.v0_max / self.v0_min;
-        (0..n)
-            .map(|k| {
-                if k + 1 == n {
-                    self.v0_max
-                } else {
-                    self.v0_min * r.powf(k as f64 / (n - 1) as f64)
-                }
-            })
-            .collect()
+        crate::sweep::log_speeds(self.v0_min, self.v0_max, self.velocities)
     }
 }
 
@@ -249,7 +233,7 @@ mod tests {
             samples: 0,
             ..p.clone()
         };
-        assert_eq!(bad.validate().unwrap_err().field, "--samples");
+        assert_eq!(bad.validate().unwrap_err().field, "--orientations");
         let bad = PhasesParams { v0_min: 0.0, ..p };
         assert_eq!(bad.validate().unwrap_err().field, "--v0-min");
     }
