@@ -229,12 +229,53 @@ pub fn collect<T: Task, R: DeserializeOwned>(
             })?;
             serde_json::from_str(&text)
                 .map(Some)
-                .map_err(|e| OutputError::Serialize {
+                .map_err(|e| OutputError::Read {
                     path: p.clone(),
-                    message: e.to_string(),
+                    message: format!(
+                        "a damaged task file ({e}): delete it and rerun, and the task runs again"
+                    ),
                 })
         })
         .collect()
+}
+
+/// Refuses the finished tasks of `dir` that another master seed made: each task file's
+/// recorded `seed` must be [`task_seed`]`(master, i)` of its task index `i`. For a directory
+/// whose `params.toml` is lost, where nothing else tells which seed made the tasks (files
+/// without a `seed` key, or unreadable, are left to [`collect`]). The error names `field`, the
+/// seed given and the first task file of another seed.
+pub fn check_task_seeds<T: Task>(
+    dir: &Path,
+    tasks: &[T],
+    master: u64,
+    field: &str,
+) -> Result<(), InputError> {
+    for (i, t) in tasks.iter().enumerate() {
+        let p = task_path(dir, &t.key());
+        let Ok(text) = std::fs::read_to_string(&p) else {
+            continue;
+        };
+        let Ok(v) = serde_json::from_str::<serde_json::Value>(&text) else {
+            continue;
+        };
+        let Some(seed) = v.get("seed").and_then(serde_json::Value::as_u64) else {
+            continue;
+        };
+        if seed != task_seed(master, i as u64) {
+            return Err(InputError::new(
+                field,
+                master,
+                format!(
+                    "{} was made with another master seed (its seed {seed} is not the one {field} \
+                     = {master} gives task {i}), and {} has no params.toml to tell which: give \
+                     the seed that made the tasks, or use another --out",
+                    p.display(),
+                    dir.display()
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Where shard `part` of `count` records its runs: `DIR/shards/PART_of_COUNT.toml`.

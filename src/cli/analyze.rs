@@ -37,16 +37,16 @@ pub struct AnalyzeArgs {
     #[arg(long)]
     pub phases: Option<PathBuf>,
     /// Bootstrap resamplings of the sequences (for the errors), >= 2.
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 200)]
     pub bootstrap: usize,
     /// Seed of the bootstrap.
-    #[arg(long, default_value_t = 1, value_parser = super::parse_seed)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Read the sequences finished so far from SWEEP_DIR/tasks (a sweep still running).
     #[arg(long)]
     pub partial: bool,
     /// Worker threads (0 = one per core). Results do not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
     pub threads: usize,
     /// Output directory (default: SWEEP_DIR).
     #[arg(long)]
@@ -187,6 +187,66 @@ fn read_vf(path: &Path) -> Result<Estimate> {
     Ok(s.v_f)
 }
 
+/// A TOML record (`params.toml`), if there and readable.
+fn read_record(path: &Path) -> Option<toml::Value> {
+    toml::from_str(&std::fs::read_to_string(path).ok()?).ok()
+}
+
+/// Refuses a phase diagram (`--phases`) of another sample than the sweep's (issue 24 defect
+/// 10): its body size (`particles` of `phases_summary.json` against the sweep's
+/// `params.toml`), and where both records hold them, the sample's fingerprint and the DEM
+/// parameters (`[dem]`) of its `params.toml` beside it. The error names what differs.
+fn check_phases_match(phases: &Path, sweep: &Path) -> Result<()> {
+    let Some(sw) = read_record(&sweep.join("params.toml")) else {
+        return Ok(());
+    };
+    let text = std::fs::read_to_string(phases)
+        .with_context(|| format!("cannot read --phases {}", phases.display()))?;
+    let summary: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+    let mut diffs = Vec::new();
+    if let (Some(p), Some(s)) = (
+        summary.get("particles").and_then(serde_json::Value::as_u64),
+        sw.get("particles").and_then(toml::Value::as_integer),
+    ) {
+        if p != s as u64 {
+            diffs.push(format!("particles: {p} there, {s} in the sweep"));
+        }
+    }
+    let beside = phases.parent().map(|d| d.join("params.toml"));
+    if let Some(ph) = beside.as_deref().and_then(read_record) {
+        let fp = |v: &toml::Value| {
+            v.get("sample_fingerprint")
+                .and_then(toml::Value::as_str)
+                .map(str::to_string)
+        };
+        if let (Some(p), Some(s)) = (fp(&ph), fp(&sw)) {
+            if p != s {
+                diffs.push(format!("sample_fingerprint: {p} there, {s} in the sweep"));
+            }
+        }
+        if let (Some(p), Some(s)) = (ph.get("dem"), sw.get("dem")) {
+            diffs.extend(
+                attrition::sweep::param_diff(s, p)
+                    .into_iter()
+                    .map(|d| format!("dem.{d} (was: the sweep, now: --phases)")),
+            );
+        }
+    }
+    if diffs.is_empty() {
+        return Ok(());
+    }
+    bail!(attrition::error::InputError::new(
+        "--phases",
+        phases.display(),
+        format!(
+            "is the phase diagram of another sample or parameter set than the sweep {} ({}): \
+             give the phases_summary.json of a `dem phases` run on the sweep's sample",
+            sweep.display(),
+            diffs.join("; ")
+        )
+    ));
+}
+
 /// Runs `attrition analyze`.
 pub fn run(a: &AnalyzeArgs) -> Result<()> {
     if !(2..=100_000).contains(&a.bootstrap) {
@@ -197,6 +257,9 @@ pub fn run(a: &AnalyzeArgs) -> Result<()> {
         ));
     }
     let v_f = a.phases.as_deref().map(read_vf).transpose()?;
+    if let Some(p) = &a.phases {
+        check_phases_match(p, &a.sweep)?;
+    }
     super::configure_threads(a.threads)?;
     let rows = read_rows(a)?;
     if rows.is_empty() {

@@ -26,11 +26,11 @@ pub struct CompareArgs {
     pub dem: PathBuf,
     /// Step d of the common μ grid 0, d, 2d, …, in [1e-4, 0.1] (at most 10,001 grid points:
     /// finer than any model resolves).
-    #[arg(long, default_value_t = CompareParams::default().grid_step)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = CompareParams::default().grid_step)]
     pub grid_step: f64,
     /// Upper end of the window 0 ≤ μ ≤ hi of the bilinear fit of b/a(μ) (μ* (B)), in (0.1, 1);
     /// its error includes the change of the break when the end moves by ± 0.1.
-    #[arg(long, default_value_t = CompareParams::default().window)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = CompareParams::default().window)]
     pub window: f64,
     /// μ* (A) at levels: the μ where S/S0 first falls to each of these levels (comma-separated,
     /// each in [0, 1)), for every model; 0 is the old μ* (A), `mu_star.<model>.intact`.
@@ -62,13 +62,13 @@ pub struct CompareArgs {
     pub fit_floor: f64,
     /// Base normals of the --fit flow runs (the polytope's --normals; with the default caps
     /// 250 gives about 1,900 normals), in [26, 1000000].
-    #[arg(long, default_value_t = CompareParams::default().fit_normals)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = CompareParams::default().fit_normals)]
     pub fit_normals: usize,
     /// Bootstrap resamplings of the DEM sequences, >= 2.
-    #[arg(long, default_value_t = CompareParams::default().bootstrap)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = CompareParams::default().bootstrap)]
     pub bootstrap: usize,
     /// Seed of the bootstrap.
-    #[arg(long, default_value_t = CompareParams::default().seed, value_parser = super::parse_seed)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = CompareParams::default().seed, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Output directory.
     #[arg(long, default_value = "out/compare")]

@@ -103,7 +103,7 @@ pub struct PackArgs {
     pub overlap_exponent: f64,
     /// Worker threads (0 = one per core, or RAYON_NUM_THREADS), at most 4 x the cores. The
     /// sample does not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
     pub threads: usize,
     /// Also write ParaView files (legacy VTK): DIR/particles.vtk and DIR/beams.vtk.
     #[arg(long)]

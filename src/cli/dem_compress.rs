@@ -68,7 +68,7 @@ pub struct CompressArgs {
     #[arg(long, default_value_t = CompressParams::default().beam_damping, allow_hyphen_values = true)]
     pub beam_damping: f64,
     /// Worker threads (0 = one per core), at most 4 x the cores. Results do not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
     pub threads: usize,
 }
 

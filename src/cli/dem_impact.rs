@@ -169,7 +169,7 @@ pub struct ImpactArgs {
     #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Safety cap on the number of steps (reaching it is an error, never a silent stop).
-    #[arg(long, default_value_t = ImpactParams::default().max_steps)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = ImpactParams::default().max_steps)]
     pub max_steps: u64,
     /// Simulate every step of the free flight between contacts instead of fast-forwarding the
     /// fragments rigidly to the next contact that can start.
@@ -185,10 +185,10 @@ pub struct ImpactArgs {
     #[arg(long)]
     pub vtk: bool,
     /// Steps between two VTK frames (with --vtk), >= 1.
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 200)]
     pub vtk_every: u64,
     /// Worker threads (0 = one per core). Results do not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
     pub threads: usize,
     /// Output directory (created if missing).
     #[arg(long, default_value = "out/dem_impact")]

@@ -73,10 +73,10 @@ pub struct PhasesArgs {
     #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Safety cap on the steps of one impact (reaching it is an error).
-    #[arg(long, default_value_t = ImpactParams::default().max_steps)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = ImpactParams::default().max_steps)]
     pub max_steps: u64,
     /// Worker threads (0 = one per core). Results do not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
     pub threads: usize,
     /// Run only the tasks i mod n (cluster job array). `merge`: run none, merge the finished
     /// shards, or fail naming the missing tasks and the shard indices that own them. Rerunning
@@ -173,9 +173,9 @@ pub(super) struct Summary {
     pub(super) particles: usize,
     beams: usize,
     dt: f64,
-    /// The critical step of the sample \[s\].
+    /// The critical step of the sample \[s\] (absent without an intact beam).
     #[serde(default)]
-    dt_critical: f64,
+    dt_critical: Option<f64>,
     mean_steps: f64,
     /// Wall time of the impacts run by this invocation (resumed ones excluded) \[s\].
     wall_seconds: f64,
@@ -592,8 +592,8 @@ fn print_summary(summary: &Summary, step: &TimeStep, out: &Path) {
         fmt(v_1pct.map(|v| ratio_with_error(v, v_f))),
         samples,
         step.dt,
-        step.fraction_of_critical,
-        step.dt_critical,
+        step.fraction_of_critical.unwrap_or(f64::NAN),
+        step.dt_critical.unwrap_or(f64::NAN),
         rows_len,
         onset_impacts,
         wall_seconds,

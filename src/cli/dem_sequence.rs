@@ -52,14 +52,14 @@ pub struct SequenceArgs {
     #[arg(long, default_value_t = SequenceParams::default().impacts as i64, allow_hyphen_values = true)]
     pub impacts: i64,
     /// Safety cap on the steps of one impact (reaching it is an error).
-    #[arg(long, default_value_t = ImpactParams::default().max_steps)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = ImpactParams::default().max_steps)]
     pub max_steps: u64,
     /// Write the residue after every impact (reference configuration) as ParaView files
     /// DIR/vtk/residue_NNNN.vtk and residue_beams_NNNN.vtk.
     #[arg(long)]
     pub vtk: bool,
     /// Worker threads (0 = one per core). Results do not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
     pub threads: usize,
     /// Output directory (created if missing).
     #[arg(long, default_value = "out/dem_sequence")]

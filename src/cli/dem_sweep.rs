@@ -68,10 +68,10 @@ pub struct SweepArgs {
     #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Safety cap on the steps of one impact (reaching it is an error).
-    #[arg(long, default_value_t = ImpactParams::default().max_steps)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = ImpactParams::default().max_steps)]
     pub max_steps: u64,
     /// Worker threads (0 = one per core); sequences run in parallel. Results do not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
     pub threads: usize,
     /// Run only the tasks i mod n (cluster job array). `merge`: run none, merge the finished
     /// shards, or fail naming the missing tasks and the shard indices that own them. Rerunning
@@ -252,6 +252,11 @@ pub fn run(a: &SweepArgs) -> Result<()> {
         .iter()
         .flat_map(|&v0| (0..samples as u32).map(move |s| SeqTask { v0, s }))
         .collect();
+    if !a.out.join("params.toml").exists() {
+        // No record of the parameters: the task files' own seeds say which seed made them
+        // (issue 24 defect 8).
+        sweep::check_task_seeds(&a.out, &tasks, a.seed, "--seed")?;
+    }
     let (n_missing, report) = sweep::missing_report(&a.out, &tasks, "sequences");
     if merge && n_missing > 0 {
         anyhow::bail!(

@@ -28,7 +28,7 @@ pub struct FiguresArgs {
     /// `csf_,compare`; the figures of one study are drawn together (`--only csf_mu_star`
     /// draws the five CSF figures).
     #[arg(long, value_delimiter = ',')]
-    pub only: Vec<String>,
+    pub only: Option<Vec<String>>,
     /// List the figures, their data and the study that made the data; draw nothing.
     #[arg(long)]
     pub list: bool,
@@ -379,14 +379,33 @@ struct Drawn {
 /// Runs `attrition figures`.
 pub fn run(a: &FiguresArgs) -> Result<()> {
     let fig = a.out.clone().unwrap_or_else(|| a.root.join("figures"));
+    // `--only ""` (or `--only ,`) names no figure: refused, not read as "all of them".
+    let only: Vec<String> = a.only.clone().unwrap_or_default();
+    if a.only.is_some() && only.iter().all(|o| o.trim().is_empty()) {
+        bail!(attrition::error::InputError::new(
+            "--only",
+            format!("'{}'", only.join(",")),
+            "names no figure: give (parts of) figure names, e.g. --only csf_,compare; \
+             `attrition figures --list` lists them, and without --only every figure is drawn"
+        ));
+    }
+    if let Some(out) = &a.out {
+        if out.exists() && !out.is_dir() {
+            bail!(attrition::error::InputError::new(
+                "--out",
+                out.display(),
+                "is a file: give a directory for the PNGs (created if missing)"
+            ));
+        }
+    }
+    let only: Vec<&str> = only
+        .iter()
+        .map(|o| o.trim())
+        .filter(|o| !o.is_empty())
+        .collect();
     let chosen: Vec<&'static Job> = JOBS
         .iter()
-        .filter(|j| {
-            a.only.is_empty()
-                || j.figures
-                    .iter()
-                    .any(|f| a.only.iter().any(|o| f.contains(o.as_str())))
-        })
+        .filter(|j| only.is_empty() || j.figures.iter().any(|f| only.iter().any(|o| f.contains(o))))
         .collect();
     if chosen.is_empty() {
         let names: Vec<&str> = JOBS
@@ -395,7 +414,7 @@ pub fn run(a: &FiguresArgs) -> Result<()> {
             .collect();
         bail!(
             "--only {}: no figure matches; the figures are {}",
-            a.only.join(","),
+            only.join(","),
             names.join(", ")
         );
     }

@@ -55,7 +55,7 @@ pub struct RunArgs {
     #[arg(long)]
     pub full: bool,
     /// Worker threads (0 = one per core). Results do not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
     pub threads: usize,
 }
 

@@ -22,10 +22,12 @@ pub struct TimeStep {
     /// The critical step of the sample's beam network, `2/√λ_max` of `M⁻¹K` \[s\] (the
     /// step is `dt_fraction` × this, shortened by beam damping if any; an impact fast enough
     /// for its Hertz contacts to be stiffer shortens it further and records it in its own
-    /// `dt`).
-    pub dt_critical: f64,
-    /// `dt / dt_critical`.
-    pub fraction_of_critical: f64,
+    /// `dt`). Absent for a sample without an intact beam, which runs at the given `time.dt`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt_critical: Option<f64>,
+    /// `dt / dt_critical` (absent with `dt_critical`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fraction_of_critical: Option<f64>,
     /// Whether `dt` was given (`time.dt`) rather than `time.dt_fraction × dt_critical`.
     pub given: bool,
     /// Lanczos iterations of the estimate.
@@ -51,8 +53,9 @@ pub struct Specimen<'a> {
     pub sample: &'a Sample,
     /// The parameters every impact of it runs with.
     pub dem: &'a DemParams,
-    /// The critical-step estimate of the sample's intact beam network.
-    pub critical: CriticalDtInfo,
+    /// The critical-step estimate of the sample's intact beam network; `None` for a sample
+    /// without an intact beam (one sphere, a loose packing), which needs `time.dt`.
+    pub critical: Option<CriticalDtInfo>,
     /// The step its worlds run with (before an impact's contact limit,
     /// [`crate::dem::impact::impact_world`]) \[s\].
     pub dt: f64,
@@ -63,16 +66,15 @@ pub struct Specimen<'a> {
 
 impl<'a> Specimen<'a> {
     /// Validates `dem` and `sample`, estimates the critical step (an estimate that does not
-    /// converge is an error) and checks `time.dt` against it.
+    /// converge is an error) and checks `time.dt` against it. A sample without an intact beam
+    /// has no estimate: it runs at `time.dt`, and without it the world refuses
+    /// ([`crate::dem::dynamics::timestep::CriticalDtError::NoBeams`]).
     pub fn new(sample: &'a Sample, dem: &'a DemParams) -> Result<Self, DemError> {
         let w = DemWorld::from_sample(sample, dem)?;
-        let critical = w.critical().ok_or(DemError::CriticalDt(
-            crate::dem::dynamics::timestep::CriticalDtError::NoBeams,
-        ))?;
         Ok(Self {
             sample,
             dem,
-            critical,
+            critical: w.critical(),
             dt: w.dt(),
             overlap0: largest_unbonded_overlap(&w),
         })
@@ -100,19 +102,22 @@ impl<'a> Specimen<'a> {
 
     /// A world at rest in the sample's configuration, with the estimate reused.
     pub fn world(&self) -> Result<DemWorld, DemError> {
-        DemWorld::from_sample_with_critical(self.sample, self.dem, self.critical)
+        match self.critical {
+            Some(c) => DemWorld::from_sample_with_critical(self.sample, self.dem, c),
+            None => DemWorld::from_sample(self.sample, self.dem),
+        }
     }
 
     /// The record of the step the impacts of this specimen run with.
     pub fn time_step(&self) -> TimeStep {
-        let dt_critical = self.critical.dt_critical;
+        let dt_critical = self.critical.map(|c| c.dt_critical);
         let dt = self.dt;
         TimeStep {
             dt,
             dt_critical,
-            fraction_of_critical: dt / dt_critical,
+            fraction_of_critical: dt_critical.map(|c| dt / c),
             given: self.dem.time.dt.is_some(),
-            eigen_iterations: self.critical.iterations,
+            eigen_iterations: self.critical.map_or(0, |c| c.iterations),
         }
     }
 }

@@ -1,0 +1,213 @@
+//! Issue 24, defects of the hostile-input campaign: each bad input is refused before any work,
+//! with a message naming the flag or field, the value and what is allowed.
+//!
+//! * defect 8: a sweep directory that lost its `params.toml` resumed under another `--seed`
+//!   would mix sequences of two seeds: the task files' own seeds are checked;
+//! * defect 10: `analyze --phases` with the phase diagram of another sample (another body
+//!   size, other DEM parameters) would put a foreign `v_f` beside the sweep's `v_c`;
+//! * weak: negative numbers reach the flag's own check (not clap's "unexpected argument"), a
+//!   damaged task file says to delete it, `figures --only ""` names no figure (not "all"),
+//!   `figures --out FILE` says it is a file.
+
+mod util;
+
+use std::path::{Path, PathBuf};
+use util::{assert_refused, ok, run_in, stderr};
+
+fn repo(p: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+fn tiny_sweep(d: &Path, seed: &str) -> std::process::Output {
+    run_in(
+        d,
+        &[
+            "dem",
+            "sweep",
+            "--particles",
+            "20",
+            "--v0",
+            "30",
+            "--sequences",
+            "2",
+            "--impacts",
+            "1",
+            "--seed",
+            seed,
+            "--out",
+            "sw",
+        ],
+    )
+}
+
+#[test]
+fn defect_8_a_sweep_without_params_toml_refuses_another_seed() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    ok(tiny_sweep(d, "3"));
+    let csv = std::fs::read(d.join("sw/sequences.csv")).unwrap();
+    std::fs::remove_file(d.join("sw/params.toml")).unwrap();
+    let o = tiny_sweep(d, "4");
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(
+        e.contains("invalid --seed = 4") && e.contains("another master seed"),
+        "{e}"
+    );
+    assert!(e.contains("v0_3.000000e1_s000.json"), "{e}");
+    // The seed that made the tasks resumes them: the same sequences, byte for byte.
+    ok(tiny_sweep(d, "3"));
+    assert_eq!(std::fs::read(d.join("sw/sequences.csv")).unwrap(), csv);
+}
+
+#[test]
+fn weak_a_damaged_task_file_says_to_delete_it() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    ok(tiny_sweep(d, "3"));
+    std::fs::write(d.join("sw/tasks/v0_3.000000e1_s001.json"), "{ not json").unwrap();
+    let o = tiny_sweep(d, "3");
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(
+        e.contains("v0_3.000000e1_s001.json") && e.contains("damaged task file"),
+        "{e}"
+    );
+    assert!(e.contains("delete it and rerun"), "{e}");
+}
+
+#[test]
+fn defect_10_analyze_refuses_the_phase_diagram_of_another_sample() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    let sweep = repo("validation/dem/sequences/n2000/run");
+    let phases = repo("validation/dem/phases/defaults/n2000_pack1/run");
+    let sweep_s = sweep.to_str().unwrap();
+    // Another body size.
+    let mut s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(phases.join("phases_summary.json")).unwrap())
+            .unwrap();
+    s["particles"] = 1000.into();
+    std::fs::create_dir(d.join("small")).unwrap();
+    std::fs::write(d.join("small/phases_summary.json"), s.to_string()).unwrap();
+    assert_refused(
+        d,
+        &[
+            "analyze",
+            sweep_s,
+            "--phases",
+            "small/phases_summary.json",
+            "--out",
+            "o",
+        ],
+        &[
+            "--phases",
+            "small/phases_summary.json",
+            "particles: 1000 there, 2000 in the sweep",
+        ],
+        Some(&d.join("o")),
+    );
+    // The same body, other DEM parameters (its params.toml beside it).
+    std::fs::create_dir(d.join("stiff")).unwrap();
+    std::fs::copy(
+        phases.join("phases_summary.json"),
+        d.join("stiff/phases_summary.json"),
+    )
+    .unwrap();
+    let p = std::fs::read_to_string(phases.join("params.toml")).unwrap();
+    let stiff = p.replacen("modulus = 3000000000.0", "modulus = 6000000000.0", 1);
+    assert_ne!(p, stiff);
+    std::fs::write(d.join("stiff/params.toml"), stiff).unwrap();
+    assert_refused(
+        d,
+        &[
+            "analyze",
+            sweep_s,
+            "--phases",
+            "stiff/phases_summary.json",
+            "--out",
+            "o",
+        ],
+        &["--phases", "dem.material.modulus", "6000000000"],
+        Some(&d.join("o")),
+    );
+    // The sweep's own phase diagram is accepted and gives v_c / v_f.
+    let ph = phases.join("phases_summary.json");
+    ok(run_in(
+        d,
+        &[
+            "analyze",
+            sweep_s,
+            "--phases",
+            ph.to_str().unwrap(),
+            "--bootstrap",
+            "2",
+            "--out",
+            "o",
+        ],
+    ));
+    let j: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("o/scaling.json")).unwrap()).unwrap();
+    assert!(j.to_string().contains("v_f"), "{j}");
+}
+
+#[test]
+fn weak_negative_numbers_reach_the_flags_own_check() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    for (args, needles) in [
+        (
+            &["analyze", "sw", "--seed", "-1", "--out", "o"][..],
+            &["--seed", "-1"][..],
+        ),
+        (
+            &[
+                "compare",
+                "--dem",
+                "sw",
+                "--grid-step",
+                "-0.01",
+                "--out",
+                "o",
+            ][..],
+            &["--grid-step", "-0.01", "[1e-4, 0.1]"][..],
+        ),
+        (
+            &["compare", "--dem", "sw", "--window", "-0.5", "--out", "o"][..],
+            &["--window", "-0.5"][..],
+        ),
+        (
+            &["analyze", "sw", "--bootstrap", "-3", "--out", "o"][..],
+            &["--bootstrap", "-3"][..],
+        ),
+    ] {
+        assert_refused(d, args, needles, Some(&d.join("o")));
+        let e = stderr(&run_in(d, args));
+        assert!(!e.contains("unexpected argument"), "{args:?}: {e}");
+    }
+}
+
+#[test]
+fn weak_figures_refuses_an_empty_only_and_a_file_as_out() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    let root = env!("CARGO_MANIFEST_DIR");
+    for only in ["", ","] {
+        assert_refused(
+            d,
+            &["figures", "--root", root, "--only", only, "--out", "o"],
+            &["--only", "names no figure", "--list"],
+            Some(&d.join("o")),
+        );
+    }
+    std::fs::write(d.join("file.png"), "x").unwrap();
+    assert_refused(
+        d,
+        &[
+            "figures", "--root", root, "--only", "csf_", "--out", "file.png",
+        ],
+        &["--out", "file.png", "is a file"],
+        None,
+    );
+    assert_eq!(std::fs::read(d.join("file.png")).unwrap(), b"x");
+}
