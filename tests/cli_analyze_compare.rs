@@ -59,9 +59,38 @@ fn analyze_and_compare_write_their_contracts() {
     ] {
         assert!(d.join("an").join(f).exists(), "{f}");
     }
-    // The mean mass curve starts at 1 and never rises.
+    // The mean mass curve of every speed starts at 1 (impact 0: the intact body) and never
+    // rises (mass only leaves the residue), with a standard error >= 0 and every sequence
+    // counted: the three per speed.
     let text = std::fs::read_to_string(d.join("an/mass_curves.csv")).unwrap();
     assert!(text.starts_with("v0,impact,m_r_mean,m_r_err,sequences\n"));
+    let mut curves: std::collections::BTreeMap<String, Vec<(u32, f64, f64, u32)>> =
+        Default::default();
+    for line in text.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        curves.entry(f[0].to_string()).or_default().push((
+            f[1].parse().unwrap(),
+            f[2].parse().unwrap(),
+            f[3].parse().unwrap(),
+            f[4].parse().unwrap(),
+        ));
+    }
+    assert_eq!(curves.len(), 3, "{text}");
+    for (v0, c) in &curves {
+        assert_eq!((c[0].0, c[0].1, c[0].2), (0, 1.0, 0.0), "v0 {v0}: {c:?}");
+        assert!(c.len() > 1, "v0 {v0}: no impact recorded");
+        for w in c.windows(2) {
+            assert_eq!(w[1].0, w[0].0 + 1, "v0 {v0}: impacts not consecutive");
+            assert!(w[1].1 <= w[0].1, "v0 {v0}: m_r rises: {w:?}");
+        }
+        assert!(
+            c.iter().all(|p| p.1 > 0.0 && p.2 >= 0.0 && p.3 <= 3),
+            "{c:?}"
+        );
+    }
+    // The fastest speed abrades more than the slowest after the same impacts.
+    let last = |v: &str| curves[v].last().unwrap().1;
+    assert!(last("120.0") < last("25.0"), "{curves:?}");
     // compare: the flows run on their defaults into OUT/csf, OUT/gcf.
     let o = run_in(
         d,

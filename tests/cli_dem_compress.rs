@@ -37,6 +37,42 @@ fn small_compression_test_writes_csv_json_png_and_params() {
     let e = s["youngs_modulus_gpa"].as_f64().unwrap();
     assert!(e > 1.0 && e < 50.0, "E = {e} GPa");
     assert!(s["strength_mpa"].as_f64().unwrap() > 0.0);
+    // Linear elasticity of the beam network: at a fixed geometry and beam Poisson ratio every
+    // beam stiffness is proportional to the beam modulus E_b, so doubling E_b doubles the
+    // sample's E and leaves its Poisson ratio unchanged (the Hertz contacts carry nothing at
+    // these small strains); a Poisson ratio of a stable isotropic solid lies in (0, 0.5).
+    let nu = s["poisson_ratio"].as_f64().unwrap();
+    assert!(nu > 0.0 && nu < 0.5, "nu = {nu}");
+    std::fs::write(dir.path().join("stiff.toml"), "[beam]\nmodulus = 21.6e9\n").unwrap();
+    let o = run_in(
+        dir.path(),
+        &[
+            "dem",
+            "compress",
+            "--out",
+            "o2",
+            "--lattice",
+            "5,5,10",
+            "--strain-rate",
+            "400",
+            "--params",
+            "stiff.toml",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s2: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("o2/compress_summary.json")).unwrap(),
+    )
+    .unwrap();
+    let (e2, nu2) = (
+        s2["youngs_modulus_gpa"].as_f64().unwrap(),
+        s2["poisson_ratio"].as_f64().unwrap(),
+    );
+    assert!(
+        (e2 / e - 2.0).abs() < 0.01,
+        "E {e} -> {e2} GPa for twice E_b"
+    );
+    assert!((nu2 - nu).abs() < 0.005, "nu {nu} -> {nu2}");
 }
 
 #[test]

@@ -78,7 +78,8 @@ fn energy_deviation(base: DemParams, fraction: f64, steps: usize) -> (f64, f64) 
 
 #[test]
 fn energy_is_conserved_without_damping_at_the_default_step() {
-    assert_eq!(DemParams::default().time.dt_fraction, 0.5);
+    // The default step, whatever it is (the test runs at it and at half of it).
+    let fraction = DemParams::default().time.dt_fraction;
     let table1 = || {
         let mut p = Preset::Table1Beams.params();
         p.contact = undamped().contact;
@@ -89,11 +90,11 @@ fn energy_is_conserved_without_damping_at_the_default_step() {
         ("default beams", undamped as fn() -> DemParams, 12e-2),
         ("table1-beams", table1, 6e-2),
     ] {
-        let (dev, drift) = energy_deviation(base(), 0.5, 1000);
+        let (dev, drift) = energy_deviation(base(), fraction, 1000);
         eprintln!("{name}, default step: max relative energy deviation {dev:e}, drift {drift:e}");
         assert!(dev < bound, "{name}: energy deviation {dev:e}");
         assert!(drift.abs() < 5e-3, "{name}: energy drift {drift:e}");
-        let (dev2, drift2) = energy_deviation(base(), 0.25, 2000);
+        let (dev2, drift2) = energy_deviation(base(), 0.5 * fraction, 2000);
         eprintln!("{name}, half step: max relative energy deviation {dev2:e}, drift {drift2:e}");
         let order = dev / dev2;
         assert!(

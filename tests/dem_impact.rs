@@ -68,14 +68,33 @@ fn far_above_fragmentation_the_body_shatters() {
 
 #[test]
 fn fragment_masses_sum_to_one_and_are_sorted() {
-    for (v0, seed) in [(60.0, 5), (100.0, 6), (150.0, 7)] {
-        let r = impact(sample(), &DemParams::default(), &ip(v0), seed).unwrap();
+    let mut last: Option<(f64, usize, usize)> = None;
+    for v0 in [60.0, 100.0, 150.0] {
+        // One orientation for all speeds: damage grows with the impact energy.
+        let r = impact(sample(), &DemParams::default(), &ip(v0), 5).unwrap();
         let sum: f64 = r.fragments.iter().sum();
         assert!((sum - 1.0).abs() < 1e-12, "v0 {v0}: sum {sum}");
         assert!(r.fragments.windows(2).all(|w| w[0] >= w[1]));
         assert_eq!(r.fragments.len(), r.n_fragments);
         assert_eq!(r.m_1st, r.fragments[0]);
+        assert_eq!(r.m_2nd, r.fragments.get(1).copied().unwrap_or(0.0));
         assert!(r.broken_beams > 0, "v0 {v0} should break beams");
+        // The physics: a faster hit of the same body in the same orientation breaks more
+        // beams, leaves a smaller largest fragment and more fragments.
+        if let Some((m1, broken, n)) = last {
+            assert!(
+                r.broken_beams > broken,
+                "v0 {v0}: {} <= {broken} broken",
+                r.broken_beams
+            );
+            assert!(r.m_1st <= m1, "v0 {v0}: m_1st {} > {m1}", r.m_1st);
+            assert!(
+                r.n_fragments >= n,
+                "v0 {v0}: {} < {n} fragments",
+                r.n_fragments
+            );
+        }
+        last = Some((r.m_1st, r.broken_beams, r.n_fragments));
     }
 }
 

@@ -82,7 +82,7 @@ use crate::dem::impact::flight::fast_forward;
 use crate::dem::impact::fragments::{fragment_motions, fragments_of};
 use crate::dem::impact::retire::RetireRule;
 use crate::dem::impact::retire::Retired;
-pub use crate::dem::impact::specimen::Specimen;
+use crate::dem::impact::specimen::Specimen;
 use crate::dem::impact::stop::stop_check_flags;
 pub use crate::dem::impact::stop::StopReason;
 use crate::dem::params::DemParams;

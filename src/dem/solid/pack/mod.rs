@@ -38,7 +38,7 @@ use crate::dem::solid::sample::{Sample, SAMPLE_FORMAT_VERSION};
 use crate::error::{require_positive, InputError};
 use crate::math::Vec3;
 use crate::shape::intact::outer_layer;
-use fire::{relax, FireInfo, FireParams};
+use fire::{relax, FireParams};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -204,12 +204,6 @@ pub fn box_for(diameters: &[f64], sides: [f64; 3], phi: f64) -> [f64; 3] {
     [s * sides[0], s * sides[1], s * sides[2]]
 }
 
-fn debug_stage(name: &str, fi: &FireInfo) {
-    if std::env::var_os("ATTRITION_PACK_DEBUG").is_some() {
-        eprintln!("{name}: {fi:?}");
-    }
-}
-
 /// The Morton order of the cells (of one mean diameter) holding `x`: indices sorted by the key
 /// of their cell, 10 bits per axis, ties by index.
 fn morton_order(x: &[Vec3], box_sides: [f64; 3]) -> Vec<usize> {
@@ -265,7 +259,6 @@ pub fn pack(params: &PackParams) -> Result<Packing, PackError> {
         ..FireParams::default()
     };
     let fi = relax(&mut x, &radii, box_sides, &quench);
-    debug_stage("harmonic quench", &fi);
     info.fire_steps += fi.steps;
     info.converged &= fi.converged;
     // 2. Even the overlaps out with the steeper law. δ0 is the larger of the mean overlap and
@@ -283,7 +276,6 @@ pub fn pack(params: &PackParams) -> Result<Packing, PackError> {
         ..FireParams::default()
     };
     let fi = relax(&mut x, &radii, box_sides, &even);
-    debug_stage("refinement", &fi);
     info.fire_steps += fi.steps;
     info.final_max_force = fi.max_force;
     info.converged &= fi.converged;
