@@ -77,6 +77,25 @@ fn weak_a_damaged_task_file_says_to_delete_it() {
 }
 
 #[test]
+fn weak_analyze_partial_on_a_running_sweep_says_to_give_out() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    ok(tiny_sweep(d, "3"));
+    // The sweep "still running": its directory locked by a live process (this one).
+    let _running = attrition::io::OutLock::acquire(&d.join("sw")).unwrap();
+    let o = run_in(d, &["analyze", "sw", "--partial"]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(
+        e.contains("analyze --partial") && e.contains("give --out DIR"),
+        "{e}"
+    );
+    // With --out the lock is not in the way (whatever the two short sequences allow).
+    let e = stderr(&run_in(d, &["analyze", "sw", "--partial", "--out", "o"]));
+    assert!(!e.contains("give --out DIR"), "{e}");
+}
+
+#[test]
 fn defect_10_analyze_refuses_the_phase_diagram_of_another_sample() {
     let t = tempfile::tempdir().unwrap();
     let d = t.path();

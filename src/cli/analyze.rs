@@ -269,7 +269,18 @@ pub fn run(a: &AnalyzeArgs) -> Result<()> {
         );
     }
     let out = a.out.clone().unwrap_or_else(|| a.sweep.clone());
-    let _lock = OutLock::acquire(&out)?;
+    let _lock = OutLock::acquire(&out).map_err(|e| {
+        let e = anyhow::Error::from(e);
+        if a.partial && a.out.is_none() {
+            // A running sweep holds its directory, where the analysis writes by default.
+            e.context(
+                "analyze --partial writes into SWEEP_DIR unless --out is given, and the sweep \
+                 still running there holds it: give --out DIR for the partial analysis",
+            )
+        } else {
+            e
+        }
+    })?;
     let groups = group(&rows);
     // What the data cannot determine is refused, not reported with a vanishing error
     // (issue 24: one sequence per speed gave "m_r^a = 0.9692 ± 0.0000"): the errors are a
