@@ -56,7 +56,7 @@ pub enum DemCommand {
     /// sequence.csv (m_r, μ, c/a, b/a, R, S/S0 after every impact), timing.csv,
     /// sequence_summary.json, sequence.png, params.toml.
     Sequence(super::dem_sequence::SequenceArgs),
-    /// Impact sequences over speeds (--v0 A,B,… or a log range) x --samples sequences per
+    /// Impact sequences over speeds (--v0 A,B,… or a log range) x --sequences per
     /// speed, in parallel, resumable and shardable; writes sequences.csv (every row of every
     /// sequence), timing.csv, sweep_summary.json, sequences.png, params.toml. `attrition
     /// analyze DIR` fits the scaling laws.
@@ -107,7 +107,7 @@ pub struct PackArgs {
     pub overlap_exponent: f64,
     /// Worker threads (0 = one per core, or RAYON_NUM_THREADS), at most 4 x the cores. The
     /// sample does not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
     pub threads: usize,
     /// Also write ParaView files (legacy VTK): DIR/particles.vtk and DIR/beams.vtk.
     #[arg(long)]

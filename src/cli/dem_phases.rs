@@ -62,9 +62,10 @@ pub struct PhasesArgs {
     /// Number of log-spaced impact speeds K_v, >= 2.
     #[arg(long, default_value_t = PhasesParams::default().velocities as i64, allow_hyphen_values = true)]
     pub velocities: i64,
-    /// Orientations per speed K (uniform on SO(3), one per sample index), >= 1.
-    #[arg(long, default_value_t = PhasesParams::default().samples as i64, allow_hyphen_values = true)]
-    pub samples: i64,
+    /// Orientations per speed K (uniform on SO(3), one per sample index), >= 1 (the old name
+    /// --samples still works).
+    #[arg(long, visible_alias = "samples", default_value_t = PhasesParams::default().samples as i64, allow_hyphen_values = true)]
+    pub orientations: i64,
     /// Relative tolerance of the v_a bisection (hi - lo <= tol * hi), in (0, 1).
     #[arg(long, default_value_t = PhasesParams::default().va_tolerance, allow_hyphen_values = true)]
     pub va_tolerance: f64,
@@ -72,10 +73,10 @@ pub struct PhasesArgs {
     #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Safety cap on the steps of one impact (reaching it is an error).
-    #[arg(long, default_value_t = ImpactParams::default().max_steps)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = ImpactParams::default().max_steps)]
     pub max_steps: u64,
     /// Worker threads (0 = one per core). Results do not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
     pub threads: usize,
     /// Run only the tasks i mod n (cluster job array). `merge`: run none, merge the finished
     /// shards, or fail naming the missing tasks and the shard indices that own them. Rerunning
@@ -172,9 +173,9 @@ pub(super) struct Summary {
     pub(super) particles: usize,
     beams: usize,
     dt: f64,
-    /// The critical step of the sample \[s\].
+    /// The critical step of the sample \[s\] (absent without an intact beam).
     #[serde(default)]
-    dt_critical: f64,
+    dt_critical: Option<f64>,
     mean_steps: f64,
     /// Wall time of the impacts run by this invocation (resumed ones excluded) \[s\].
     wall_seconds: f64,
@@ -236,10 +237,10 @@ impl PhasesArgs {
                 "must be 2 to 10,000 (log-spaced from --v0-min to --v0-max)"
             ));
         }
-        if !(1..=100_000).contains(&self.samples) {
+        if !(1..=100_000).contains(&self.orientations) {
             bail!(attrition::error::InputError::new(
-                "--samples",
-                self.samples,
+                "--orientations",
+                self.orientations,
                 "must be 1 to 100,000 orientations per velocity"
             ));
         }
@@ -247,7 +248,7 @@ impl PhasesArgs {
             v0_min: self.v0_min,
             v0_max: self.v0_max,
             velocities: self.velocities as usize,
-            samples: self.samples as usize,
+            samples: self.orientations as usize,
             va_tolerance: self.va_tolerance,
         };
         p.validate()?;
@@ -591,8 +592,8 @@ fn print_summary(summary: &Summary, step: &TimeStep, out: &Path) {
         fmt(v_1pct.map(|v| ratio_with_error(v, v_f))),
         samples,
         step.dt,
-        step.fraction_of_critical,
-        step.dt_critical,
+        step.fraction_of_critical.unwrap_or(f64::NAN),
+        step.dt_critical.unwrap_or(f64::NAN),
         rows_len,
         onset_impacts,
         wall_seconds,

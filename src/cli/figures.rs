@@ -28,7 +28,7 @@ pub struct FiguresArgs {
     /// `csf_,compare`; the figures of one study are drawn together (`--only csf_mu_star`
     /// draws the five CSF figures).
     #[arg(long, value_delimiter = ',')]
-    pub only: Vec<String>,
+    pub only: Option<Vec<String>>,
     /// List the figures, their data and the study that made the data; draw nothing.
     #[arg(long)]
     pub list: bool,
@@ -134,23 +134,16 @@ fn compare_n2000(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
     keep_pngs(
         fig,
         |tmp| {
-            super::compare::run(&super::compare::CompareArgs {
-                csf: Some(cmp.join("csf")),
-                gcf: Some(cmp.join("gcf")),
-                dem: root.join(SWEEP_N2000),
-                grid_step: 0.01,
-                window: 0.5,
-                intact_levels: super::compare::DEFAULT_INTACT_LEVELS.into(),
-                onset_threshold: super::compare::DEFAULT_ONSET_THRESHOLD,
-                fit: false,
-                fit_powers: super::compare::DEFAULT_FIT_POWERS.into(),
-                fit_floor: super::compare::DEFAULT_FIT_FLOOR,
-                fit_normals: super::compare::DEFAULT_FIT_NORMALS,
-                bootstrap: 200,
-                seed: 1,
-                out: tmp.to_path_buf(),
-                quiet: true,
-            })
+            super::compare::run_params(
+                &attrition::compare::CompareParams {
+                    csf: Some(cmp.join("csf")),
+                    gcf: Some(cmp.join("gcf")),
+                    dem: root.join(SWEEP_N2000),
+                    ..Default::default()
+                },
+                tmp,
+                true,
+            )
         },
         &[("compare.png", "compare_n2000.png")],
     )
@@ -386,14 +379,33 @@ struct Drawn {
 /// Runs `attrition figures`.
 pub fn run(a: &FiguresArgs) -> Result<()> {
     let fig = a.out.clone().unwrap_or_else(|| a.root.join("figures"));
+    // `--only ""` (or `--only ,`) names no figure: refused, not read as "all of them".
+    let only: Vec<String> = a.only.clone().unwrap_or_default();
+    if a.only.is_some() && only.iter().all(|o| o.trim().is_empty()) {
+        bail!(attrition::error::InputError::new(
+            "--only",
+            format!("'{}'", only.join(",")),
+            "names no figure: give (parts of) figure names, e.g. --only csf_,compare; \
+             `attrition figures --list` lists them, and without --only every figure is drawn"
+        ));
+    }
+    if let Some(out) = &a.out {
+        if out.exists() && !out.is_dir() {
+            bail!(attrition::error::InputError::new(
+                "--out",
+                out.display(),
+                "is a file: give a directory for the PNGs (created if missing)"
+            ));
+        }
+    }
+    let only: Vec<&str> = only
+        .iter()
+        .map(|o| o.trim())
+        .filter(|o| !o.is_empty())
+        .collect();
     let chosen: Vec<&'static Job> = JOBS
         .iter()
-        .filter(|j| {
-            a.only.is_empty()
-                || j.figures
-                    .iter()
-                    .any(|f| a.only.iter().any(|o| f.contains(o.as_str())))
-        })
+        .filter(|j| only.is_empty() || j.figures.iter().any(|f| only.iter().any(|o| f.contains(o))))
         .collect();
     if chosen.is_empty() {
         let names: Vec<&str> = JOBS
@@ -402,7 +414,7 @@ pub fn run(a: &FiguresArgs) -> Result<()> {
             .collect();
         bail!(
             "--only {}: no figure matches; the figures are {}",
-            a.only.join(","),
+            only.join(","),
             names.join(", ")
         );
     }

@@ -17,10 +17,10 @@
 //!    paper's 0.34 beside them, the DEM's scaling numbers and the figure paths.
 
 use super::analyze::AnalyzeArgs;
-use super::compare::CompareArgs;
 use super::dem_impact::{DemParamsSource, SampleSource};
 use super::dem_sweep::SweepArgs;
 use anyhow::{bail, Context, Result};
+use attrition::compare::{CompareParams, PAPER_MU_STAR};
 use attrition::io::{read_json, write_atomic, OutLock};
 use clap::Args;
 use std::fmt::Write as _;
@@ -55,7 +55,7 @@ pub struct RunArgs {
     #[arg(long)]
     pub full: bool,
     /// Worker threads (0 = one per core). Results do not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
     pub threads: usize,
 }
 
@@ -130,7 +130,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
         v0_min: 17.37,
         v0_max: 104.2,
         velocities: 8,
-        samples: if a.full { 8 } else { samples },
+        sequences: if a.full { 8 } else { samples },
         impacts: if a.full { 400 } else { impacts },
         seed: 1,
         max_steps: attrition::dem::impact::ImpactParams::default().max_steps,
@@ -158,23 +158,17 @@ pub fn run(a: &RunArgs) -> Result<()> {
         quiet: false,
     })?;
     let cmp = a.out.join("compare");
-    super::compare::run(&CompareArgs {
-        csf: Some(a.out.join("csf")),
-        gcf: Some(a.out.join("gcf")),
-        dem: dem.clone(),
-        grid_step: 0.01,
-        window: 0.5,
-        intact_levels: super::compare::DEFAULT_INTACT_LEVELS.into(),
-        onset_threshold: super::compare::DEFAULT_ONSET_THRESHOLD,
-        fit: true,
-        fit_powers: super::compare::DEFAULT_FIT_POWERS.into(),
-        fit_floor: super::compare::DEFAULT_FIT_FLOOR,
-        fit_normals: super::compare::DEFAULT_FIT_NORMALS,
-        bootstrap: 200,
-        seed: 1,
-        out: cmp.clone(),
-        quiet: false,
-    })?;
+    super::compare::run_params(
+        &CompareParams {
+            csf: Some(a.out.join("csf")),
+            gcf: Some(a.out.join("gcf")),
+            dem: dem.clone(),
+            fit: true,
+            ..CompareParams::default()
+        },
+        &cmp,
+        false,
+    )?;
     let md = summary_md(&a.out, t0.elapsed().as_secs_f64())?;
     write_atomic(&a.out.join("summary.md"), md.as_bytes())?;
     println!("wrote {}", a.out.join("summary.md").display());
@@ -242,7 +236,11 @@ fn summary_md(out: &Path, wall: f64) -> Result<String> {
                 est(v)
             }
         };
-        let paper = if model == "csf" { "—" } else { "0.34" };
+        let paper = if model == "csf" {
+            "—".to_string()
+        } else {
+            PAPER_MU_STAR.to_string()
+        };
         let _ = writeln!(
             m,
             "| {model} | {} | {} | {} | {} | {} | {paper} |",
@@ -275,7 +273,7 @@ fn summary_md(out: &Path, wall: f64) -> Result<String> {
     if let Some(defs) = c["mu_star"]["dem"]["intact_by_definition"].as_object() {
         let _ = writeln!(
             m,
-            "\nThe DEM's μ* (A) (S/S0 = 0) by the definition of the intact surface (`sequence.csv`; the paper's 0.34 beside them): {}.",
+            "\nThe DEM's μ* (A) (S/S0 = 0) by the definition of the intact surface (`sequence.csv`; the paper's {PAPER_MU_STAR} beside them): {}.",
             ["detached", "undamaged", "first_layer"]
                 .iter()
                 .filter_map(|k| defs.get(*k).map(|v| format!(
