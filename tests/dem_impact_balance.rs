@@ -32,7 +32,6 @@
 mod dem_common;
 
 use attrition::dem::impact::{impact, ImpactParams, ImpactResult};
-use attrition::dem::params::DemParams;
 use attrition::dem::solid::sample::Sample;
 use std::sync::OnceLock;
 
