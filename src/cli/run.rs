@@ -8,10 +8,13 @@
 //!    fly (`--particles`, pack seed 1, default DEM parameters), at `--v0` × `--samples`
 //!    sequences × `--impacts`, then its scaling laws (`attrition analyze`). The default, 2,000
 //!    particles at 22.4 and 29.0 m/s × 3 sequences × 400 impacts (about 5 min on two cores),
-//!    is the smallest study of validation/dem/sequences that gives both `μ*`: the two
-//!    abrasion-phase speeds whose sequences reach the bilinear window (22.4 m/s, μ ≈ 0.6) and
-//!    lose their whole outer layer (29 m/s, μ ≈ 0.76). `--full` runs the validation-scale
-//!    study instead (8 speeds 17.4–104.2 m/s × 8 sequences × 400 impacts, about 25 min).
+//!    was the smallest study of validation/dem/sequences that gave both `μ*` with the model
+//!    before issue 22 (22.4 m/s reached the bilinear window, μ ≈ 0.6; 29 m/s lost the whole
+//!    outer layer, μ ≈ 0.76). With today's default (`offset` + `healed`) both speeds lie in the
+//!    abrasion phase, whose residue levels off after losing 1–5 % (validation/dem/variants/
+//!    RESULTS.md), so the DEM's `μ*` is reported as not determined there; choosing the speeds
+//!    from the body's own phases is issue 22's item 7, not done yet. `--full` runs the
+//!    validation-scale study instead (8 speeds 17.4–104.2 m/s × 8 sequences × 400 impacts).
 //! 3. `OUT/compare`: `attrition compare` of the three.
 //! 4. `OUT/summary.md`: the `μ*` table of every model by both definitions with errors, the
 //!    paper's 0.34 beside them, the DEM's scaling numbers and the figure paths.

@@ -63,9 +63,10 @@ pub struct ContactMaterial {
     pub stiffness_ratio: f64,
 }
 
-/// Elastic Hertz force `(4/3) E* √R* δ^{3/2}` \[N\].
-#[inline]
-pub fn hertz_elastic_force(e_star: f64, r_star: f64, delta: f64) -> f64 {
+/// Elastic Hertz force `(4/3) E* √R* δ^{3/2}` \[N\] (the law computes it inline; kept for
+/// the tests' energy rates).
+#[cfg(test)]
+fn hertz_elastic_force(e_star: f64, r_star: f64, delta: f64) -> f64 {
     4.0 / 3.0 * e_star * (r_star * delta).sqrt() * delta
 }
 

@@ -131,7 +131,7 @@ pub fn add_near_pairs(
     let n = points.len();
     let rmax = radii.iter().cloned().fold(0.0, f64::max);
     let near =
-        super::cells::NeighbourList::build(points, radii, box_sides, (reach - 1.0) * 2.0 * rmax);
+        super::cells::PackNeighbours::build(points, radii, box_sides, (reach - 1.0) * 2.0 * rmax);
     let mut all = beams;
     let had: std::collections::HashSet<[u32; 2]> = all.iter().copied().collect();
     let mut added = 0;

@@ -9,11 +9,11 @@ use rayon::prelude::*;
 /// Verlet neighbour lists in compressed rows ([`Csr`]): row `i` holds the neighbours of `i`,
 /// every pair appearing in both rows.
 #[derive(Debug, Clone, Default)]
-pub struct NeighbourList {
+pub struct PackNeighbours {
     rows: Csr<u32>,
 }
 
-impl NeighbourList {
+impl PackNeighbours {
     /// All pairs `(i, j)`, `i ≠ j`, with `|x_i − x_j| < r_i + r_j + skin`.
     pub fn build(positions: &[Vec3], radii: &[f64], box_sides: [f64; 3], skin: f64) -> Self {
         let rmax = radii.iter().cloned().fold(0.0, f64::max);

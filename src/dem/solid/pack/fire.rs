@@ -21,7 +21,7 @@
 //! cell order) and global sums run over fixed-size chunks added in order, so the result is
 //! bitwise the same at any rayon thread count.
 
-use super::cells::NeighbourList;
+use super::cells::PackNeighbours;
 use crate::math::Vec3;
 use rayon::prelude::*;
 
@@ -129,7 +129,7 @@ fn force_on(
     x: &[Vec3],
     radii: &[f64],
     box_sides: [f64; 3],
-    nl: &NeighbourList,
+    nl: &PackNeighbours,
     law: &Law,
 ) -> (Vec3, f64) {
     let (p, ri) = (x[i], radii[i]);
@@ -173,7 +173,7 @@ fn compute_forces(
     x: &[Vec3],
     radii: &[f64],
     box_sides: [f64; 3],
-    nl: &NeighbourList,
+    nl: &PackNeighbours,
     law: &Law,
     f: &mut [Vec3],
 ) -> f64 {
@@ -231,7 +231,7 @@ fn relax_in_pool(x: &mut [Vec3], radii: &[f64], box_sides: [f64; 3], p: &FirePar
     let n = x.len();
     let mut v = vec![Vec3::zeros(); n];
     let mut f = vec![Vec3::zeros(); n];
-    let mut nl = NeighbourList::build(x, radii, box_sides, p.skin);
+    let mut nl = PackNeighbours::build(x, radii, box_sides, p.skin);
     let mut anchor: Vec<Vec3> = x.to_vec();
     let mut info = FireInfo {
         rebuilds: 1,
@@ -286,7 +286,7 @@ fn relax_in_pool(x: &mut [Vec3], radii: &[f64], box_sides: [f64; 3], p: &FirePar
             .zip(anchor.par_iter())
             .any(|(xi, ai)| (xi - ai).norm_squared() > half_skin2);
         if moved {
-            nl = NeighbourList::build(x, radii, box_sides, p.skin);
+            nl = PackNeighbours::build(x, radii, box_sides, p.skin);
             anchor.copy_from_slice(x);
             info.rebuilds += 1;
         }
