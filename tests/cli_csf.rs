@@ -90,6 +90,8 @@ fn run_writes_the_default_scene() {
             "2",
             "--impacts",
             "8",
+            "--v0",
+            "40,70",
             "--threads",
             "1",
         ],
@@ -122,6 +124,43 @@ fn run_writes_the_default_scene() {
         md.contains("by the definition of the intact surface"),
         "{md}"
     );
+    // The body's own phase diagram (a quick one: not the committed default body) and the
+    // phase of each given speed (issue 22 item 7).
+    assert!(dir.path().join("out/phases/phases_summary.json").is_file());
+    assert!(
+        md.contains("a quick phase diagram of this body") && md.contains("The speeds run (given)"),
+        "{md}"
+    );
+    assert!(md.contains("70.00 m/s") && md.contains("above v_c"), "{md}");
+}
+
+#[test]
+fn run_chooses_its_speeds_in_the_abrasion_phase_or_refuses() {
+    // A 150-particle body breaks its first beam (v_a ≈ 0.46 v_f) above the default model's
+    // v_c = 0.21 v_f: it has no abrasion phase, so `run` without --v0 refuses before any
+    // sequence runs and names the flag that overrides.
+    let dir = tempfile::tempdir().unwrap();
+    let o = util::run_in(
+        dir.path(),
+        &[
+            "run",
+            "--particles",
+            "150",
+            "--samples",
+            "2",
+            "--impacts",
+            "8",
+            "--threads",
+            "1",
+        ],
+    );
+    let err = util::stderr(&o);
+    assert!(!o.status.success(), "{err}");
+    assert!(
+        err.contains("no abrasion phase") && err.contains("--v0") && err.contains("v_a ="),
+        "{err}"
+    );
+    assert!(!dir.path().join("out/dem").exists());
 }
 
 #[test]

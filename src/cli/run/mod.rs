@@ -1,0 +1,217 @@
+//! `attrition run`: the main job — both mean-field flows and a DEM sequence study on the
+//! embedded default scenes, side by side on `μ` (DESIGN.md §6).
+//!
+//! 1. `OUT/csf`: the curve-shortening flow of the 1.4 × 1.2 rectangle (`attrition csf`
+//!    defaults); `OUT/gcf`: the Gauss curvature flow of the 1.4 × 1.2 × 1.0 cuboid (`attrition
+//!    gcf` defaults) — seconds.
+//! 2. `OUT/dem`: a sweep of impact sequences (`attrition dem sweep`) on a body packed on the
+//!    fly (`--particles`, pack seed 1, default DEM parameters), at `--v0` × `--samples`
+//!    sequences × `--impacts`, then its scaling laws (`attrition analyze`). Without `--v0` the
+//!    speeds are chosen inside the body's own abrasion phase, `v_a < v0 < v_c` ([`abrasion`]):
+//!    two speeds log-spaced between the first broken beam `v_a` of its phase diagram (the
+//!    committed one of the default body when the recipe matches, else a quick one into
+//!    `OUT/phases`) and `v_c = 0.21 v_f` (measured by the default model's sequences). The
+//!    default, 2,000 particles × 3 sequences × 400 impacts, takes about 5 min on two cores.
+//!    In the default model's abrasion phase the residue levels off after losing a few per
+//!    cent (validation/dem/variants/RESULTS.md), so its `μ*` is not reached and summary.md
+//!    says so; `--v0` runs other speeds and summary.md names the phase of each. `--full` runs
+//!    the validation-scale study instead (8 speeds 17.4–104.2 m/s, across both phases, × 8
+//!    sequences × 400 impacts).
+//! 3. `OUT/compare`: `attrition compare` of the three.
+//! 4. `OUT/summary.md`: the `μ*` table of every model by both definitions with errors, the
+//!    paper's 0.34 beside them, the DEM's scaling numbers and the figure paths.
+
+mod abrasion;
+mod summary;
+
+use super::analyze::AnalyzeArgs;
+use super::dem_impact::{DemParamsSource, SampleSource};
+use super::dem_sweep::SweepArgs;
+use anyhow::{bail, Context, Result};
+use attrition::compare::CompareParams;
+use attrition::io::{write_atomic, OutLock};
+use clap::Args;
+use std::path::PathBuf;
+
+/// Options of `attrition run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Output directory (created if missing; locked against a second run while this one
+    /// writes it, by DIR/.attrition.lock).
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Particles of the DEM body (packed on the fly, pack seed 1), 4 to 10,000,000. Default
+    /// 2000.
+    #[arg(long, allow_hyphen_values = true)]
+    pub particles: Option<i64>,
+    /// Impact speeds of the DEM sequences [m/s], a list A,B,… (each > 0). Default: two
+    /// speeds inside the body's abrasion phase v_a < v0 < v_c, from its phase diagram (the
+    /// committed one for the default body, else a quick one into OUT/phases).
+    #[arg(long)]
+    pub v0: Option<String>,
+    /// DEM sequences per speed, >= 2 (the scaling laws' errors are a bootstrap over them).
+    /// Default 3.
+    #[arg(long, allow_hyphen_values = true)]
+    pub samples: Option<i64>,
+    /// Impacts per DEM sequence N_max, >= 3. Default 400.
+    #[arg(long, allow_hyphen_values = true)]
+    pub impacts: Option<i64>,
+    /// Run the validation-scale DEM study instead (2,000 particles, 8 speeds 17.4–104.2 m/s
+    /// × 8 sequences × 400 impacts, about 25 min on two cores; validation/dem/sequences);
+    /// it fixes the DEM study, so it cannot be combined with --particles, --v0, --samples or
+    /// --impacts.
+    #[arg(long)]
+    pub full: bool,
+    /// Worker threads (0 = one per core). Results do not depend on it.
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
+    pub threads: usize,
+}
+
+/// Runs `attrition run`.
+pub fn run(a: &RunArgs) -> Result<()> {
+    if a.full {
+        for (flag, given) in [
+            ("--particles", a.particles.is_some()),
+            ("--v0", a.v0.is_some()),
+            ("--samples", a.samples.is_some()),
+            ("--impacts", a.impacts.is_some()),
+        ] {
+            if given {
+                bail!(attrition::error::InputError::new(
+                    flag,
+                    "given with --full",
+                    "--full runs the fixed validation-scale study (2,000 particles, 8 speeds \
+                     17.4-104.2 m/s x 8 sequences x 400 impacts); drop --full to size the \
+                     study yourself, or drop the flag",
+                ));
+            }
+        }
+    }
+    let particles = a.particles.unwrap_or(2000);
+    let samples = a.samples.unwrap_or(3);
+    let impacts = a.impacts.unwrap_or(400);
+    // The DEM flags are checked before the flows run (minutes of work must not end in a
+    // refusal of a flag the user gave at the start). The scaling laws' errors are a bootstrap over each speed's sequences, and the mass
+    // curve needs a few impacts (`attrition analyze` refuses less).
+    for (flag, v, min, why) in [
+        (
+            "--samples",
+            samples,
+            2,
+            "sequences per speed (the errors are a bootstrap over them)",
+        ),
+        (
+            "--impacts",
+            impacts,
+            3,
+            "impacts per sequence (the mass curve is fitted)",
+        ),
+    ] {
+        if v < min {
+            bail!(attrition::error::InputError::new(
+                flag,
+                v,
+                format!("must be >= {min} {why}")
+            ));
+        }
+    }
+    let dem = a.out.join("dem");
+    let source = SampleSource {
+        sample: None,
+        particles: Some(if a.full { 2000 } else { particles }),
+        pack_seed: 1,
+        dem: DemParamsSource {
+            preset: None,
+            params: None,
+        },
+    };
+    let sweep = SweepArgs {
+        source,
+        // Without --v0 (and without --full) the speeds are chosen below, from the body's
+        // phases; the range fields are then unused.
+        v0: if a.full { None } else { a.v0.clone() },
+        v0_min: 17.37,
+        v0_max: 104.2,
+        velocities: 8,
+        sequences: if a.full { 8 } else { samples },
+        impacts: if a.full { 400 } else { impacts },
+        seed: 1,
+        max_steps: attrition::dem::impact::ImpactParams::default().max_steps,
+        threads: a.threads,
+        shard: "0/1".into(),
+        out: dem.clone(),
+    };
+    // --particles and --v0 by the sweep's own checks.
+    sweep.source.check_particles()?;
+    if sweep.v0.is_some() || a.full {
+        super::dem_sweep::speeds(&sweep)?;
+    }
+    // Before anything uses rayon (packing the body does): the pool is built once.
+    super::configure_threads(a.threads)?;
+    let _lock = OutLock::acquire(&a.out)?;
+    let t0 = std::time::Instant::now();
+    let mut sweep = sweep;
+    let phases = abrasion::body_phases(&sweep.source, a.threads, &a.out)?;
+    let chosen = !a.full && a.v0.is_none();
+    if chosen {
+        let v = abrasion::abrasion_speeds(phases.v_a.value, phases.v_c, 2);
+        if v.is_empty() {
+            bail!(
+                "the body has no abrasion phase by its phase diagram (v_a = {:.2} m/s >= v_c = \
+                 {:.2} m/s = {} v_f; {}): give the speeds with --v0",
+                phases.v_a.value,
+                phases.v_c,
+                abrasion::V_C_OVER_V_F,
+                phases.source
+            );
+        }
+        sweep.v0 = Some(
+            v.iter()
+                .map(|x| format!("{x}"))
+                .collect::<Vec<_>>()
+                .join(","),
+        );
+    }
+    let speeds = super::dem_sweep::speeds(&sweep)?;
+    eprintln!(
+        "v_a = {:.2} m/s, v_c = {:.2} m/s ({}); DEM speeds {}",
+        phases.v_a.value,
+        phases.v_c,
+        phases.source,
+        speeds
+            .iter()
+            .map(|v| format!("{v:.2} m/s ({})", phases.phase_of(*v)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    super::csf::run_default(&a.out.join("csf"))?;
+    super::gcf::run_default(&a.out.join("gcf"))?;
+    eprintln!("DEM sequences into {} …", dem.display());
+    super::dem_sweep::run(&sweep).context("the DEM sweep of `attrition run` failed")?;
+    super::analyze::run(&AnalyzeArgs {
+        sweep: dem.clone(),
+        phases: None,
+        bootstrap: 200,
+        seed: 1,
+        partial: false,
+        threads: a.threads,
+        out: None,
+        quiet: false,
+    })?;
+    let cmp = a.out.join("compare");
+    super::compare::run_params(
+        &CompareParams {
+            csf: Some(a.out.join("csf")),
+            gcf: Some(a.out.join("gcf")),
+            dem: dem.clone(),
+            fit: true,
+            ..CompareParams::default()
+        },
+        &cmp,
+        false,
+    )?;
+    let md = summary::summary_md(&a.out, t0.elapsed().as_secs_f64(), &phases, chosen)?;
+    write_atomic(&a.out.join("summary.md"), md.as_bytes())?;
+    println!("wrote {}", a.out.join("summary.md").display());
+    Ok(())
+}
