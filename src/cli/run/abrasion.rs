@@ -45,12 +45,12 @@ pub struct BodyPhases {
 
 impl BodyPhases {
     fn from_summary(s: &Summary, source: String) -> Result<Self> {
-        let v_a = s.v_a.clone().with_context(|| {
+        let v_a = s.v_a.with_context(|| {
             format!("the phase diagram ({source}) found no first broken beam: no v_a")
         })?;
         Ok(Self {
             v_a,
-            v_f: s.v_f.clone(),
+            v_f: s.v_f,
             v_c: V_C_OVER_V_F * s.v_f.value,
             source,
         })
