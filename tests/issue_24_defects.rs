@@ -168,6 +168,33 @@ fn defect_10_analyze_refuses_the_phase_diagram_of_another_sample() {
     let j: serde_json::Value =
         serde_json::from_slice(&std::fs::read(d.join("o/scaling.json")).unwrap()).unwrap();
     assert!(j.to_string().contains("v_f"), "{j}");
+    // Single impacts do not use [dem.sequence] (the residue between impacts): a phase diagram
+    // that differs from the sweep only there is the same body's.
+    std::fs::create_dir(d.join("healed")).unwrap();
+    std::fs::copy(
+        phases.join("phases_summary.json"),
+        d.join("healed/phases_summary.json"),
+    )
+    .unwrap();
+    assert!(!p.contains("[dem.sequence]"), "{p}");
+    std::fs::write(
+        d.join("healed/params.toml"),
+        format!("{p}\n[dem.sequence]\nresidue = \"healed\"\n"),
+    )
+    .unwrap();
+    ok(run_in(
+        d,
+        &[
+            "analyze",
+            sweep_s,
+            "--phases",
+            "healed/phases_summary.json",
+            "--bootstrap",
+            "2",
+            "--out",
+            "o2",
+        ],
+    ));
 }
 
 #[test]
