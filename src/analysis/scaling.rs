@@ -13,6 +13,13 @@
 //!   `m_a > M_FLOOR`; for a fixed `v_c`, `ln m_a` is linear in `ln(v_c − v0)`, so only `v_c` is
 //!   searched, between the fastest speed used and the first slower-than-floor speed above it
 //!   (else twice the fastest).
+//! * **`v_c` by the plateau** ([`plateau_reading`]), beside the fit: a speed's residue has
+//!   levelled off when its mean mass lost less than [`PLATEAU_LOSS`] of itself over the last
+//!   quarter of the sequences; `v_c` lies between the fastest speed below which every speed
+//!   levelled off and the next speed, which did not (their geometric mean, half the bracket in
+//!   `ln v0` as its error). It needs no model of the approach, which the exponential of
+//!   [`fit_asymptote`] may misread: a residue still losing several per cent per hundred
+//!   impacts can be fitted a plateau it never reaches.
 //! * **Collapse exponents** ([`best_collapse`]): the exponent `α` that makes the curves
 //!   `y(N, v0)` of all speeds one curve of `x = N (v0/v_ref)^α`. The dispersion `D(α)` is the
 //!   mean square difference between every point of every curve and every other curve
@@ -44,6 +51,66 @@ pub const M_FLOOR: f64 = 0.02;
 /// An asymptotic residual mass at or below this is a destroyed body (a 2,000-particle body's
 /// single particle is 5e-4): `v_c` is at or below the slowest speed that gives it.
 pub const M_ZERO: f64 = 1e-3;
+
+/// A residue has levelled off when its mean mass lost less than this fraction of itself over
+/// the last quarter of the sequences (at this rate it would take more than 10⁴ impacts of a
+/// 400-impact study's quarter length to lose half of itself).
+pub const PLATEAU_LOSS: f64 = 0.01;
+
+/// The plateau reading of `v_c` ([`plateau_reading`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plateau {
+    /// Every speed (ascending) with the relative loss of its mean residue over the last
+    /// quarter of the sequences, `(m(3N/4) − m(N)) / m(3N/4)`.
+    pub late_loss: Vec<(f64, f64)>,
+    /// The fastest speed below which (and at which) every speed levelled off \[m/s\]; `None`
+    /// when the slowest did not.
+    pub levelled_up_to: Option<f64>,
+    /// The next speed, which did not level off \[m/s\]; `None` when every speed did.
+    pub first_not_levelled: Option<f64>,
+    /// `√(v_lo v_hi)` with half the bracket in `ln v0` (as a relative error) when both ends
+    /// exist.
+    pub v_c: Option<Estimate>,
+}
+
+/// `v_c` by the plateau ([`PLATEAU_LOSS`]) from the mean mass curves `(v0, curve)`, ascending
+/// in `v0`. `None` when the sequences are too short (fewer than 4 impacts).
+pub fn plateau_reading(mass: &[(f64, Curve)]) -> Option<Plateau> {
+    let late_loss: Vec<(f64, f64)> = mass
+        .iter()
+        .filter_map(|(v, c)| {
+            let n = c.len().checked_sub(1)?;
+            if n < 4 {
+                return None;
+            }
+            let m_q = c[(3 * n) / 4].1;
+            let m_n = c[n].1;
+            (m_q > 0.0).then(|| (*v, (m_q - m_n) / m_q))
+        })
+        .collect();
+    if late_loss.is_empty() {
+        return None;
+    }
+    let k = late_loss
+        .iter()
+        .position(|p| p.1 >= PLATEAU_LOSS)
+        .unwrap_or(late_loss.len());
+    let levelled_up_to = k.checked_sub(1).map(|i| late_loss[i].0);
+    let first_not_levelled = late_loss.get(k).map(|p| p.0);
+    let v_c = levelled_up_to.zip(first_not_levelled).map(|(lo, hi)| {
+        let value = (lo * hi).sqrt();
+        Estimate {
+            value,
+            err: value * 0.5 * (hi / lo).ln(),
+        }
+    });
+    Some(Plateau {
+        late_loss,
+        levelled_up_to,
+        first_not_levelled,
+        v_c,
+    })
+}
 
 /// The sequences of one speed.
 #[derive(Debug, Clone, PartialEq)]
@@ -427,6 +494,8 @@ pub struct Laws {
     pub asymptotes: Vec<(f64, Asymptote)>,
     /// `v_c`, `β`.
     pub critical: Option<Critical>,
+    /// `v_c` by the plateau of the residue ([`plateau_reading`]).
+    pub plateau: Option<Plateau>,
     /// The speeds of the abrasion phase: below `v_c` when the fit locates it (not
     /// [`Critical::at_bound`]); else those whose mean residual mass after the last impact is at
     /// least [`M_ABRASION`].
@@ -476,6 +545,7 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
             .map(|(v, a)| (*v, a.m_a))
             .collect::<Vec<_>>(),
     );
+    let plateau = plateau_reading(&mass);
     let abrasion: Vec<f64> = mass
         .iter()
         .filter(|(v, c)| match critical {
@@ -553,6 +623,7 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
         n_max,
         asymptotes,
         critical,
+        plateau,
         abrasion,
         late_ratios,
         alpha,
@@ -737,5 +808,31 @@ mod tests {
         assert!((gamma.exponent - 3.0).abs() < 0.05, "{gamma:?}");
         let g = laws.gamma_at_alpha.unwrap();
         assert!(g.ratio > 10.0, "{g:?}");
+    }
+
+    #[test]
+    fn the_plateau_reading_brackets_v_c_between_levelled_and_falling_residues() {
+        // Residues that level off at 10, 20 m/s (loss below 1 % in the last quarter), one
+        // still falling at 40 m/s, and a small fragment that stops again at 80 m/s.
+        let curve = |f: &dyn Fn(f64) -> f64| -> Curve {
+            (0..=400).map(|n| (n as f64, f(n as f64))).collect()
+        };
+        let mass = vec![
+            (10.0, curve(&|n| 0.99 + 0.01 * (-n / 20.0).exp())),
+            (20.0, curve(&|n| 0.9 + 0.1 * (-n / 40.0).exp())),
+            (40.0, curve(&|n| 1.0 - n / 800.0)),
+            (80.0, curve(&|n| 0.01 + 0.99 * (-n / 10.0).exp())),
+        ];
+        let p = plateau_reading(&mass).unwrap();
+        assert_eq!(p.levelled_up_to, Some(20.0));
+        assert_eq!(p.first_not_levelled, Some(40.0));
+        let v = p.v_c.unwrap();
+        assert!((v.value - 800f64.sqrt()).abs() < 1e-12);
+        assert!((v.err / v.value - 0.5 * 2f64.ln()).abs() < 1e-12);
+        // (m(300) − m(400)) / m(300) of the straight line: 0.125 / 0.625.
+        assert!((p.late_loss[2].1 - 0.2).abs() < 1e-12);
+        // Every speed levelled: no upper end, no v_c.
+        let p = plateau_reading(&mass[..2]).unwrap();
+        assert_eq!((p.first_not_levelled, p.v_c), (None, None));
     }
 }

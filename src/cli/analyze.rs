@@ -7,6 +7,8 @@
 //!
 //! * `scaling.json` — `v_c`, `vc_over_vf`, `alpha`, `beta`, `gamma`, `saturated_c_over_a`,
 //!   `saturated_b_over_a` (each `{value, err}`, `null` when the data do not determine it),
+//!   `v_c_plateau`, `vc_plateau_over_vf` and `plateau` (`v_c` where the residue stops
+//!   levelling off: `late_loss` per speed, the bracket, the threshold),
 //!   `m_r_asymptotic` per speed (`v0`, `value`, `err`, `n_c`, `reached`), `alpha_lifetime`
 //!   (`N_c ∝ v0^−α`), `gamma_pca`, the collapse dispersions, the abrasion-phase speeds, the
 //!   paper's values beside them;
@@ -95,6 +97,14 @@ struct ScalingJson {
     v_c_bracket: Option<[f64; 2]>,
     v_f: Option<Estimate>,
     vc_over_vf: Option<Estimate>,
+    /// `v_c` by the plateau of the residue (`analysis::scaling::plateau_reading`): between
+    /// the fastest speed below which every residue levelled off and the next one; the error
+    /// is half the bracket.
+    v_c_plateau: Option<Estimate>,
+    vc_plateau_over_vf: Option<Estimate>,
+    /// Its data: every speed's relative loss over the last quarter of the sequences, the
+    /// bracket, the threshold.
+    plateau: Option<PlateauOut>,
     alpha: Option<Estimate>,
     alpha_lifetime: Option<Estimate>,
     beta: Option<Estimate>,
@@ -115,6 +125,15 @@ struct ScalingJson {
     bootstrap: usize,
     partial: bool,
     paper: Paper,
+}
+
+#[derive(Debug, Serialize)]
+struct PlateauOut {
+    /// `[v0, (m(3N/4) − m(N)) / m(3N/4)]` per speed.
+    late_loss: Vec<[f64; 2]>,
+    levelled_up_to: Option<f64>,
+    first_not_levelled: Option<f64>,
+    threshold: f64,
 }
 
 #[derive(Debug, Serialize)]
@@ -379,6 +398,19 @@ fn summarise(
         v_c_bracket: laws.critical.map(|c| c.bracket),
         v_f,
         vc_over_vf: v_c.zip(v_f).map(|(c, f)| ratio_with_error(c, f)),
+        v_c_plateau: laws.plateau.as_ref().and_then(|p| p.v_c),
+        vc_plateau_over_vf: laws
+            .plateau
+            .as_ref()
+            .and_then(|p| p.v_c)
+            .zip(v_f)
+            .map(|(c, f)| ratio_with_error(c, f)),
+        plateau: laws.plateau.as_ref().map(|p| PlateauOut {
+            late_loss: p.late_loss.iter().map(|&(v, l)| [v, l]).collect(),
+            levelled_up_to: p.levelled_up_to,
+            first_not_levelled: p.first_not_levelled,
+            threshold: attrition::analysis::scaling::PLATEAU_LOSS,
+        }),
         alpha: est(&|l| l.alpha.map(|c| c.exponent)),
         alpha_lifetime: est(&|l| l.alpha_lifetime),
         beta: est(&|l| l.critical.map(|c| c.beta)),
@@ -467,6 +499,24 @@ fn print(j: &ScalingJson, out: &Path) {
         fmt(j.v_c),
         fmt(j.vc_over_vf)
     );
+    if let Some(p) = &j.plateau {
+        let bracket = match (p.levelled_up_to, p.first_not_levelled) {
+            (Some(lo), Some(hi)) => format!(
+                "{} m/s, v_c/v_f = {} (between {lo:.2} m/s, the fastest below which every residue levelled off, and {hi:.2} m/s, which did not)",
+                fmt(j.v_c_plateau),
+                fmt(j.vc_plateau_over_vf)
+            ),
+            (None, _) => "not located: the slowest speed's residue did not level off".into(),
+            (Some(_), None) => {
+                "not located: every speed's residue levelled off (a bound: above the fastest)"
+                    .into()
+            }
+        };
+        println!(
+            "v_c by the plateau (loss < {} of the residue over the last quarter) = {bracket}",
+            p.threshold
+        );
+    }
     println!("beta = {} (paper 4.2 ± 0.2)", fmt(j.beta));
     println!(
         "alpha = {} by collapse, {} by lifetimes (paper 2.1 ± 0.15)",
