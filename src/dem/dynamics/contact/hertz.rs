@@ -17,15 +17,19 @@
 //!   `D_n = c_n v_n² ≥ 0`; clamped (`f_n = 0`, which happens only when `f_e − c_n v_n < 0`, i.e.
 //!   `v_n > f_e / c_n ≥ 0`), `D_n = f_e v_n ≥ 0`: during a fast separation the elastic energy
 //!   the spring still holds is released into nothing. Either way `D_n ≥ 0`;
-//! * tangential: `D_t = −f_t · v_c = |f_t| |v_t| ≥ 0` (`f_t` is antiparallel to `v_t`, and `v_c`
-//!   differs from `v_t` only along `n`). There is no tangential spring, so all tangential work
-//!   is lost.
+//! * tangential: `D_t = −f_t · v_c = |f_t| |v_t| ≥ 0` for the viscous law (`f_t` is
+//!   antiparallel to `v_t`, and `v_c` differs from `v_t` only along `n`): it has no tangential
+//!   spring, so all tangential work is lost. With the spring
+//!   ([`crate::dem::dynamics::contact::tangential`]) `D_t` is the net work of the tangential
+//!   force, ≥ 0 over a whole contact only.
 //!
-//! Both rates are returned with the force ([`ContactForce::dissipation_normal`],
-//! [`ContactForce::dissipation_tangential`]), evaluated at the velocities the force is computed
-//! from, and so is the dissipative part of the force itself ([`ContactForce::damping_force`],
-//! [`ContactForce::friction_force`] with the torques), from which a time stepper can compute
-//! the work the dissipative forces do on its discrete trajectory
+//! The law returns the dissipative parts of the force ([`ContactForce::damping_force`],
+//! `(f_n − f_e) n`, and [`ContactForce::friction_force`], `f_t`, with the torques), from which
+//! the rates follow at the velocities the force is computed from,
+//! `D_n = −damping_force · (v_j − v_i)` and
+//! `D_t = −(friction_force · (v_j − v_i) + τ_i · ω_i + τ_j · ω_j)` (the tests check both
+//! against the definitions above), and from which a time stepper computes the work the
+//! dissipative forces do on its discrete trajectory
 //! ([`crate::dem::dynamics::world::DemWorld::dissipated`]).
 //!
 //! Lever arms are `r_i' = r_i d/(r_i + r_j)` (they add up to the centre distance, so the pair
@@ -63,13 +67,6 @@ pub struct ContactMaterial {
     pub stiffness_ratio: f64,
 }
 
-/// Elastic Hertz force `(4/3) E* √R* δ^{3/2}` \[N\] (the law computes it inline; kept for
-/// the tests' energy rates).
-#[cfg(test)]
-fn hertz_elastic_force(e_star: f64, r_star: f64, delta: f64) -> f64 {
-    4.0 / 3.0 * e_star * (r_star * delta).sqrt() * delta
-}
-
 /// Elastic Hertz energy `(8/15) E* √R* δ^{5/2}` \[J\].
 #[inline]
 pub fn hertz_energy(e_star: f64, r_star: f64, delta: f64) -> f64 {
@@ -87,10 +84,10 @@ pub fn hertz_contact_time(m_star: f64, r_star: f64, e_star: f64, v: f64) -> f64 
     2.9432 * hertz_max_overlap(m_star, r_star, e_star, v) / v
 }
 
-/// Normal and tangential force of a contact along unit normal `n` (from `i` to `j`) and its
-/// two dissipation rates: `f_n` the magnitude pushing `j` along `n`, `v_n = n · (v_j − v_i)`,
-/// `v_t` the sliding velocity, `spring` the tangential history and `dt` its advance
-/// ([`tangential_force`]); returns `(f_n, f_t, D_n, D_t, f_n − f_e)` (see the module docs).
+/// Normal and tangential force of a contact along unit normal `n` (from `i` to `j`): `f_n` the
+/// magnitude pushing `j` along `n`, `v_n = n · (v_j − v_i)`, `v_t` the sliding velocity,
+/// `spring` the tangential history and `dt` its advance ([`tangential_force`]); returns
+/// `(f_n, f_t, f_n − f_e)` (see the module docs).
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn contact_force(
@@ -103,7 +100,7 @@ fn contact_force(
     v_t: Vec3,
     spring: &mut Vec3,
     dt: f64,
-) -> (f64, Vec3, f64, f64, f64) {
+) -> (f64, Vec3, f64) {
     let sq = (r_star * delta).sqrt();
     let k_n = 2.0 * mat.e_star * sq;
     let (c_n, c_t) = if mat.damping_rate {
@@ -117,7 +114,7 @@ fn contact_force(
     };
     let f_e = 4.0 / 3.0 * mat.e_star * sq * delta;
     let f_n = (f_e - c_n * v_n).max(0.0);
-    let (f_t, d_t) = tangential_force(
+    let f_t = tangential_force(
         mat.tangential,
         mat.stiffness_ratio,
         k_n,
@@ -128,10 +125,7 @@ fn contact_force(
         spring,
         dt,
     );
-    // ≥ 0 in both branches of the clamp (module docs), also in floating point: rounding is
-    // monotonic, so `f_e − f_n` has the sign of `v_n` (or is 0).
-    let d_n = (f_e - f_n) * v_n;
-    (f_n, f_t, d_n, d_t, f_n - f_e)
+    (f_n, f_t, f_n - f_e)
 }
 
 /// Hertz contact of spheres `i` and `j` whose overlap is measured from `reach`
@@ -165,8 +159,7 @@ pub fn hertz_sphere_sphere(
     let v_c = dv - bj.omega.cross(&n) * lj - bi.omega.cross(&n) * li;
     let v_n = n.dot(&dv);
     let v_t = v_c - n * n.dot(&v_c);
-    let (f_n, f_t, d_n, d_t, f_d) =
-        contact_force(mat, r_star, m_star, delta, n, v_n, v_t, spring, dt);
+    let (f_n, f_t, f_d) = contact_force(mat, r_star, m_star, delta, n, v_n, v_t, spring, dt);
     let nxt = n.cross(&f_t);
     Some(ContactForce {
         force: n * f_n + f_t,
@@ -175,8 +168,6 @@ pub fn hertz_sphere_sphere(
         overlap: delta,
         damping_force: n * f_d,
         friction_force: f_t,
-        dissipation_normal: d_n,
-        dissipation_tangential: d_t,
     })
 }
 
@@ -203,8 +194,7 @@ pub fn hertz_sphere_wall(
     let v_c = b.velocity - b.omega.cross(&n) * arm;
     let v_n = b.velocity.z;
     let v_t = Vec3::new(v_c.x, v_c.y, 0.0);
-    let (f_n, f_t, d_n, d_t, f_d) =
-        contact_force(mat, b.radius, b.mass, delta, n, v_n, v_t, spring, dt);
+    let (f_n, f_t, f_d) = contact_force(mat, b.radius, b.mass, delta, n, v_n, v_t, spring, dt);
     Some(ContactForce {
         force: n * f_n + f_t,
         torque_i: -arm * n.cross(&f_t),
@@ -212,8 +202,6 @@ pub fn hertz_sphere_wall(
         overlap: delta,
         damping_force: n * f_d,
         friction_force: f_t,
-        dissipation_normal: d_n,
-        dissipation_tangential: d_t,
     })
 }
 
@@ -306,6 +294,29 @@ impl ContactLaw for Hertz {
 mod tests {
     use super::*;
 
+    /// Elastic Hertz force `(4/3) E* √R* δ^{3/2}` \[N\] (the law computes it inline).
+    fn hertz_elastic_force(e_star: f64, r_star: f64, delta: f64) -> f64 {
+        4.0 / 3.0 * e_star * (r_star * delta).sqrt() * delta
+    }
+
+    /// The two rates of energy loss of contact `c` by their definitions (module docs), at the
+    /// state it was computed from: `D_n = (f_e − f_n) v_n`, with `f_e` the Hertz force at its
+    /// overlap (`E*`, `R*`), `f_n = c.force · n` and `v_n = n · (v_j − v_i)`, and
+    /// `D_t = −f_t · v_c`, with `v_c` the velocity of `j`'s contact point relative to `i`'s
+    /// \[W\]. The law returns neither: only the force parts they come from.
+    fn rates(
+        c: &ContactForce,
+        e_star: f64,
+        r_star: f64,
+        n: Vec3,
+        v_n: f64,
+        v_c: Vec3,
+    ) -> (f64, f64) {
+        let f_e = hertz_elastic_force(e_star, r_star, c.overlap);
+        let f_n = c.force.dot(&n);
+        ((f_e - f_n) * v_n, -c.friction_force.dot(&v_c))
+    }
+
     #[test]
     fn static_force_is_hertz() {
         let mat = ContactMaterial {
@@ -393,14 +404,22 @@ mod tests {
             let v_n = n.dot(&(bj.velocity - bi.velocity));
             let du_dt = -hertz_elastic_force(mat.e_star, r_star, reach - d) * v_n;
             let scale = power.abs() + du_dt.abs();
-            let d_sum = c.dissipation_normal + c.dissipation_tangential;
-            // The dissipative parts of the force do exactly this work.
+            // The contact points' relative velocity (lever arms r_i d/(r_i + r_j)).
             let rel = bj.velocity - bi.velocity;
+            let (li, lj) = (ri * d / reach, rj * d / reach);
+            let v_c = rel - bj.omega.cross(&n) * lj - bi.omega.cross(&n) * li;
+            let (d_n, d_t) = rates(&c, mat.e_star, r_star, n, v_n, v_c);
+            let d_sum = d_n + d_t;
+            // The dissipative parts of the force do exactly this work.
             let p_fric =
                 c.friction_force.dot(&rel) + c.torque_i.dot(&bi.omega) + c.torque_j.dot(&bj.omega);
-            assert!((c.damping_force.dot(&rel) + c.dissipation_normal).abs() < 1e-12 * scale);
-            assert!((p_fric + c.dissipation_tangential).abs() < 1e-12 * scale);
-            assert!(c.dissipation_normal >= 0.0 && c.dissipation_tangential >= 0.0);
+            assert!((c.damping_force.dot(&rel) + d_n).abs() < 1e-12 * scale);
+            assert!((p_fric + d_t).abs() < 1e-12 * scale);
+            // ≥ 0 in both branches of the clamp (module docs), also in floating point.
+            assert!(
+                d_n >= 0.0 && d_t >= 0.0,
+                "case {k}: D_n {d_n:e}, D_t {d_t:e}"
+            );
             assert!(
                 (d_sum + power + du_dt).abs() < 1e-12 * scale,
                 "case {k}: D {d_sum:e}, -(P + dU/dt) {:e}",
@@ -408,7 +427,7 @@ mod tests {
             );
             if k == 3 {
                 assert_eq!(c.force.dot(&n), 0.0, "clamp expected");
-                assert!(c.dissipation_normal > 0.0);
+                assert!(d_n > 0.0);
             }
         }
     }
@@ -423,13 +442,17 @@ mod tests {
         };
         let c = hertz_sphere_wall(&b, mat, &mut Vec3::zeros(), 0.0).unwrap_or_default();
         let inertia = 0.4 * b.mass * b.radius * b.radius;
+        // The contact point `−z n` below the centre (`n = ẑ`, `R* = r`).
+        let n = Vec3::z();
+        let v_c = b.velocity - b.omega.cross(&n) * y[0].max(0.0);
+        let (d_n, d_t) = rates(&c, mat.e_star, b.radius, n, b.velocity.z, v_c);
         [
             y[2],
             c.force.x / b.mass,
             c.force.z / b.mass,
             c.torque_i.y / inertia,
-            c.dissipation_normal,
-            c.dissipation_tangential,
+            d_n,
+            d_t,
         ]
     }
 

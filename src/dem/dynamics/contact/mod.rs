@@ -47,12 +47,12 @@ pub struct ContactForce {
     /// (the damping term, or `−f_e n` when the clamp is active) \[N\].
     pub damping_force: Vec3,
     /// The tangential (friction) force on `j` (or on the sphere), `f_t`; its torques are
-    /// `torque_i`, `torque_j` \[N\].
+    /// `torque_i`, `torque_j` \[N\]. With `damping_force` it gives the rates of energy loss
+    /// at the velocities the force was computed from (`D_n = −damping_force · (v_j − v_i)`,
+    /// `D_t = −(friction_force · (v_j − v_i) + torque_i · ω_i + torque_j · ω_j)`; see
+    /// [`crate::dem::dynamics::contact::hertz`]) and the work on a discrete trajectory
+    /// ([`crate::dem::dynamics::world::Dissipation`]).
     pub friction_force: Vec3,
-    /// Rate of energy loss by normal damping, `(f_e − f_n) v_n ≥ 0` \[W\].
-    pub dissipation_normal: f64,
-    /// Rate of energy loss by friction, `−f_t · v_c = |f_t| |v_t| ≥ 0` \[W\].
-    pub dissipation_tangential: f64,
 }
 
 /// A contact law between spheres and with the wall `z = 0`.

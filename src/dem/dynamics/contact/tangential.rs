@@ -34,8 +34,8 @@ use crate::math::Vec3;
 /// the unit normal `n`). `spring` is the contact's history (used and updated by
 /// [`Tangential::Spring`] only); `dt > 0` advances it by one step, `dt = 0` evaluates the
 /// force again at the same step without advancing. `kappa` is `k_t/k_n`. Returns the force
-/// on the body whose sliding velocity is `v_t` and its rate of work lost, `−F_t · v_t`
-/// (`|F_t| |v_t| ≥ 0` for the viscous law).
+/// on the body whose sliding velocity is `v_t` (its rate of work lost, `−F_t · v_t`, is
+/// `|F_t| |v_t| ≥ 0` for the viscous law).
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn tangential_force(
@@ -48,15 +48,15 @@ pub fn tangential_force(
     v_t: Vec3,
     spring: &mut Vec3,
     dt: f64,
-) -> (Vec3, f64) {
+) -> Vec3 {
     match law {
         Tangential::Viscous => {
             let vt = v_t.norm();
             if vt > 0.0 {
                 let mag = (c_t * vt).min(cap);
-                (v_t * (-mag / vt), mag * vt)
+                v_t * (-mag / vt)
             } else {
-                (Vec3::zeros(), 0.0)
+                Vec3::zeros()
             }
         }
         Tangential::Spring => {
@@ -86,7 +86,7 @@ pub fn tangential_force(
             if dt > 0.0 {
                 *spring = xi;
             }
-            (f, -f.dot(&v_t))
+            f
         }
     }
 }
@@ -104,7 +104,7 @@ mod tests {
         let v = Vec3::new(0.3, 0.0, 0.0);
         let mut xi = Vec3::zeros();
         for step in 1..=200 {
-            let (f, _) = tangential_force(
+            let f = tangential_force(
                 Tangential::Spring,
                 0.8,
                 k_n,
