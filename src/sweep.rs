@@ -451,6 +451,11 @@ pub const IMPLIED_BY_OLDER_RECORDS: &[(&str, &str)] = &[
     ("wall.hertz_modulus", "\"combined\""),
     ("sequence.residue", "\"damaged\""),
     ("extra_beam_reach", "0.0"),
+    // The `[step]` of a sweep has always been its beam network's step (an impact's contact
+    // limit is recorded per impact), set by the beams or by a given `time.dt` (which
+    // `step.given` and `dem.time.dt` record).
+    ("step.limited_by", "\"beams\""),
+    ("step.limited_by", "\"given\""),
 ];
 
 /// Whether an older record that lacks `key` implies the value `new`
@@ -620,6 +625,18 @@ mod tests {
             param_diff(&new("offset", "healed"), &new("breaks", "healed")).len(),
             1
         );
+        // A sweep's `[step]` from before `limited_by` was recorded was its beam network's
+        // step (or the given one), never a contact limit.
+        let old: toml::Value = toml::from_str("[step]\ndt = 1e-7\ngiven = false\n").unwrap();
+        let step = |limit: &str| -> toml::Value {
+            toml::from_str(&format!(
+                "[step]\ndt = 1e-7\ngiven = false\nlimited_by = \"{limit}\"\n"
+            ))
+            .unwrap()
+        };
+        assert!(param_diff(&old, &step("beams")).is_empty());
+        let d = param_diff(&old, &step("contacts"));
+        assert!(d.len() == 1 && d[0].contains("step.limited_by"), "{d:?}");
     }
 
     use std::sync::atomic::AtomicUsize;

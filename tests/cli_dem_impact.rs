@@ -40,9 +40,18 @@ fn impact_writes_its_json_params_and_vtk_frames() {
         "broken_beams",
         "energies",
         "steps",
-        "dt",
+        "step",
     ] {
         assert!(j.get(k).is_some(), "impact.json lacks {k}: {text}");
+    }
+    for k in [
+        "dt",
+        "dt_critical",
+        "limited_by",
+        "v0",
+        "dt_critical_contacts",
+    ] {
+        assert!(j["step"].get(k).is_some(), "step lacks {k}: {text}");
     }
     for k in [
         "initial_kinetic",

@@ -59,10 +59,11 @@ fn impact_params_toml_records_the_preset_and_its_beams() {
     );
     assert_eq!(dt, 0.5 * crit, "{text}");
     assert_eq!(step["given"].as_bool(), Some(false));
+    assert_eq!(step["limited_by"].as_str(), Some("beams"), "{text}");
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("o/impact.json")).unwrap())
             .unwrap();
-    assert_eq!(json["dt"].as_f64(), Some(dt));
+    assert_eq!(json["step"]["dt"].as_f64(), Some(dt));
 }
 
 #[test]

@@ -53,7 +53,7 @@ fn heavy_beam_damping_shortens_the_step_and_the_balance_closes() {
         impact_json(dir.path(), "plain"),
         impact_json(dir.path(), "damped"),
     );
-    let ratio = b["dt"].as_f64().unwrap() / a["dt"].as_f64().unwrap();
+    let ratio = b["step"]["dt"].as_f64().unwrap() / a["step"]["dt"].as_f64().unwrap();
     assert!(
         (ratio - (26f64.sqrt() - 5.0)).abs() < 1e-12,
         "dt ratio {ratio}"

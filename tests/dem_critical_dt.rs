@@ -11,6 +11,7 @@
 
 mod dem_common;
 
+use attrition::dem::dynamics::step::StepError;
 use attrition::dem::dynamics::timestep::BeamOperator;
 use attrition::dem::dynamics::world::{DemError, DemWorld};
 use attrition::dem::params::DemParams;
@@ -119,10 +120,10 @@ fn a_requested_step_above_the_estimate_is_refused_with_both_numbers() {
     let e = DemWorld::from_sample(&s, &params).unwrap_err();
     let msg = e.to_string();
     match e {
-        DemError::TimeStepAboveCritical {
+        DemError::Step(StepError::AboveBeamCritical {
             requested,
             critical,
-        } => {
+        }) => {
             assert_eq!(requested, 1.01 * crit);
             assert_eq!(critical, crit);
         }

@@ -27,7 +27,7 @@ fn a_sample_without_an_intact_beam_is_impacted_at_the_given_step() {
     dem.time.dt = Some(2e-8);
     let spec = Specimen::new(&loose, &dem).unwrap();
     assert!(spec.critical.is_none());
-    let step = spec.time_step();
+    let step = spec.step;
     assert_eq!((step.dt, step.dt_critical, step.given), (2e-8, None, true));
     let ip = ImpactParams {
         v0: 5.0,

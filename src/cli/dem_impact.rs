@@ -1,7 +1,7 @@
 //! `attrition dem impact`: one impact of the bonded body on the wall (DESIGN.md §4.6, §6).
 //!
 //! Writes `DIR/impact.json` (`v0`, `m_1st`, `m_2nd`, `fragments`, `n_fragments`,
-//! `broken_beams`, `energies`, `steps`, `dt`, …; `energies` holds `initial_total`,
+//! `broken_beams`, `energies`, `steps`, `step`, …; `energies` holds `initial_total`,
 //! `initial_kinetic`, `final_kinetic`, `final_kinetic_fragments`, `elastic_left`,
 //! `broken_beams`, `contact_at_break` (Hertz energy of formerly bonded pairs at the break, a
 //! source), the measured `dissipated_damping` (normal), `dissipated_friction`
@@ -10,16 +10,20 @@
 //! dissipated) with
 //! `balance_error_relative`, all in J), the cost `particle_steps` and what retirement did
 //! (`retirements`, `retired_particles`, `retired_encounters`, `retired_unwatched`; see
-//! `attrition::dem::impact::retire`), `DIR/params.toml` (the resolved parameters,
-//! seeds included, and in `[step]` the step that ran and the critical step) and with `--vtk` ParaView frames `DIR/vtk/particles_NNNNNN.vtk`,
+//! `attrition::dem::impact::retire`) and `step`, the step that ran
+//! (`attrition::dem::dynamics::step::TimeStep`: `dt`, the beam network's `dt_critical`, the
+//! contacts' `dt_critical_contacts` at `v0` and `limited_by`, the one that set `dt`),
+//! `DIR/params.toml` (the resolved parameters, seeds included, and in `[step]` the same
+//! record of the step) and with `--vtk` ParaView frames `DIR/vtk/particles_NNNNNN.vtk`,
 //! `DIR/vtk/beams_NNNNNN.vtk` every `--vtk-every` steps
 //! (step 0, the set-up, included). Everything is
 //! validated before anything is written.
 
 use anyhow::{Context, Result};
+use attrition::dem::dynamics::step::TimeStep;
 use attrition::dem::dynamics::world::DemWorld;
 use attrition::dem::impact::fragments::fragments_of;
-use attrition::dem::impact::specimen::{Specimen, TimeStep};
+use attrition::dem::impact::specimen::Specimen;
 use attrition::dem::impact::{impact_with, ImpactParams, ImpactResult};
 use attrition::dem::params::{DemParams, Preset};
 use attrition::dem::solid::pack::{pack_sample, PackParams};
@@ -201,7 +205,7 @@ struct Resolved<'a> {
     sample: String,
     impact: &'a ImpactParams,
     dem: &'a DemParams,
-    /// The step that ran and the critical step.
+    /// The step that ran (the `step` of `impact.json`).
     step: TimeStep,
 }
 
@@ -331,7 +335,7 @@ pub fn run(a: &ImpactArgs) -> Result<()> {
             sample: kind,
             impact: &ip,
             dem: &dem,
-            step: spec.time_step(),
+            step: r.step,
         },
     )?;
     let e = &r.energies;
@@ -362,7 +366,7 @@ pub fn run(a: &ImpactArgs) -> Result<()> {
         e.balance_error,
         e.balance_error_relative,
         r.steps,
-        r.dt,
+        r.step.dt,
         r.stop,
         r.particle_steps as f64,
         r.retired_particles,

@@ -12,16 +12,19 @@
 //! * `DIR/phases.csv` — one row per grid impact: `v0,sample,m_1st,m_2nd,n_fragments,broken_beams,steps`;
 //! * `DIR/phases_summary.json` — `v_a`, `v_f`, `va_over_vf` (each `{value, err}`), the paper's
 //!   ratio, per-orientation onsets, `v_1pct` (the speed of 1 % mass loss per impact, a second
-//!   onset definition), `n_orientations`, `n_packings`, the step that ran, wall and CPU time,
-//!   impacts per hour;
+//!   onset definition), `n_orientations`, `n_packings`, the beam network's step (`dt`,
+//!   `dt_critical`) and, in `dt_by_speed`, the step the impacts of every grid speed ran with
+//!   (shorter than `dt` where the Hertz contacts at that speed are stiffer than the beams:
+//!   `limited_by = "contacts"`), wall and CPU time, impacts per hour;
 //! * `DIR/fragment_histogram.csv` — the fragment mass distribution above `v_f`, per speed, in
 //!   log bins: `v0,m_lo,m_hi,count,impacts,density` (`density` = count / (impacts · (m_hi −
 //!   m_lo)), fragments per impact per unit mass fraction), and `DIR/fragments.png`;
 //! * `DIR/phases.png` — `⟨m_1st⟩`, `⟨m_2nd⟩` against `v0/v_f` on a log axis, drawn from the
 //!   CSV and the summary alone (`--replot` redraws it without simulating);
-//! * `DIR/params.toml` — the resolved parameters and, in `[step]`, the step that ran and the
-//!   critical step (estimated once for the sweep); a rerun into a directory holding another
-//!   sweep's parameters is refused.
+//! * `DIR/params.toml` — the resolved parameters and, in `[step]`, the step of the sample's
+//!   beam network and its critical step (estimated once for the sweep; an impact runs at it
+//!   unless its contacts need a shorter one, see `dt_by_speed`); a rerun into a directory
+//!   holding another sweep's parameters is refused.
 
 use super::dem_impact::{cpu_seconds, SampleSource};
 use anyhow::{bail, Context, Result};
@@ -29,11 +32,12 @@ use attrition::analysis::phase_diagram::{
     fragmentation_velocity, log_histogram, loss_onset, mean_with_error, pool, ratio_with_error,
     Estimate, Pooled,
 };
+use attrition::dem::dynamics::step::{StepLimit, TimeStep};
 use attrition::dem::impact::phase_sweep::{
     grid_bracket, impact_row, onset_bisection, GridImpact, OnsetRow, PhasesParams,
 };
 use attrition::dem::impact::row::ImpactRow;
-use attrition::dem::impact::specimen::{Specimen, TimeStep};
+use attrition::dem::impact::specimen::Specimen;
 use attrition::dem::impact::ImpactParams;
 use attrition::dem::params::DemParams;
 use attrition::io::{write_csv, write_json, write_toml};
@@ -102,7 +106,8 @@ struct Resolved {
     phases: PhasesParams,
     impact: ImpactParams,
     dem: DemParams,
-    /// The step that ran (estimated once for the sweep).
+    /// The step of the sample's beam network (estimated once for the sweep): every impact's
+    /// unless its contacts need a shorter one (`dt_by_speed` of `phases_summary.json`).
     step: TimeStep,
 }
 
@@ -172,10 +177,18 @@ pub(super) struct Summary {
     n_packings: usize,
     pub(super) particles: usize,
     beams: usize,
+    /// The step of the sample's beam network \[s\] (`[step] dt` of `params.toml`): what an
+    /// impact runs with unless its contacts need a shorter one (`dt_by_speed`).
     dt: f64,
     /// The critical step of the sample \[s\] (absent without an intact beam).
     #[serde(default)]
     dt_critical: Option<f64>,
+    /// The step the impacts of every grid speed ran with, slowest first (the record of
+    /// `impact.json`: the beams' and the contacts' critical steps and which one set it); a
+    /// bisection impact runs by the same rule at its own speed. Absent in summaries written
+    /// before it was recorded.
+    #[serde(default)]
+    dt_by_speed: Vec<TimeStep>,
     mean_steps: f64,
     /// Wall time of the impacts run by this invocation (resumed ones excluded) \[s\].
     wall_seconds: f64,
@@ -296,7 +309,7 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         phases: pp.clone(),
         impact: ip.clone(),
         dem: dem.clone(),
-        step: spec.time_step(),
+        step: spec.step,
     };
     let ppath = a.out.join("params.toml");
     check_resume(&a.out, &ppath, &resolved)?;
@@ -350,7 +363,11 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
     let v_a = mean_with_error(&onset.iter().map(OnsetRow::v_a).collect::<Vec<_>>());
     let va_over_vf = v_a.map(|va| ratio_with_error(va, v_f));
     let (v_1pct, v_1pct_unbracketed) = loss_onset(&rows, ONSET_LOSS);
-    let step = spec.time_step();
+    let step = spec.step;
+    let dt_by_speed = grid
+        .iter()
+        .map(|&v0| spec.impact_step(v0))
+        .collect::<Result<Vec<_>, _>>()?;
     let summary = Summary {
         v_a,
         v_f,
@@ -372,6 +389,7 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         beams: sample.beams.len(),
         dt: step.dt,
         dt_critical: step.dt_critical,
+        dt_by_speed,
         mean_steps: rows.iter().map(|r| r.steps as f64).sum::<f64>() / rows.len() as f64,
         wall_seconds,
         cpu_seconds: cpu,
@@ -582,7 +600,7 @@ fn print_summary(summary: &Summary, step: &TimeStep, out: &Path) {
     };
     println!(
         "v_f = {:.3} ± {:.3} m/s, v_a = {} m/s, v_a/v_f = {} (paper 0.124 ± 0.004), v(1 %) = {} \
-         m/s, v(1 %)/v_f = {}; {} orientations; dt = {:.3e} s ({:.2} of the critical {:.3e} s); \
+         m/s, v(1 %)/v_f = {}; {} orientations; dt = {:.3e} s ({:.2} of the critical {:.3e} s{}); \
          {} impacts + {} in bisections; {:.1} s wall -> {}",
         v_f.value,
         v_f.err,
@@ -594,11 +612,28 @@ fn print_summary(summary: &Summary, step: &TimeStep, out: &Path) {
         step.dt,
         step.fraction_of_critical.unwrap_or(f64::NAN),
         step.dt_critical.unwrap_or(f64::NAN),
+        contact_note(&summary.dt_by_speed),
         rows_len,
         onset_impacts,
         wall_seconds,
         out.display()
     );
+}
+
+/// What the contacts did to the step of the grid speeds `steps` (slowest first): `""` when
+/// the beams' step ran at every speed, else from which speed the contacts shortened it and
+/// to what at the fastest.
+fn contact_note(steps: &[TimeStep]) -> String {
+    let mut short = steps.iter().filter(|s| s.limited_by == StepLimit::Contacts);
+    match (short.next(), steps.last()) {
+        (Some(first), Some(last)) => format!(
+            "; shortened by the contacts from v0 = {:.2} m/s, to {:.3e} s at {:.2} m/s",
+            first.v0.unwrap_or(f64::NAN),
+            last.dt,
+            last.v0.unwrap_or(f64::NAN)
+        ),
+        _ => String::new(),
+    }
 }
 
 /// A row of `fragment_histogram.csv`.

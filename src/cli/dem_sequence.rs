@@ -8,21 +8,27 @@
 //!   `v0,sample,impact,m_r,mu,c_over_a,b_over_a,R,S_over_S0,n_fragments,broken_beams` then
 //!   `a,b,c` \[m\], `c_over_a_pca,b_over_a_pca` (principal-axis reading), `particles`,
 //!   `beams_intact`, `m_1st` (the impact's largest fragment over the body it hit), `steps`;
-//! * `DIR/timing.csv` — `impact,particles,steps,particle_steps,fast_forward_time,wall_s` (kept
-//!   apart: it depends on the machine, the rows do not);
+//! * `DIR/timing.csv` — `impact,particles,steps,dt,particle_steps,fast_forward_time,wall_s`
+//!   (kept apart: it depends on the machine, the rows do not; `dt` is the step the impact ran
+//!   with);
 //! * `DIR/sequence_summary.json` — why it ended, the final descriptors, `μ*` by the intact
-//!   surface (the first `μ` with `S/S0 = 0`), the step, wall time and impacts per hour;
+//!   surface (the first `μ` with `S/S0 = 0`), the beam network's step `dt` and the shortest
+//!   and longest step an impact ran with (`dt_min`, `dt_max`: shorter than `dt` where the
+//!   contacts at `v0` are stiffer than the beams), wall time and impacts per hour;
 //! * `DIR/sequence.png` — `m_r`, `c/a`, `b/a`, `R`, `S/S0` against impact number and against `μ`;
-//! * `DIR/params.toml` — the resolved parameters, seed, sample fingerprint and step;
+//! * `DIR/params.toml` — the resolved parameters, seed, sample fingerprint and, in `[step]`,
+//!   the beam network's step (every impact's unless its contacts need a shorter one: then
+//!   `timing.csv` holds the one it ran with);
 //! * with `--vtk`, the residue after every impact in its reference configuration
 //!   (`DIR/vtk/residue_NNNN.vtk`, `DIR/vtk/residue_beams_NNNN.vtk`, intact beams only).
 
 use super::dem_impact::{cpu_seconds, SampleSource};
 use anyhow::{Context, Result};
-use attrition::dem::impact::specimen::{Specimen, TimeStep};
+use attrition::dem::dynamics::step::TimeStep;
+use attrition::dem::impact::specimen::Specimen;
 use attrition::dem::impact::ImpactParams;
 use attrition::dem::params::DemParams;
-use attrition::dem::sequence::{run_sequence, SequenceEnd, SequenceParams, SequenceRow};
+use attrition::dem::sequence::{dt_range, run_sequence, SequenceEnd, SequenceParams, SequenceRow};
 use attrition::dem::solid::sample::Sample;
 use attrition::io::plot::{Figure, Mark, Panel, Series};
 use attrition::io::vtk::{write_vtk_beams, write_vtk_particles, VtkBeams, VtkParticles};
@@ -83,7 +89,8 @@ pub struct Resolved {
     pub impact: ImpactParams,
     /// The DEM parameters.
     pub dem: DemParams,
-    /// The step that ran.
+    /// The step of the sample's beam network: every impact's unless its contacts at `v0`
+    /// need a shorter one (the `dt` of `timing.csv` is the one each impact ran with).
     pub step: TimeStep,
 }
 
@@ -104,7 +111,7 @@ impl Resolved {
             sequence: sequence.clone(),
             impact: impact.clone(),
             dem: spec.dem.clone(),
-            step: spec.time_step(),
+            step: spec.step,
         }
     }
 }
@@ -122,7 +129,13 @@ struct Summary {
     /// `μ` of the first row with `S/S0 = 0` (μ* by the intact surface), if reached.
     mu_star_intact: Option<f64>,
     mean_steps_per_impact: f64,
+    /// The beam network's step \[s\] (`[step] dt` of `params.toml`).
     dt: f64,
+    /// The shortest and the longest step an impact ran with \[s\] (`dt` of `timing.csv`;
+    /// below `dt` where the contacts at `v0` are stiffer than the beams).
+    dt_min: Option<f64>,
+    /// See `dt_min` \[s\].
+    dt_max: Option<f64>,
     wall_seconds: f64,
     cpu_seconds: Option<f64>,
     impacts_per_hour: f64,
@@ -217,7 +230,9 @@ pub fn run(a: &SequenceArgs) -> Result<()> {
         mu_star_intact: attrition::compare::mu_star_intact(&ShapeSeries::from_sequence("", rows)),
         mean_steps_per_impact: result.costs.iter().map(|c| c.steps as f64).sum::<f64>()
             / n.max(1) as f64,
-        dt: spec.dt,
+        dt: spec.step.dt,
+        dt_min: dt_range(&result.costs).map(|r| r.0),
+        dt_max: dt_range(&result.costs).map(|r| r.1),
         wall_seconds: wall,
         cpu_seconds: cpu_seconds().zip(c0).map(|(b, a)| b - a),
         impacts_per_hour: n as f64 * 3600.0 / wall.max(1e-9),

@@ -13,19 +13,23 @@
 //!
 //! * `DIR/sequences.csv` — every row of every sequence (the columns of `sequence.csv`), by
 //!   speed, then sequence, then impact;
-//! * `DIR/timing.csv` — `v0,sample,impact,particles,steps,particle_steps,fast_forward_time,wall_s`;
+//! * `DIR/timing.csv` — `v0,sample,impact,particles,steps,dt,particle_steps,fast_forward_time,wall_s`
+//!   (`dt`: the step the impact ran with, empty for a task written before it was recorded);
 //! * `DIR/sweep_summary.json` — per speed: sequences, how many were destroyed, mean final
-//!   `m_r`, `c/a`, `b/a`, mean steps and wall time per impact; in all: impacts, wall time,
-//!   impacts per hour;
+//!   `m_r`, `c/a`, `b/a`, mean steps and wall time per impact, the shortest and longest step
+//!   an impact ran with (`dt_min`, `dt_max`); in all: impacts, the beam network's step `dt`,
+//!   wall time, impacts per hour;
 //! * `DIR/sequences.png` — every sequence, one colour per speed;
-//! * `DIR/params.toml` — the resolved parameters and the speeds.
+//! * `DIR/params.toml` — the resolved parameters, the speeds and, in `[step]`, the beam
+//!   network's step (every impact's unless its contacts at its speed need a shorter one:
+//!   `timing.csv` holds the one it ran with).
 
 use super::dem_impact::{cpu_seconds, SampleSource};
 use super::dem_sequence::{impact_bar, plot_sequences, sequence_params, Resolved};
 use anyhow::{Context, Result};
 use attrition::dem::impact::specimen::Specimen;
 use attrition::dem::impact::{check_v0, ImpactParams};
-use attrition::dem::sequence::{run_sequence, SequenceEnd, SequenceResult, SequenceRow};
+use attrition::dem::sequence::{dt_range, run_sequence, SequenceEnd, SequenceResult, SequenceRow};
 use attrition::error::InputError;
 use attrition::io::{write_csv, write_json, write_toml, OutLock};
 use attrition::sweep::{self, Shard, ShardArg, Task};
@@ -118,6 +122,11 @@ struct SpeedSummary {
     mean_final_b_over_a: f64,
     mean_steps_per_impact: f64,
     mean_wall_per_impact_s: f64,
+    /// The shortest and the longest step an impact at this speed ran with \[s\] (below the
+    /// beam network's `dt` where the contacts are stiffer; absent when no task recorded it).
+    dt_min: Option<f64>,
+    /// See `dt_min` \[s\].
+    dt_max: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]
@@ -126,6 +135,7 @@ struct Summary {
     sequences: usize,
     impacts: usize,
     particles: usize,
+    /// The beam network's step \[s\] (`[step] dt` of `params.toml`; per impact: `timing.csv`).
     dt: f64,
     /// Wall time of the sequences run by this invocation (resumed ones excluded) \[s\].
     wall_seconds: f64,
@@ -147,6 +157,8 @@ struct TimingRow {
     impact: u32,
     particles: u32,
     steps: u64,
+    /// The step the impact ran with \[s\] (empty for a task written before it was recorded).
+    dt: Option<f64>,
     particle_steps: u64,
     fast_forward_time: f64,
     wall_s: f64,
@@ -326,7 +338,7 @@ pub fn run(a: &SweepArgs) -> Result<()> {
         sequences: results.len(),
         impacts: timing.len(),
         particles: sample.len(),
-        dt: spec.dt,
+        dt: spec.step.dt,
         wall_seconds: wall,
         impact_seconds_total: timing.iter().map(|t| t.wall_s).sum(),
         cpu_seconds: cpu_seconds().zip(c0).map(|(b, a)| b - a),
@@ -409,6 +421,7 @@ fn timing_rows(results: &[SequenceResult]) -> Vec<TimingRow> {
                 impact: c.impact,
                 particles: c.particles,
                 steps: c.steps,
+                dt: c.dt,
                 particle_steps: c.particle_steps,
                 fast_forward_time: c.fast_forward_time,
                 wall_s: c.wall_s,
@@ -484,5 +497,7 @@ fn speed_summary(v0: f64, results: &[SequenceResult]) -> SpeedSummary {
         mean_final_b_over_a: last(|r| r.b_over_a),
         mean_steps_per_impact: steps as f64 / impacts.max(1) as f64,
         mean_wall_per_impact_s: wall / impacts.max(1) as f64,
+        dt_min: dt_range(rs.iter().flat_map(|r| &r.costs)).map(|r| r.0),
+        dt_max: dt_range(rs.iter().flat_map(|r| &r.costs)).map(|r| r.1),
     }
 }

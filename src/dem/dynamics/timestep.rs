@@ -20,7 +20,8 @@
 //! and a Hertz contact, whose stiffness `2E*√(R δ)` grows with the overlap, is bounded at the
 //! largest overlap an impact at `v0` can make (the sphere's whole kinetic energy stored in
 //! one contact), with its damping ratio `γ_n`. The step of an impact is `dt_fraction` × the
-//! smallest of the three (a given `time.dt` above any of them is refused).
+//! smallest of the three (a given `time.dt` above any of them is refused), decided in one
+//! place: [`crate::dem::dynamics::step::TimeStep::decide`].
 //!
 //! Params / Info / Error triple after faer's `conjugate_gradient`.
 

@@ -210,39 +210,6 @@ pub enum ImpactError {
     /// The world could not be built.
     #[error(transparent)]
     World(#[from] DemError),
-    /// A given `time.dt` is above the critical step of the Hertz contacts at this speed.
-    #[error(
-        "invalid time.dt = {requested:e} s for v0 = {v0} m/s: above the critical step \
-         {critical:e} s of the stiffest Hertz contact an impact at this speed can make (wall \
-         and sphere pairs, with contact.damping_normal); use time.dt <= {critical:e} s or leave \
-         it out"
-    )]
-    StepAboveContactCritical {
-        /// Impact speed \[m/s\].
-        v0: f64,
-        /// The given step \[s\].
-        requested: f64,
-        /// The contacts' critical step \[s\].
-        critical: f64,
-    },
-    /// The impact is so fast that a sphere crosses a sizeable part of its radius in one step.
-    #[error(
-        "invalid v0 = {v0} m/s: at the step dt = {dt:e} s a sphere would travel {travel:.3} of \
-         the smallest radius {r_min:e} m per step, more than the {max} that resolves a contact; \
-         use v0 <= {v_max:.1} m/s (or a smaller time.dt)",
-        travel = v0 * dt / r_min,
-        max = MAX_TRAVEL_PER_STEP
-    )]
-    TooFast {
-        /// Impact speed \[m/s\].
-        v0: f64,
-        /// The step \[s\].
-        dt: f64,
-        /// Smallest particle radius \[m\].
-        r_min: f64,
-        /// Largest speed allowed at this step \[m/s\].
-        v_max: f64,
-    },
     /// The integration went unstable: the kinetic energy exceeded what the impact put in, or
     /// the energy balance did not close within its bound. Nothing is written.
     #[error(
@@ -348,8 +315,9 @@ pub struct ImpactResult {
     pub restitution: f64,
     /// Steps done.
     pub steps: u64,
-    /// Time step \[s\].
-    pub dt: f64,
+    /// The step that ran and where it came from ([`Specimen::impact_step`]: the beam
+    /// network's critical step, the contacts' at `v0`, and which one set it).
+    pub step: crate::dem::dynamics::step::TimeStep,
     /// Simulated time \[s\].
     pub time: f64,
     /// Which branch of the stop criterion ended the run.
@@ -403,69 +371,17 @@ pub fn uniform_rotation<R: RngExt + ?Sized>(rng: &mut R) -> Quat {
 /// nothing (the onset of damage is near 10 m/s) and only cost time.
 pub const V0_MIN: f64 = 1e-3;
 
-/// Largest travel of a sphere in one step at the impact speed, in units of the smallest
-/// radius: `v0 dt ≤ 0.5 r_min`. Beyond it a sphere meets the wall or a neighbour half a radius
-/// deep within one step, where no step resolves the Hertz contact.
-pub const MAX_TRAVEL_PER_STEP: f64 = 0.5;
-
-/// Shortens the world's step to `time.dt_fraction` × the critical step of the stiffest Hertz
-/// contact an impact at `v0` can make ([`contact_critical_dt`]) when that is below the beam
-/// network's, refuses a given `time.dt` above it, and refuses an impact so fast that a sphere
-/// travels more than [`MAX_TRAVEL_PER_STEP`] of its radius in one step.
-/// `overlap0` is the largest overlap of unbonded neighbours at rest \[m\]
-/// ([`Specimen::overlap0`]).
-fn limit_step_for_contacts(
-    w: &mut DemWorld,
-    dem: &DemParams,
-    v0: f64,
-    overlap0: f64,
-) -> Result<(), ImpactError> {
-    let p = &w.particles;
-    let mut limit = f64::INFINITY;
-    for i in [p.smallest(), p.largest()] {
-        limit = limit.min(
-            w.contact_law()
-                .critical_dt(p.mass[i], p.radius[i], v0, overlap0),
-        );
-    }
-    match dem.time.dt {
-        Some(dt) if dt > limit => {
-            return Err(ImpactError::StepAboveContactCritical {
-                v0,
-                requested: dt,
-                critical: limit,
-            })
-        }
-        Some(_) => {}
-        None => {
-            let dt = dem.time.dt_fraction * limit;
-            if dt < w.dt() {
-                w.set_dt_unchecked(dt);
-            }
-        }
-    }
-    let r_min = w.particles.radius[w.particles.smallest()];
-    if v0 * w.dt() > MAX_TRAVEL_PER_STEP * r_min {
-        return Err(ImpactError::TooFast {
-            v0,
-            dt: w.dt(),
-            r_min,
-            v_max: MAX_TRAVEL_PER_STEP * r_min / w.dt(),
-        });
-    }
-    Ok(())
-}
-
-/// Builds the world of an impact: sample rotated by `rot` about its centre of mass, lowest
-/// sphere `gap · v0 dt` above the wall, every particle at `−v0 ẑ`.
+/// Builds the world of an impact at the step [`Specimen::impact_step`] decides for `ip.v0`
+/// (refusing a given `time.dt` above the beams' or the contacts' limit and an impact too fast
+/// for the step): sample rotated by `rot` about its centre of mass, lowest sphere
+/// `gap · v0 dt` above the wall, every particle at `−v0 ẑ`.
 pub fn impact_world(
     spec: &Specimen,
     ip: &ImpactParams,
     rot: &Quat,
 ) -> Result<DemWorld, ImpactError> {
     ip.validate()?;
-    let mut w = spec.world()?;
-    limit_step_for_contacts(&mut w, spec.dem, ip.v0, spec.overlap0)?;
+    let mut w = spec.impact_world(ip.v0)?;
     let com = w.particles.centre_of_mass();
     w.particles.rotate_about(com, rot);
     let p = &mut w.particles;
@@ -742,7 +658,7 @@ fn finish(
         },
         restitution: vz_com / ip.v0,
         steps: w.step,
-        dt: w.dt(),
+        step: w.time_step(),
         time: w.time,
         stop: reason,
         fast_forward_time: t.skipped,

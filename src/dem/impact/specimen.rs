@@ -4,35 +4,16 @@
 //! body is rotated or translated, so a sweep over orientations and speeds estimates it once
 //! per sample ([`Specimen::new`]) and every impact reuses it
 //! ([`crate::dem::impact::impact_specimen`]) instead of running the Lanczos iteration again.
-//! [`TimeStep`] is the record of the step that runs, written into `params.toml`.
+//! The step itself is decided by [`TimeStep::decide`]: once per specimen for its beam network
+//! ([`Specimen::step`], the `[step]` record of a sweep) and once per impact with the limit of
+//! its contacts at `v0` ([`Specimen::impact_step`], the step that impact runs with and records).
 
 use crate::dem::dynamics::neighbor::NO_BOND;
+use crate::dem::dynamics::step::TimeStep;
 use crate::dem::dynamics::timestep::CriticalDtInfo;
 use crate::dem::dynamics::world::{DemError, DemWorld};
 use crate::dem::params::DemParams;
 use crate::dem::solid::sample::Sample;
-use serde::{Deserialize, Serialize};
-
-/// The step a run uses and where it came from (the `[step]` table of `params.toml`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TimeStep {
-    /// The step that ran \[s\].
-    pub dt: f64,
-    /// The critical step of the sample's beam network, `2/√λ_max` of `M⁻¹K` \[s\] (the
-    /// step is `dt_fraction` × this, shortened by beam damping if any; an impact fast enough
-    /// for its Hertz contacts to be stiffer shortens it further and records it in its own
-    /// `dt`). Absent for a sample without an intact beam, which runs at the given `time.dt`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub dt_critical: Option<f64>,
-    /// `dt / dt_critical` (absent with `dt_critical`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub fraction_of_critical: Option<f64>,
-    /// Whether `dt` was given (`time.dt`) rather than `time.dt_fraction × dt_critical`.
-    pub given: bool,
-    /// Lanczos iterations of the estimate.
-    pub eigen_iterations: usize,
-}
 
 /// The largest overlap `r_i + r_j − d` of the candidate pairs without a beam (0 if none) \[m\].
 fn largest_unbonded_overlap(w: &DemWorld) -> f64 {
@@ -56,9 +37,10 @@ pub struct Specimen<'a> {
     /// The critical-step estimate of the sample's intact beam network; `None` for a sample
     /// without an intact beam (one sphere, a loose packing), which needs `time.dt`.
     pub critical: Option<CriticalDtInfo>,
-    /// The step its worlds run with (before an impact's contact limit,
-    /// [`crate::dem::impact::impact_world`]) \[s\].
-    pub dt: f64,
+    /// The step of the sample's beam network ([`TimeStep::decide`] without a contact
+    /// limit): what every world of the specimen runs with unless an impact's contacts need a
+    /// shorter one ([`Specimen::impact_step`]).
+    pub step: TimeStep,
     /// The largest overlap of unbonded neighbours at rest (the packing's), on top of which
     /// an impact's contacts press \[m\]; a rotation does not change it.
     pub overlap0: f64,
@@ -66,16 +48,16 @@ pub struct Specimen<'a> {
 
 impl<'a> Specimen<'a> {
     /// Validates `dem` and `sample`, estimates the critical step (an estimate that does not
-    /// converge is an error) and checks `time.dt` against it. A sample without an intact beam
-    /// has no estimate: it runs at `time.dt`, and without it the world refuses
-    /// ([`crate::dem::dynamics::timestep::CriticalDtError::NoBeams`]).
+    /// converge is an error) and decides the beam network's step from it, checking `time.dt`
+    /// against it. A sample without an intact beam has no estimate: it runs at `time.dt`, and
+    /// without it the world refuses ([`crate::dem::dynamics::step::StepError::NoBeams`]).
     pub fn new(sample: &'a Sample, dem: &'a DemParams) -> Result<Self, DemError> {
         let w = DemWorld::from_sample(sample, dem)?;
         Ok(Self {
             sample,
             dem,
             critical: w.critical(),
-            dt: w.dt(),
+            step: w.time_step(),
             overlap0: largest_unbonded_overlap(&w),
         })
     }
@@ -95,29 +77,22 @@ impl<'a> Specimen<'a> {
             sample,
             dem: self.dem,
             critical: self.critical,
-            dt: self.dt,
+            step: self.step,
             overlap0: self.overlap0,
         }
     }
 
-    /// A world at rest in the sample's configuration, with the estimate reused.
-    pub fn world(&self) -> Result<DemWorld, DemError> {
-        match self.critical {
-            Some(c) => DemWorld::from_sample_with_critical(self.sample, self.dem, c),
-            None => DemWorld::from_sample(self.sample, self.dem),
-        }
+    /// The world of an impact at `v0`: at rest in the sample's configuration, with the
+    /// estimate reused and the step of [`Specimen::impact_step`] (its contacts' limit at
+    /// `v0`).
+    pub fn impact_world(&self, v0: f64) -> Result<DemWorld, DemError> {
+        DemWorld::for_impact(self.sample, self.dem, self.critical, v0, self.overlap0)
     }
 
-    /// The record of the step the impacts of this specimen run with.
-    pub fn time_step(&self) -> TimeStep {
-        let dt_critical = self.critical.map(|c| c.dt_critical);
-        let dt = self.dt;
-        TimeStep {
-            dt,
-            dt_critical,
-            fraction_of_critical: dt_critical.map(|c| dt / c),
-            given: self.dem.time.dt.is_some(),
-            eigen_iterations: self.critical.map_or(0, |c| c.iterations),
-        }
+    /// The step an impact of this specimen at `v0` runs with: the beam network's, or shorter
+    /// when the Hertz contacts the impact can make are stiffer (named in
+    /// [`TimeStep::limited_by`]); the record the impact writes.
+    pub fn impact_step(&self, v0: f64) -> Result<TimeStep, DemError> {
+        DemWorld::impact_step(self.sample, self.dem, self.critical, v0, self.overlap0)
     }
 }

@@ -19,7 +19,8 @@
 //! ([`ImpactCost`]) so that the rows depend on the seed only, never on the machine.
 //!
 //! The critical step is estimated once, for the initial sample ([`Specimen::part`] bounds
-//! every residue by it).
+//! every residue by it); each impact decides its step from it and from its contacts at `v0`
+//! ([`Specimen::impact_step`]) and records it ([`ImpactCost::dt`]).
 
 pub mod residue;
 
@@ -165,12 +166,26 @@ pub struct ImpactCost {
     pub particles: u32,
     /// Time steps.
     pub steps: u64,
+    /// The step it ran with \[s\] (`step.dt` of its impact: the beam network's, or shorter
+    /// when its contacts at `v0` are stiffer; a residue's smallest and largest sphere set the
+    /// contacts' limit, so it may change along the sequence). Absent in task files written
+    /// before it was recorded.
+    #[serde(default)]
+    pub dt: Option<f64>,
     /// Particle-steps simulated.
     pub particle_steps: u64,
     /// Simulated time skipped by rigid fast-forward \[s\].
     pub fast_forward_time: f64,
     /// Wall time of the impact, set-up and residue cut included \[s\].
     pub wall_s: f64,
+}
+
+/// The shortest and the longest step the impacts of `costs` ran with \[s\] ([`ImpactCost::dt`];
+/// `None` without an impact, or when none recorded its step).
+pub fn dt_range<'a>(costs: impl IntoIterator<Item = &'a ImpactCost>) -> Option<(f64, f64)> {
+    let mut dts = costs.into_iter().filter_map(|c| c.dt);
+    let first = dts.next()?;
+    Some(dts.fold((first, first), |(lo, hi), dt| (lo.min(dt), hi.max(dt))))
 }
 
 /// Why a sequence ended.
@@ -270,6 +285,7 @@ pub fn run_sequence(
             impact: k,
             particles: hit,
             steps: r.steps,
+            dt: Some(r.step.dt),
             particle_steps: r.particle_steps,
             fast_forward_time: r.fast_forward_time,
             wall_s: t0.elapsed().as_secs_f64(),

@@ -34,8 +34,9 @@ use crate::dem::dynamics::contact::tangential::Tangential;
 use crate::dem::dynamics::contact::{Body, ContactForce};
 use crate::dem::dynamics::contact::{ContactLaw, ContactModel};
 use crate::dem::dynamics::neighbor::{NeighborList, NO_BOND};
+use crate::dem::dynamics::step::{ContactLimit, StepError, TimeStep};
 use crate::dem::dynamics::timestep::{
-    critical_dt, damped_limit, CriticalDtError, CriticalDtInfo, CriticalDtParams,
+    critical_dt, CriticalDtError, CriticalDtInfo, CriticalDtParams,
 };
 use crate::dem::dynamics::verlet;
 use crate::dem::params::DemParams;
@@ -68,20 +69,11 @@ pub enum DemError {
     /// A parameter or the sample is out of range.
     #[error(transparent)]
     Input(#[from] InputError),
-    /// The requested step is above the critical step of the sample.
-    #[error(
-        "invalid time.dt = {requested:e} s: above the critical step {critical:e} s of this \
-         sample (2/sqrt(lambda_max) of M^-1 K of its beam network, shortened by \
-         beam.damping_ratio); use time.dt <= {critical:e} s, or leave it out to get \
-         time.dt_fraction x the critical step"
-    )]
-    TimeStepAboveCritical {
-        /// The requested step \[s\].
-        requested: f64,
-        /// The estimated critical step \[s\].
-        critical: f64,
-    },
-    /// No estimate of the critical step.
+    /// No step could be decided ([`TimeStep::decide`]: a given `time.dt` above a critical
+    /// step, no beam and no `time.dt`, an impact too fast for the step).
+    #[error(transparent)]
+    Step(#[from] StepError),
+    /// The critical-step estimate of the beam network failed.
     #[error(transparent)]
     CriticalDt(#[from] CriticalDtError),
 }
@@ -146,7 +138,10 @@ pub struct DemWorld {
     pub step: u64,
     /// Simulated time \[s\].
     pub time: f64,
+    /// The step \[s\]: `time_step.dt`, unless [`DemWorld::set_dt_unchecked`] changed it.
     dt: f64,
+    /// The decision the world was built with.
+    time_step: TimeStep,
     critical: Option<CriticalDtInfo>,
     beam_mat: BeamMaterial,
     /// The contact law between unbonded spheres and with the wall.
@@ -225,9 +220,10 @@ impl DemWorld {
 
     /// A world at rest in the sample's configuration (which is the beams' rest state), with
     /// identity orientations. Validates the parameters and the sample, estimates the critical
-    /// step and refuses `time.dt` above it.
+    /// step and decides the step from it ([`TimeStep::decide`], no contact limit): refuses
+    /// `time.dt` above it.
     pub fn from_sample(sample: &Sample, params: &DemParams) -> Result<Self, DemError> {
-        Self::build(sample, params, None)
+        Self::build(sample, params, None, None)
     }
 
     /// Like [`DemWorld::from_sample`], but takes the critical-step estimate of a sample this
@@ -240,13 +236,62 @@ impl DemWorld {
         params: &DemParams,
         critical: CriticalDtInfo,
     ) -> Result<Self, DemError> {
-        Self::build(sample, params, Some(critical))
+        Self::build(sample, params, Some(critical), None)
+    }
+
+    /// The world of an impact at `v0`: like [`DemWorld::from_sample`] (with the estimate
+    /// `critical` when given, else estimated), its step decided with the limit of the Hertz
+    /// contacts an impact at `v0` can make on top of the largest overlap `overlap0` the body
+    /// holds at rest \[m\] ([`ContactLimit::of`] of its particles). The world is at rest: the
+    /// impact sets the motion ([`crate::dem::impact::impact_world`]).
+    pub fn for_impact(
+        sample: &Sample,
+        params: &DemParams,
+        critical: Option<CriticalDtInfo>,
+        v0: f64,
+        overlap0: f64,
+    ) -> Result<Self, DemError> {
+        Self::build(sample, params, critical, Some((v0, overlap0)))
+    }
+
+    /// The step an impact at `v0` of `sample` runs with (what [`DemWorld::for_impact`] builds
+    /// its world with), without building the world: `critical` is the sample's estimate
+    /// (`None` without an intact beam).
+    pub fn impact_step(
+        sample: &Sample,
+        params: &DemParams,
+        critical: Option<CriticalDtInfo>,
+        v0: f64,
+        overlap0: f64,
+    ) -> Result<TimeStep, DemError> {
+        let pos: Vec<Vec3> = (0..sample.len()).map(|i| sample.position(i)).collect();
+        let particles = ParticleSet::new(&pos, &sample.radii, sample.density);
+        Self::decide(&particles, params, critical, Some((v0, overlap0)))
+    }
+
+    /// [`TimeStep::decide`] for `particles` under `params`, with the contact limit of an
+    /// impact `(v0, overlap0)` if given.
+    fn decide(
+        particles: &ParticleSet,
+        params: &DemParams,
+        critical: Option<CriticalDtInfo>,
+        impact: Option<(f64, f64)>,
+    ) -> Result<TimeStep, DemError> {
+        let law = ContactModel::from_params(params);
+        let contacts = impact.map(|(v0, overlap0)| ContactLimit::of(&law, particles, v0, overlap0));
+        Ok(TimeStep::decide(
+            critical.as_ref(),
+            params.beam.damping_ratio,
+            contacts,
+            &params.time,
+        )?)
     }
 
     fn build(
         sample: &Sample,
         params: &DemParams,
         known: Option<CriticalDtInfo>,
+        impact: Option<(f64, f64)>,
     ) -> Result<Self, DemError> {
         params.validate()?;
         sample.validate_bodies().map_err(|e| InputError {
@@ -272,31 +317,19 @@ impl DemWorld {
         } else {
             None
         };
-        // The beam network's limit, shortened by the axial beam damping.
-        let limit = critical.map(|c| damped_limit(c.dt_critical, params.beam.damping_ratio));
-        let dt = match (params.time.dt, limit) {
-            (Some(dt), Some(c)) if dt > c => {
-                return Err(DemError::TimeStepAboveCritical {
-                    requested: dt,
-                    critical: c,
-                })
-            }
-            (Some(dt), _) => dt,
-            (None, Some(c)) => params.time.dt_fraction * c,
-            (None, None) => return Err(CriticalDtError::NoBeams.into()),
-        };
-        let mut w = Self::assemble(params, particles, bonds, dt, critical);
+        let step = Self::decide(&particles, params, critical, impact)?;
+        let mut w = Self::assemble(params, particles, bonds, step, critical);
         w.compute_forces();
         Ok(w)
     }
 
-    /// The world of `particles` and `bonds` (their state as given) with step `dt`: builds the
-    /// neighbour list, the beam stiffnesses and chunks, but evaluates no force.
+    /// The world of `particles` and `bonds` (their state as given) at the step `step.dt`:
+    /// builds the neighbour list, the beam stiffnesses and chunks, but evaluates no force.
     fn assemble(
         params: &DemParams,
         particles: ParticleSet,
         bonds: BondSet,
-        dt: f64,
+        step: TimeStep,
         critical: Option<CriticalDtInfo>,
     ) -> Self {
         let beam_mat = BeamMaterial::new(&params.beam);
@@ -317,7 +350,8 @@ impl DemWorld {
             neighbors,
             step: 0,
             time: 0.0,
-            dt,
+            dt: step.dt,
+            time_step: step,
             critical,
             beam_mat,
             contact,
@@ -383,7 +417,14 @@ impl DemWorld {
         }
         let particles = self.particles.subset(&old);
         let (bonds, old_beams) = self.bonds.subset(&new_index, old.len());
-        let mut w = Self::assemble(&self.params, particles, bonds, self.dt, self.critical);
+        let mut w = Self::assemble(
+            &self.params,
+            particles,
+            bonds,
+            self.time_step,
+            self.critical,
+        );
+        w.dt = self.dt;
         if self.springs {
             for (k, &i) in old.iter().enumerate() {
                 w.wall_spring[k] = self.wall_spring[i as usize];
@@ -428,7 +469,17 @@ impl DemWorld {
         self.critical
     }
 
-    /// Sets the step without checking it against the critical step (for stability studies).
+    /// The decision the world was built with ([`TimeStep::decide`]): its `dt` is the step
+    /// the world runs at, unless [`DemWorld::set_dt_unchecked`] changed it.
+    pub fn time_step(&self) -> TimeStep {
+        self.time_step
+    }
+
+    /// Sets the step without checking it against the critical step, for stability and cost
+    /// studies only (tests/dem_critical_dt.rs, examples/dem_stability.rs, perf_fixed.rs step
+    /// at chosen multiples of the limit): [`DemWorld::time_step`] keeps the decision the world
+    /// was built with, which then no longer describes its step. No command and no impact
+    /// calls it.
     pub fn set_dt_unchecked(&mut self, dt: f64) {
         self.dt = dt;
     }
