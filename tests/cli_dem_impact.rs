@@ -41,9 +41,12 @@ fn impact_writes_its_json_params_and_vtk_frames() {
         "energies",
         "steps",
         "step",
+        "dt",
     ] {
         assert!(j.get(k).is_some(), "impact.json lacks {k}: {text}");
     }
+    // DESIGN.md's top-level `dt` is the step that ran, the same as the record's.
+    assert_eq!(j["dt"], j["step"]["dt"], "{text}");
     for k in [
         "dt",
         "dt_critical",

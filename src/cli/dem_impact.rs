@@ -213,6 +213,8 @@ struct Resolved<'a> {
 struct ImpactJson<'a> {
     #[serde(flatten)]
     result: &'a ImpactResult,
+    /// The step that ran \[s\] (`step.dt`; DESIGN.md §6's `dt`, kept for readers of it).
+    dt: f64,
     wall_seconds: f64,
     cpu_seconds: Option<f64>,
     threads: usize,
@@ -322,6 +324,7 @@ pub fn run(a: &ImpactArgs) -> Result<()> {
         &out.join("impact.json"),
         &ImpactJson {
             result: &r,
+            dt: r.step.dt,
             wall_seconds,
             cpu_seconds: cpu,
             threads: rayon::current_num_threads(),
