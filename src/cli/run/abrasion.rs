@@ -17,10 +17,13 @@ use attrition::analysis::phase_diagram::Estimate;
 use attrition::dem::impact::ImpactParams;
 use std::path::Path;
 
-/// `v_c / v_f` of the default model, from `analyze` of
-/// validation/dem/sequences/n2000_offset_healed (`scaling.json`: v_c over the committed v_f of
-/// that body, validation/dem/onset/offset/phases/n2000).
-pub const V_C_OVER_V_F: f64 = 0.21;
+/// `v_c / v_f` of the default model: `analyze` of validation/dem/sequences/n2000_offset_healed
+/// (`scaling.json` `vc_plateau_over_vf` = 0.190 ± 0.055: v_c = 32.9 ± 4.2 m/s, between 29.0
+/// m/s, the fastest speed below which every residue levelled off, and 37.4 m/s, which kept
+/// losing 1.9 % per hundred impacts; over the v_f = 173.7 m/s of
+/// validation/dem/onset/offset/phases/n2000). The power-law fit of m_r^a places v_c at its
+/// bracket's end (0.60 v_f: only a bound), so the plateau reading is the one used.
+pub const V_C_OVER_V_F: f64 = 0.19;
 
 /// The committed phase diagram of the default body and the record it was made with.
 const COMMITTED_SUMMARY: &str =

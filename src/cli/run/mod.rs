@@ -10,7 +10,7 @@
 //!    speeds are chosen inside the body's own abrasion phase, `v_a < v0 < v_c` ([`abrasion`]):
 //!    two speeds log-spaced between the first broken beam `v_a` of its phase diagram (the
 //!    committed one of the default body when the recipe matches, else a quick one into
-//!    `OUT/phases`) and `v_c = 0.21 v_f` (measured by the default model's sequences). The
+//!    `OUT/phases`) and `v_c = 0.19 v_f` (the plateau reading of the default model's sequences). The
 //!    default, 2,000 particles × 3 sequences × 400 impacts, takes about 5 min on two cores.
 //!    In the default model's abrasion phase the residue levels off after losing a few per
 //!    cent (validation/dem/variants/RESULTS.md), so its `μ*` is not reached and summary.md

@@ -135,7 +135,7 @@ pub fn summary_md(out: &Path, wall: f64, phases: &BodyPhases, chosen: bool) -> R
         .collect();
     let _ = writeln!(
         m,
-        "The body's phases, from {}: v_a = {:.2} ± {:.2} m/s (first broken beam), v_f = {:.1} ± {:.1} m/s, v_a/v_f = {:.3} (paper 0.124 ± 0.004); the abrasion phase ends at v_c = {V_C_OVER_V_F} v_f = {:.1} m/s (the default model's sequences, validation/dem/sequences/n2000_offset_healed; the paper's v_c is 0.224 v_f). The speeds run{}: {}.",
+        "The body's phases, from {}: v_a = {:.2} ± {:.2} m/s (first broken beam), v_f = {:.1} ± {:.1} m/s, v_a/v_f = {:.3} (paper 0.124 ± 0.004); the abrasion phase ends at v_c = {V_C_OVER_V_F} v_f = {:.1} m/s (where the default model's residue stops levelling off, validation/dem/sequences/n2000_offset_healed; the paper's v_c is 0.224 v_f). The speeds run{}: {}.",
         phases.source,
         phases.v_a.value,
         phases.v_a.err,
