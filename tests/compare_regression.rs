@@ -304,3 +304,56 @@ fn the_fit_writes_its_contract_and_refuses_bad_families() {
         );
     }
 }
+
+/// `μ*` (B) on the default model's 2,000-particle study (issue 22:
+/// validation/dem/sequences/n2000_offset_healed, 8 speeds × 8 sequences × 400 impacts;
+/// validation/dem/variants/RESULTS.md): at 0.36 v_f, the fastest speed whose residue keeps a
+/// body, as measured (value, tolerance = its error).
+const DEFAULT_DEM_BILINEAR_62: (f64, f64) = (0.386, 0.024);
+
+#[test]
+fn the_default_models_abrasion_phase_keeps_its_shape_and_its_fastest_abrading_speed_gives_mu_star()
+{
+    let dir = tempfile::tempdir().unwrap();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let sweep = root.join("validation/dem/sequences/n2000_offset_healed/run");
+    let flows = root.join("validation/compare/n2000");
+    let o = run_in(
+        dir.path(),
+        &[
+            "compare",
+            "--dem",
+            sweep.to_str().unwrap(),
+            "--csf",
+            flows.join("csf").to_str().unwrap(),
+            "--gcf",
+            flows.join("gcf").to_str().unwrap(),
+            "--out",
+            "c",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&dir.path().join("c"));
+    // The finite residue: the pooled abrasion sequences never reach the bilinear window, and
+    // the comparator says so instead of fitting a break.
+    let dem = &s["mu_star"]["dem"];
+    assert!(dem["bilinear"].is_null(), "{dem}");
+    assert!(
+        dem["bilinear_none"]
+            .as_str()
+            .is_some_and(|w| w.contains("short of the window end")),
+        "{dem}"
+    );
+    let b = &s["mu_star_dem_speeds"]["v0=62.45"]["bilinear"];
+    let (v, e) = (b["value"].as_f64().unwrap(), b["err"].as_f64().unwrap());
+    assert!(
+        (v - DEFAULT_DEM_BILINEAR_62.0).abs() <= DEFAULT_DEM_BILINEAR_62.1
+            && e <= 2.0 * DEFAULT_DEM_BILINEAR_62.1,
+        "μ* (B) at 62.45 m/s: {v} ± {e}"
+    );
+    // Inside issue 22's target band [0.28, 0.40] and the paper's 0.34 within 2 errors.
+    assert!(
+        (0.28..=0.40).contains(&v) && (v - 0.34).abs() <= 2.0 * e,
+        "{v} ± {e}"
+    );
+}
