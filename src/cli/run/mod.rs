@@ -57,9 +57,9 @@ pub struct RunArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub impacts: Option<i64>,
     /// Run the validation-scale DEM study instead (2,000 particles, 8 speeds 17.4–104.2 m/s
-    /// × 8 sequences × 400 impacts, about 25 min on two cores; validation/dem/sequences);
-    /// it fixes the DEM study, so it cannot be combined with --particles, --v0, --samples or
-    /// --impacts.
+    /// across both phases × 8 sequences × 400 impacts, about 1 h on two cores with the
+    /// default model; validation/dem/sequences/n2000_offset_healed); it fixes the DEM study,
+    /// so it cannot be combined with --particles, --v0, --samples or --impacts.
     #[arg(long)]
     pub full: bool,
     /// Worker threads (0 = one per core). Results do not depend on it.
