@@ -476,6 +476,11 @@ pub fn best_collapse(families: &[Vec<(f64, Curve)>], lo: f64, hi: f64) -> Option
         return None;
     }
     let i = (0..=k).min_by(|&a, &b| grid[a].1.total_cmp(&grid[b].1))?;
+    // The best exponent at the end of the range: the dispersion still falls there, so the
+    // data give only a bound (e.g. shapes that barely change), not an exponent.
+    if i == k {
+        return None;
+    }
     let a = golden_section(d, grid[i.saturating_sub(1)].0, grid[(i + 1).min(k)].0, 50);
     Some(Collapse {
         exponent: a,
@@ -834,5 +839,23 @@ mod tests {
         // Every speed levelled: no upper end, no v_c.
         let p = plateau_reading(&mass[..2]).unwrap();
         assert_eq!((p.first_not_levelled, p.v_c), (None, None));
+    }
+
+    #[test]
+    fn an_exponent_beyond_the_range_is_not_determined() {
+        // exp(−N/τ(v0)) with τ ∝ v0^−10 collapses at α = 10: on [0, 8] the dispersion still
+        // falls at the range's end, a bound, not an exponent; on [0, 12] it is found.
+        let c = |tau: f64| -> Curve {
+            (0..=400)
+                .map(|n| (n as f64, (-(n as f64) / tau).exp()))
+                .collect()
+        };
+        let fam = vec![vec![
+            (20.0, c(100.0)),
+            (30.0, c(100.0 * (20.0f64 / 30.0).powi(10))),
+        ]];
+        assert_eq!(best_collapse(&fam, 0.0, 8.0), None);
+        let a = best_collapse(&fam, 0.0, 12.0).unwrap().exponent;
+        assert!((a - 10.0).abs() < 0.05, "{a}");
     }
 }
