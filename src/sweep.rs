@@ -471,6 +471,19 @@ fn implied_by_older(key: &str, new: &toml::Value) -> bool {
     })
 }
 
+/// [`param_diff`] of two recorded `[dem]` tables as single impacts see them: without
+/// `[dem.sequence]` (the residue between impacts, which a single impact does not use).
+pub fn impact_dem_diff(old: &toml::Value, new: &toml::Value) -> Vec<String> {
+    let strip = |v: &toml::Value| {
+        let mut v = v.clone();
+        if let Some(t) = v.as_table_mut() {
+            t.remove("sequence");
+        }
+        v
+    };
+    param_diff(&strip(old), &strip(new))
+}
+
 /// The dotted keys where `old` and `new` differ, as `key: was A, now B` (a key absent from
 /// `old` is no difference when older records imply its new value:
 /// [`IMPLIED_BY_OLDER_RECORDS`]).

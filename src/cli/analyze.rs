@@ -247,15 +247,8 @@ fn check_phases_match(phases: &Path, sweep: &Path) -> Result<()> {
             // Single impacts do not use `[dem.sequence]` (the residue between impacts); the
             // phase diagram, possibly the older record, lacks the fields added since
             // wherever it implies their value (`sweep::IMPLIED_BY_OLDER_RECORDS`).
-            let strip = |v: &toml::Value| {
-                let mut v = v.clone();
-                if let Some(t) = v.as_table_mut() {
-                    t.remove("sequence");
-                }
-                v
-            };
             diffs.extend(
-                attrition::sweep::param_diff(&strip(p), &strip(s))
+                attrition::sweep::impact_dem_diff(p, s)
                     .into_iter()
                     .map(|d| format!("dem.{d} (was: --phases, now: the sweep)")),
             );

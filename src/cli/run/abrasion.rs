@@ -94,18 +94,11 @@ fn committed_matches(fingerprint: &str, dem: &toml::Value) -> Result<(), String>
             fp.unwrap_or("(none)")
         ));
     }
-    let strip = |v: &toml::Value| {
-        let mut v = v.clone();
-        if let Some(t) = v.as_table_mut() {
-            t.remove("sequence");
-        }
-        v
-    };
     let there = rec
         .get("dem")
-        .map(strip)
+        .cloned()
         .unwrap_or(toml::Value::Boolean(false));
-    let diffs = attrition::sweep::param_diff(&there, &strip(dem));
+    let diffs = attrition::sweep::impact_dem_diff(&there, dem);
     if diffs.is_empty() {
         Ok(())
     } else {
