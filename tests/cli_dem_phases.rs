@@ -25,6 +25,20 @@ fn same_seed_same_csv_any_thread_count_and_resume() {
     let text = String::from_utf8(a.clone()).unwrap();
     assert!(text.starts_with("v0,sample,m_1st,m_2nd,n_fragments,broken_beams,steps\n"));
     assert_eq!(text.lines().count(), 1 + 4 * 2);
+    let cost = |dir: &str| -> (f64, f64, u64) {
+        let v: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(d.join(dir).join("phases_summary.json")).unwrap(),
+        )
+        .unwrap();
+        (
+            v["wall_seconds"].as_f64().unwrap(),
+            v["impact_seconds_total"].as_f64().unwrap(),
+            v["tasks_untimed"].as_u64().unwrap(),
+        )
+    };
+    let (_, total_before, untimed) = cost("b");
+    assert_eq!(untimed, 0, "every task file records its wall time");
+    assert!(total_before > 0.0);
     // Lose one task and the outputs, rerun: same bytes.
     let tasks: Vec<_> = std::fs::read_dir(d.join("b/tasks"))
         .unwrap()
@@ -35,6 +49,19 @@ fn same_seed_same_csv_any_thread_count_and_resume() {
     std::fs::remove_file(d.join("b/phases.csv")).unwrap();
     phases(d, "b", "2");
     assert_eq!(std::fs::read(d.join("b/phases.csv")).unwrap(), a);
+    // The resumed summary keeps the cost of the tasks it did not rerun (issue 24: it used to
+    // report only the invocation's own time, near zero for a resumed study): the total is
+    // the first total with one task's time replaced by its rerun's.
+    let (wall_now, total_after, untimed) = cost("b");
+    assert_eq!(untimed, 0);
+    assert!(
+        total_after > 0.5 * total_before && total_after < 2.0 * total_before,
+        "resumed total {total_after} s against {total_before} s before"
+    );
+    assert!(
+        total_after > wall_now,
+        "{total_after} <= this invocation's {wall_now}"
+    );
     // One packing twice (the same directory, or two runs of the same sample) is not two
     // packings: `dem pool` refuses it (issue 24: the error shrank by √2).
     for runs in ["a,a", "a,./a", "a,b"] {

@@ -192,7 +192,17 @@ pub(super) struct Summary {
     mean_steps: f64,
     /// Wall time of the impacts run by this invocation (resumed ones excluded) \[s\].
     wall_seconds: f64,
+    /// CPU time (all threads) of this invocation \[s\].
     cpu_seconds: Option<f64>,
+    /// Sum of the wall times recorded in the task files (grid impacts and bisections),
+    /// whichever invocation ran them \[s\]: the study's cost when it was resumed. Tasks run
+    /// in parallel, one per thread, so this is close to the CPU time of the whole study.
+    #[serde(default)]
+    impact_seconds_total: f64,
+    /// Task files without a recorded wall time (written before it was recorded): their cost is
+    /// missing from `impact_seconds_total`.
+    #[serde(default)]
+    tasks_untimed: usize,
     impacts_run: usize,
     impacts_per_hour: Option<f64>,
     threads: usize,
@@ -338,6 +348,7 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         return Ok(());
     };
     let rows: Vec<ImpactRow> = grid_impacts.iter().map(|g| g.row).collect();
+    let grid_costs: Vec<Option<f64>> = grid_impacts.iter().map(|g| g.wall_s).collect();
 
     let Some(Onsets {
         onset,
@@ -350,6 +361,10 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
     let wall_seconds = t0.elapsed().as_secs_f64();
     let cpu = cpu_seconds().zip(c0).map(|(b, a)| b - a);
     let onset_impacts: usize = onset.iter().map(|o| o.impacts as usize).sum();
+    let costs: Vec<Option<f64>> = grid_costs
+        .into_iter()
+        .chain(onset.iter().map(|o| o.wall_s))
+        .collect();
     let ran_now = ran + bisected;
 
     let v_f = fragmentation_velocity(&rows, 200, a.seed).context("no v_f: the grid has no rows")?;
@@ -393,6 +408,8 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         mean_steps: rows.iter().map(|r| r.steps as f64).sum::<f64>() / rows.len() as f64,
         wall_seconds,
         cpu_seconds: cpu,
+        impact_seconds_total: costs.iter().flatten().sum(),
+        tasks_untimed: costs.iter().filter(|c| c.is_none()).count(),
         impacts_run: ran_now,
         impacts_per_hour: (ran_now > 0 && wall_seconds > 0.0)
             .then(|| ran_now as f64 * 3600.0 / wall_seconds),
@@ -601,7 +618,7 @@ fn print_summary(summary: &Summary, step: &TimeStep, out: &Path) {
     println!(
         "v_f = {:.3} ± {:.3} m/s, v_a = {} m/s, v_a/v_f = {} (paper 0.124 ± 0.004), v(1 %) = {} \
          m/s, v(1 %)/v_f = {}; {} orientations; dt = {:.3e} s ({:.2} of the critical {:.3e} s{}); \
-         {} impacts + {} in bisections; {:.1} s wall -> {}",
+         {} impacts + {} in bisections; {:.1} s wall now, {:.1} s of impacts in all{} -> {}",
         v_f.value,
         v_f.err,
         fmt(v_a),
@@ -616,6 +633,15 @@ fn print_summary(summary: &Summary, step: &TimeStep, out: &Path) {
         rows_len,
         onset_impacts,
         wall_seconds,
+        summary.impact_seconds_total,
+        if summary.tasks_untimed > 0 {
+            format!(
+                " ({} task files without a recorded time)",
+                summary.tasks_untimed
+            )
+        } else {
+            String::new()
+        },
         out.display()
     );
 }

@@ -105,6 +105,10 @@ pub struct GridImpact {
     pub row: ImpactRow,
     /// Every fragment's mass as a fraction of the body, largest first.
     pub fragments: Vec<f64>,
+    /// Wall time of this impact \[s\] (absent in task files written before it was recorded):
+    /// the cost of a study is the sum over its task files, whichever invocation ran them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_s: Option<f64>,
 }
 
 /// One impact of the grid.
@@ -114,6 +118,7 @@ pub fn impact_row(
     master: u64,
     s: usize,
 ) -> Result<GridImpact, ImpactError> {
+    let t0 = std::time::Instant::now();
     let r = impact_specimen(spec, ip, orientation_seed(master, s))?;
     Ok(GridImpact {
         row: ImpactRow {
@@ -126,6 +131,7 @@ pub fn impact_row(
             steps: r.steps,
         },
         fragments: r.fragments,
+        wall_s: Some(t0.elapsed().as_secs_f64()),
     })
 }
 
@@ -144,6 +150,10 @@ pub struct OnsetRow {
     /// (`< 1`: the first crack already lost a particle); absent when `hi` is the grid's.
     #[serde(default)]
     pub m_1st_at_hi: Option<f64>,
+    /// Wall time of the bisection's impacts \[s\] (absent in task files written before it
+    /// was recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_s: Option<f64>,
 }
 
 impl OnsetRow {
@@ -163,6 +173,7 @@ pub fn onset_bisection(
     bracket: (f64, f64),
     tol: f64,
 ) -> Result<OnsetRow, ImpactError> {
+    let t0 = std::time::Instant::now();
     let (mut lo, mut hi) = bracket;
     let seed = orientation_seed(master, s);
     let mut impacts = 0;
@@ -188,6 +199,7 @@ pub fn onset_bisection(
         hi,
         impacts,
         m_1st_at_hi,
+        wall_s: Some(t0.elapsed().as_secs_f64()),
     })
 }
 
