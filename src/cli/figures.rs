@@ -94,8 +94,14 @@ fn keep_pngs(
         .collect()
 }
 
-const SWEEP_N2000: &str = "validation/dem/sequences/n2000/run";
-const PHASES_N2000: &str = "validation/dem/phases/defaults/n2000_pack1/run";
+/// The 400-impact study of the default model (issue 22: `compressed_bending = "offset"`,
+/// `residue = "healed"`) and the phase diagram of its sample.
+const SWEEP_N2000: &str = "validation/dem/sequences/n2000_offset_healed/run";
+const PHASES_N2000: &str = "validation/dem/onset/offset/phases/n2000";
+/// The same study on the model before issue 22 (compressed beams break by bending, damaged
+/// residue): Sternberg's exponential at every speed, kept beside the default for contrast.
+const SWEEP_N2000_BREAKS: &str = "validation/dem/sequences/n2000/run";
+const PHASES_N2000_BREAKS: &str = "validation/dem/phases/defaults/n2000_pack1/run";
 
 fn analyze_n2000(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
     keep_pngs(
@@ -120,16 +126,23 @@ fn analyze_n2000(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
     )
 }
 
-fn sequences_n2000(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
+fn sequences(
+    root: &Path,
+    fig: &Path,
+    sweep: &str,
+    name: &str,
+    model: &str,
+) -> Result<Vec<PathBuf>> {
     let rows: Vec<attrition::dem::sequence::SequenceRow> =
-        read_csv(&root.join(SWEEP_N2000).join("sequences.csv"))?;
+        read_csv(&root.join(sweep).join("sequences.csv"))?;
     let particles = rows.first().map_or(0, |r| r.particles);
-    let png = fig.join("dem_sequences_n2000.png");
-    super::dem_sequence::plot_sequences(&rows, &format!("N = {particles}"), &png)?;
+    let png = fig.join(name);
+    super::dem_sequence::plot_sequences(&rows, &format!("N = {particles}, {model}"), &png)?;
     Ok(vec![png])
 }
 
 fn compare_n2000(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
+    // The flows of the committed comparison (their default scenes), the DEM of the default.
     let cmp = root.join("validation/compare/n2000");
     keep_pngs(
         fig,
@@ -261,9 +274,15 @@ const JOBS: &[Job] = &[
     },
     Job {
         figures: &["dem_phases_n2000.png"],
-        data: "validation/dem/phases/defaults/n2000_pack1/run",
-        study: "validation/dem/phases/run_defaults.sh n2000",
+        data: "validation/dem/onset/offset/phases/n2000",
+        study: "validation/dem/onset/run.sh offset",
         draw: |r, f| phases(r, f, PHASES_N2000, "dem_phases_n2000.png", None),
+    },
+    Job {
+        figures: &["dem_phases_n2000_breaks.png"],
+        data: "validation/dem/phases/defaults/n2000_pack1/run",
+        study: "validation/dem/phases/run_defaults.sh n2000 (the model before issue 22)",
+        draw: |r, f| phases(r, f, PHASES_N2000_BREAKS, "dem_phases_n2000_breaks.png", None),
     },
     Job {
         figures: &["dem_phases_n12000.png", "dem_fragments_n12000.png"],
@@ -337,9 +356,31 @@ const JOBS: &[Job] = &[
     },
     Job {
         figures: &["dem_sequences_n2000.png"],
+        data: "validation/dem/sequences/n2000_offset_healed/run/sequences.csv",
+        study: "validation/dem/sequences/run.sh n2000_offset_healed",
+        draw: |r, f| {
+            sequences(
+                r,
+                f,
+                SWEEP_N2000,
+                "dem_sequences_n2000.png",
+                "default (offset, healed)",
+            )
+        },
+    },
+    Job {
+        figures: &["dem_sequences_n2000_breaks.png"],
         data: "validation/dem/sequences/n2000/run/sequences.csv",
-        study: "validation/dem/sequences/run.sh n2000",
-        draw: sequences_n2000,
+        study: "validation/dem/sequences/run.sh n2000 (the model before issue 22)",
+        draw: |r, f| {
+            sequences(
+                r,
+                f,
+                SWEEP_N2000_BREAKS,
+                "dem_sequences_n2000_breaks.png",
+                "before issue 22 (breaks, damaged)",
+            )
+        },
     },
     Job {
         figures: &[
@@ -347,13 +388,13 @@ const JOBS: &[Job] = &[
             "dem_scaling_shape_n2000.png",
             "dem_scaling_asymptote_n2000.png",
         ],
-        data: "validation/dem/sequences/n2000/run, phases/defaults/n2000_pack1/run/phases_summary.json",
-        study: "validation/dem/sequences/run.sh n2000 (then attrition analyze)",
+        data: "validation/dem/sequences/n2000_offset_healed/run, onset/offset/phases/n2000/phases_summary.json",
+        study: "validation/dem/sequences/run.sh n2000_offset_healed (then attrition analyze)",
         draw: analyze_n2000,
     },
     Job {
         figures: &["compare_n2000.png"],
-        data: "validation/dem/sequences/n2000/run, validation/compare/n2000/{csf,gcf}",
+        data: "validation/dem/sequences/n2000_offset_healed/run, validation/compare/n2000/{csf,gcf}",
         study: "validation/compare/run.sh",
         draw: compare_n2000,
     },
