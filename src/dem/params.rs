@@ -460,6 +460,23 @@ pub struct TimeParams {
     /// 280 m/s 30.1 / 17.9 / 16.7 s for skins 0.3 / 0.6 / 1.0; the same fragments). Does not
     /// change the physics, only which candidate pairs are tested. Range: > 0.
     pub skin_factor: f64,
+    /// Arithmetic of the beam law: `"f64"` (default) or `"mixed"` (the law in f32 on
+    /// departures from the rest state formed in f64, eight beams per AVX2 instruction;
+    /// positions, velocities and sums stay f64: [`crate::dem::solid::beam_law_mixed`], its
+    /// tolerance stated there and in validation/perf/RESULTS.md). Only the SIMD chunk law
+    /// has a mixed form: beams the scalar law handles (large angles, beam damping) stay f64.
+    pub precision: Precision,
+}
+
+/// The arithmetic of the beam law ([`TimeParams::precision`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Precision {
+    /// Every quantity in f64 (default).
+    #[default]
+    F64,
+    /// The chunk law in f32 on relative quantities formed in f64.
+    Mixed,
 }
 
 impl Default for TimeParams {
@@ -468,6 +485,7 @@ impl Default for TimeParams {
             dt: None,
             dt_fraction: 0.5,
             skin_factor: 1.0,
+            precision: Precision::F64,
         }
     }
 }

@@ -107,6 +107,32 @@ impl BeamMaterial {
         }
     }
 
+    /// [`BeamMaterial::ratio`] of [`LANES`] beams, the rule chosen once for all lanes and
+    /// each lane's branch as a select (so the loop vectorises); the same bits as `ratio`
+    /// lane by lane.
+    #[inline(always)]
+    pub fn ratio_lanes(&self, dl: &Lanes, inv_l0_strain: &Lanes, theta: &Lanes) -> Lanes {
+        let mut r = [0.0; LANES];
+        let ib = self.inv_bending_threshold;
+        match self.compressed_bending {
+            CompressedBending::Offset => {
+                for k in 0..LANES {
+                    let e = dl[k] * inv_l0_strain[k];
+                    let b = theta[k] * ib;
+                    let compressed = (b + e).max(0.0);
+                    let stretched = e * e + b;
+                    r[k] = if dl[k] < 0.0 { compressed } else { stretched };
+                }
+            }
+            _ => {
+                for k in 0..LANES {
+                    r[k] = self.ratio(dl[k], inv_l0_strain[k], theta[k]);
+                }
+            }
+        }
+        r
+    }
+
     /// From the beam parameters.
     pub fn new(p: &crate::dem::params::BeamParams) -> Self {
         Self {
@@ -553,7 +579,7 @@ pub fn beam_energy(rest: &BeamRest, ei: &BeamEnd, ej: &BeamEnd, mat: &BeamMateri
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::dem::params::BeamParams;
 
@@ -591,6 +617,29 @@ mod tests {
         }
     }
 
+    /// The lane form of the ratio gives the scalar form's bits under every rule.
+    #[test]
+    fn ratio_lanes_equals_ratio() {
+        for rule in [
+            CompressedBending::Breaks,
+            CompressedBending::Never,
+            CompressedBending::Offset,
+            CompressedBending::Threshold,
+        ] {
+            let mat = BeamMaterial::new(&BeamParams {
+                compressed_bending: rule,
+                ..BeamParams::default()
+            });
+            let dl = [-2e-5, -1e-6, 0.0, 1e-7, 3e-6, 1e-5, -0.0, 2e-5];
+            let inv = [2e5; LANES];
+            let theta = [0.0, 0.01, 0.05, 0.0, 0.03, 0.06, 0.02, 0.0];
+            let r = mat.ratio_lanes(&dl, &inv, &theta);
+            for k in 0..LANES {
+                assert_eq!(r[k].to_bits(), mat.ratio(dl[k], inv[k], theta[k]).to_bits());
+            }
+        }
+    }
+
     fn rest() -> BeamRest {
         BeamRest {
             length: 5e-4,
@@ -603,10 +652,21 @@ mod tests {
 
     /// Random beams of equal initial end orientation `q0` (`rel0 = 1`), each end turned a
     /// little and moved a little, as one chunk, with their scalar loads.
-    #[allow(clippy::needless_range_loop)]
-    fn random_chunk(
+    pub(crate) fn random_chunk(
         rng: &mut rand_chacha::ChaCha8Rng,
         mat: &BeamMaterial,
+    ) -> (BeamChunk, EndLanes, EndLanes, [BeamLoad; LANES]) {
+        random_chunk_turned(rng, mat, 3.0)
+    }
+
+    /// [`random_chunk`] with the beams' common orientation `q0` turned by up to `spin` (per
+    /// component of its rotation vector) \[rad\] from the reference in which `d` is given,
+    /// with the rest directions `d = q0⁻¹ n0` (i.e. `d` and `n0` differ by `q0`).
+    #[allow(clippy::needless_range_loop)]
+    pub(crate) fn random_chunk_turned(
+        rng: &mut rand_chacha::ChaCha8Rng,
+        mat: &BeamMaterial,
+        spin: f64,
     ) -> (BeamChunk, EndLanes, EndLanes, [BeamLoad; LANES]) {
         use rand::RngExt;
         let mut small = |s: f64| {
@@ -624,7 +684,7 @@ mod tests {
         let mut expected = [BeamLoad::default(); LANES];
         for l in 0..LANES {
             let n0 = (Vec3::x() + small(0.5)).normalize();
-            let q0 = Quat::from_scaled_axis(small(3.0));
+            let q0 = Quat::from_scaled_axis(small(spin));
             let qi = Quat::from_scaled_axis(small(0.02)) * q0;
             let qj = Quat::from_scaled_axis(small(0.02)) * q0;
             let d = q0.inverse() * n0;

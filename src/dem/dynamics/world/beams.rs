@@ -9,6 +9,8 @@
 //! [`load_ends_avx2`], whose indices are ranks below the frame count by construction.
 
 use super::*;
+use crate::dem::params::Precision;
+use crate::dem::solid::beam_law_mixed::beam_forces_chunk_mixed;
 use crate::dem::solid::csr::Csr;
 
 /// Beams and particles of one chunk's lanes.
@@ -175,6 +177,27 @@ pub(super) unsafe fn chunk_avx512(
     beam_forces_chunk(c, ei, ej, mat)
 }
 
+/// [`crate::dem::solid::beam_law_mixed::beam_forces_chunk_mixed`] compiled for AVX2 (eight
+/// f32 lanes per register).
+///
+/// # Safety
+/// AVX2 available.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline(never)]
+pub(super) unsafe fn chunk_avx2_mixed(
+    c: &BeamChunk,
+    ei: &EndLanes,
+    ej: &EndLanes,
+    mat: &BeamMaterial,
+) -> ChunkLoads {
+    use crate::dem::solid::beam_law_mixed::{narrow, widen};
+    let (inp, dl) = narrow(c, ei, ej);
+    // SAFETY: AVX2 is available (this function's contract).
+    let out = crate::dem::solid::beam_law_mixed::law_avx2(&inp);
+    widen(&out, &dl, c, mat)
+}
+
 /// One group of chunks with the SIMD law compiled for AVX2 (no FMA: no `mul_add` is written,
 /// and Rust does not contract, so lanes round like the portable code).
 ///
@@ -192,6 +215,7 @@ pub(super) unsafe fn beams_avx2(
     rec: &mut [[f64; 9]],
     scalar: &impl Fn(usize) -> BeamLoad,
     avx512: bool,
+    mixed: bool,
 ) -> f64 {
     let mut r_max = 0.0f64;
     let (mut ei, mut ej) = (EndLanes::default(), EndLanes::default());
@@ -201,7 +225,9 @@ pub(super) unsafe fn beams_avx2(
         load_ends_avx2(frames, &m.pi, &mut ei);
         load_ends_avx2(frames, &m.pj, &mut ej);
         // SAFETY: AVX2, and AVX-512F when `avx512`, are available (this function's contract).
-        let out = if avx512 {
+        let out = if mixed {
+            chunk_avx2_mixed(c, &ei, &ej, mat)
+        } else if avx512 {
             chunk_avx512(c, &ei, &ej, mat)
         } else {
             chunk_avx2(c, &ei, &ej, mat)
@@ -223,10 +249,13 @@ pub(super) fn beams_portable(
     rec: &mut [[f64; 9]],
     scalar: &impl Fn(usize) -> BeamLoad,
     simd: bool,
+    mixed: bool,
 ) -> f64 {
     let mut r_max = 0.0f64;
     for (((c, m), r), rec) in c.iter().zip(m).zip(r.iter_mut()).zip(rec.chunks_mut(LANES)) {
-        let out = if simd {
+        let out = if simd && mixed {
+            beam_forces_chunk_mixed(c, &load_ends(frames, &m.pi), &load_ends(frames, &m.pj), mat)
+        } else if simd {
             beam_forces_chunk(c, &load_ends(frames, &m.pi), &load_ends(frames, &m.pj), mat)
         } else {
             ChunkLoads {
@@ -358,6 +387,7 @@ impl DemWorld {
             rank_frames,
             by_rank,
             uniform_rest,
+            params,
             ..
         } = self;
         let mat = *beam_mat;
@@ -373,6 +403,7 @@ impl DemWorld {
             )
         };
         let simd = *uniform_rest && mat.damping_ratio == 0.0;
+        let mixed = params.time.precision == Precision::Mixed;
         let (avx2, avx512) = simd_available();
         let avx2 = simd && avx2;
         let by_rank: &[u32] = by_rank;
@@ -403,10 +434,12 @@ impl DemWorld {
                     {
                         // SAFETY: AVX2 (and AVX-512F if `avx512`) was detected on this CPU
                         // (`simd_available`); every rank in `m` is < frames.len().
-                        return unsafe { beams_avx2(c, m, r, frames, &mat, rec, &scalar, avx512) };
+                        return unsafe {
+                            beams_avx2(c, m, r, frames, &mat, rec, &scalar, avx512, mixed)
+                        };
                     }
                 }
-                beams_portable(c, m, r, frames, &mat, rec, &scalar, simd)
+                beams_portable(c, m, r, frames, &mat, rec, &scalar, simd, mixed)
             })
             .reduce(|| 0.0, f64::max)
     }
