@@ -7,6 +7,9 @@
 //! * `lattice_*`: the jittered simple-cubic lattice (edges and face diagonals, ≈ 8.3 beams per
 //!   particle), 2,000 and 12,000 particles.
 //!
+//! `precision/*`: the packed scenes with the beam law in f64 and in mixed precision
+//! (`[time] precision`, issue 25), the two alternating in one run.
+//!
 //! The sample is given small random velocities (no breaking) so that the positions change
 //! from step to step, as in a real run.
 
@@ -38,6 +41,27 @@ fn bench(c: &mut Criterion) {
             g.bench_function(format!("{name}/{threads}_threads"), |b| {
                 pool.install(|| b.iter(|| w.step()))
             });
+        }
+    }
+    g.finish();
+    let mut g = c.benchmark_group("dem_step_precision");
+    g.sample_size(20)
+        .measurement_time(Duration::from_secs(6))
+        .warm_up_time(Duration::from_secs(1));
+    use attrition::dem::params::Precision;
+    for (name, s) in scenes.iter().filter(|(n, _)| n.starts_with("packed")) {
+        g.throughput(Throughput::Elements(s.len() as u64));
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            for (label, prec) in [("f64", Precision::F64), ("mixed", Precision::Mixed)] {
+                let mut w = scene::world_with(s, prec);
+                g.bench_function(format!("{name}/{threads}_threads/{label}"), |b| {
+                    pool.install(|| b.iter(|| w.step()))
+                });
+            }
         }
     }
     g.finish();

@@ -47,6 +47,11 @@ pub fn packed(n: usize) -> Sample {
 /// velocities in `[-0.01, 0.01]³` m/s (seed 2), so that positions change from step to step
 /// without breaking anything.
 pub fn world(s: &Sample) -> DemWorld {
+    world_with(s, attrition::dem::params::Precision::F64)
+}
+
+/// [`world`] with the beam law's arithmetic `precision` (`[time] precision`).
+pub fn world_with(s: &Sample, precision: attrition::dem::params::Precision) -> DemWorld {
     let mut s = s.clone();
     let lowest = (0..s.len())
         .map(|i| s.positions[i][2] - s.radii[i])
@@ -60,6 +65,7 @@ pub fn world(s: &Sample) -> DemWorld {
     let mut p = attrition::dem::params::Preset::Table1Beams.params();
     p.beam.compression_breaks = true;
     p.wall.enabled = true;
+    p.time.precision = precision;
     let mut w = DemWorld::from_sample(&s, &p).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(2);
     for v in w.particles.velocity.iter_mut() {

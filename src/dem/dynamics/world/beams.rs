@@ -4,7 +4,8 @@
 //! AVX-512 where the CPU has them (portable otherwise, the same bytes), and the breaking of
 //! the beams whose load ratio reached 1 (validation/dem/RESULTS.md §4).
 //!
-//! Every `unsafe` of the DEM lives here: the `#[target_feature]` functions, called only after
+//! Every `unsafe` of the DEM lives here and in [`crate::dem::solid::beam_law_mixed::law_avx2`]
+//! (the mixed law in AVX2 intrinsics): the `#[target_feature]` functions, called only after
 //! [`simd_available`] said the CPU has the feature, and the aligned loads of
 //! [`load_ends_avx2`], whose indices are ranks below the frame count by construction.
 
