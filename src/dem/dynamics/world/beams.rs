@@ -116,14 +116,77 @@ pub(super) fn load_ends(frames: &[Frame], idx: &[u32; LANES]) -> EndLanes {
     e
 }
 
+/// One beam's load record `(F_j, T_i, T_j)`: f64, or f32 under `[time] precision = "mixed"`
+/// (half the bytes written by the beam pass and read by the per-particle sums; the sums
+/// themselves are f64).
+pub(super) trait LoadRecord: Copy + Send + Sync {
+    /// The record of `v`.
+    fn of(v: [f64; 9]) -> Self;
+    /// Component `k`.
+    fn at(&self, k: usize) -> f64;
+}
+
+impl LoadRecord for [f64; 9] {
+    #[inline(always)]
+    fn of(v: [f64; 9]) -> Self {
+        v
+    }
+    #[inline(always)]
+    fn at(&self, k: usize) -> f64 {
+        self[k]
+    }
+}
+
+impl LoadRecord for [f32; 9] {
+    #[inline(always)]
+    fn of(v: [f64; 9]) -> Self {
+        v.map(|x| x as f32)
+    }
+    #[inline(always)]
+    fn at(&self, k: usize) -> f64 {
+        self[k] as f64
+    }
+}
+
+/// The load records of every beam lane, in the precision of the law.
+#[derive(Debug, Clone, Default)]
+pub(super) enum Records {
+    /// `[time] precision = "f64"`.
+    #[default]
+    Empty,
+    /// f64 records.
+    F64(Vec<[f64; 9]>),
+    /// f32 records (`"mixed"`).
+    F32(Vec<[f32; 9]>),
+}
+
+impl Records {
+    /// `lanes` zero records in the precision `precision`.
+    pub(super) fn zeros(lanes: usize, precision: Precision) -> Self {
+        match precision {
+            Precision::F64 => Self::F64(vec![[0.0; 9]; lanes]),
+            Precision::Mixed => Self::F32(vec![[0.0; 9]; lanes]),
+        }
+    }
+
+    /// Zeroes lane `q`'s record.
+    pub(super) fn clear(&mut self, q: usize) {
+        match self {
+            Self::Empty => {}
+            Self::F64(r) => r[q] = [0.0; 9],
+            Self::F32(r) => r[q] = [0.0; 9],
+        }
+    }
+}
+
 /// Writes one chunk's results: load records and ratios; live lanes without the series
 /// (`ok` false) by the scalar law. Returns the largest ratio.
 #[inline(always)]
-pub(super) fn finish(
+pub(super) fn finish<R: LoadRecord>(
     out: &ChunkLoads,
     m: &ChunkMap,
     ratio: &mut Lanes,
-    rec: &mut [[f64; 9]],
+    rec: &mut [R],
     scalar: &impl Fn(usize) -> BeamLoad,
 ) -> f64 {
     let mut r_max = 0.0f64;
@@ -131,12 +194,12 @@ pub(super) fn finish(
         let r = if out.ok[k] {
             let v = |x: &[Lanes; 3]| [x[0][k], x[1][k], x[2][k]];
             let (f, ti, tj) = (v(&out.force_j), v(&out.torque_i), v(&out.torque_j));
-            *rec = [f[0], f[1], f[2], ti[0], ti[1], ti[2], tj[0], tj[1], tj[2]];
+            *rec = R::of([f[0], f[1], f[2], ti[0], ti[1], ti[2], tj[0], tj[1], tj[2]]);
             out.ratio[k]
         } else {
             let o = scalar(m.beam[k] as usize);
             let (f, ti, tj) = (o.force_j, o.torque_i, o.torque_j);
-            *rec = [f.x, f.y, f.z, ti.x, ti.y, ti.z, tj.x, tj.y, tj.z];
+            *rec = R::of([f.x, f.y, f.z, ti.x, ti.y, ti.z, tj.x, tj.y, tj.z]);
             o.ratio
         };
         ratio[k] = r;
@@ -207,13 +270,13 @@ pub(super) unsafe fn chunk_avx2_mixed(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[allow(clippy::too_many_arguments)]
-pub(super) unsafe fn beams_avx2(
+pub(super) unsafe fn beams_avx2<R: LoadRecord>(
     c: &[BeamChunk],
     m: &[ChunkMap],
     r: &mut [Lanes],
     frames: &[Frame],
     mat: &BeamMaterial,
-    rec: &mut [[f64; 9]],
+    rec: &mut [R],
     scalar: &impl Fn(usize) -> BeamLoad,
     avx512: bool,
     mixed: bool,
@@ -241,13 +304,13 @@ pub(super) unsafe fn beams_avx2(
 /// One group of chunks without AVX2: the same chunk law (`simd`), or the scalar law for every
 /// live lane (beam damping, or a rest state the chunk law does not cover).
 #[allow(clippy::too_many_arguments)]
-pub(super) fn beams_portable(
+pub(super) fn beams_portable<R: LoadRecord>(
     c: &[BeamChunk],
     m: &[ChunkMap],
     r: &mut [Lanes],
     frames: &[Frame],
     mat: &BeamMaterial,
-    rec: &mut [[f64; 9]],
+    rec: &mut [R],
     scalar: &impl Fn(usize) -> BeamLoad,
     simd: bool,
     mixed: bool,
@@ -267,6 +330,58 @@ pub(super) fn beams_portable(
         r_max = r_max.max(finish(&out, m, r, rec, scalar));
     }
     r_max
+}
+
+/// One beam pass over every chunk, whatever the records' precision.
+struct Pass<'a, S: Fn(usize) -> BeamLoad + Sync> {
+    chunks: &'a [BeamChunk],
+    chunk_map: &'a [ChunkMap],
+    frames: &'a [Frame],
+    mat: &'a BeamMaterial,
+    scalar: &'a S,
+    /// Chunks per parallel piece.
+    group: usize,
+    avx2: bool,
+    avx512: bool,
+    simd: bool,
+    mixed: bool,
+}
+
+impl<S: Fn(usize) -> BeamLoad + Sync> Pass<'_, S> {
+    /// The loads into `records` and the ratios into `ratios`; the largest ratio.
+    fn run<R: LoadRecord>(&self, ratios: &mut [Lanes], records: &mut [R]) -> f64 {
+        let Self {
+            chunks,
+            chunk_map,
+            frames,
+            mat,
+            scalar,
+            group,
+            avx2,
+            avx512,
+            simd,
+            mixed,
+        } = *self;
+        ratios
+            .par_chunks_mut(group)
+            .zip(records.par_chunks_mut(group * LANES))
+            .zip(chunks.par_chunks(group))
+            .zip(chunk_map.par_chunks(group))
+            .map(|(((r, rec), c), m)| {
+                if avx2 {
+                    #[cfg(target_arch = "x86_64")]
+                    {
+                        // SAFETY: AVX2 (and AVX-512F if `avx512`) was detected on this CPU
+                        // (`simd_available`); every rank in `m` is < frames.len().
+                        return unsafe {
+                            beams_avx2(c, m, r, frames, mat, rec, scalar, avx512, mixed)
+                        };
+                    }
+                }
+                beams_portable(c, m, r, frames, mat, rec, scalar, simd, mixed)
+            })
+            .reduce(|| 0.0, f64::max)
+    }
 }
 
 impl DemWorld {
@@ -344,7 +459,7 @@ impl DemWorld {
         self.chunks = chunks;
         self.chunk_map = map;
         self.beam_lane = beam_lane;
-        self.records = vec![[0.0; 9]; nc * LANES];
+        self.records = Records::zeros(nc * LANES, self.params.time.precision);
         self.rank_frames = by_rank.iter().map(|&i| p.frame[i as usize]).collect();
         self.beam_sum = vec![[0.0; 6]; n];
         let lane = &self.beam_lane;
@@ -424,25 +539,23 @@ impl DemWorld {
             .len()
             .div_ceil(rayon::current_num_threads())
             .max(GROUP);
-        ratios
-            .par_chunks_mut(group)
-            .zip(records.par_chunks_mut(group * LANES))
-            .zip(chunks.par_chunks(group))
-            .zip(chunk_map.par_chunks(group))
-            .map(|(((r, rec), c), m)| {
-                if avx2 {
-                    #[cfg(target_arch = "x86_64")]
-                    {
-                        // SAFETY: AVX2 (and AVX-512F if `avx512`) was detected on this CPU
-                        // (`simd_available`); every rank in `m` is < frames.len().
-                        return unsafe {
-                            beams_avx2(c, m, r, frames, &mat, rec, &scalar, avx512, mixed)
-                        };
-                    }
-                }
-                beams_portable(c, m, r, frames, &mat, rec, &scalar, simd, mixed)
-            })
-            .reduce(|| 0.0, f64::max)
+        let pass = Pass {
+            chunks,
+            chunk_map,
+            frames,
+            mat: &mat,
+            scalar: &scalar,
+            group,
+            avx2,
+            avx512,
+            simd,
+            mixed,
+        };
+        match records {
+            Records::F64(rec) => pass.run(ratios, rec),
+            Records::F32(rec) => pass.run(ratios, rec),
+            Records::Empty => 0.0,
+        }
     }
 
     /// Marks every intact beam with ratio ≥ 1 broken at step `label` (in index order), zeroes
@@ -464,7 +577,7 @@ impl DemWorld {
             self.bonds.break_bond(BondId(b), label);
             self.chunks[c].live[k] = 0;
             self.ratios[c][k] = 0.0;
-            self.records[q] = [0.0; 9];
+            self.records.clear(q);
         }
         self.masked_broken = self.bonds.broken_count();
         newly.into_iter().map(BondId).collect()

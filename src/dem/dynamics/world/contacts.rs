@@ -2,6 +2,7 @@
 //! forces in one slot per pair, the wall, and the per-particle gather of beam and pair forces
 //! in a fixed order (the same bytes on any number of threads).
 
+use super::beams::{LoadRecord, Records};
 use super::*;
 use crate::dem::solid::csr::Csr;
 
@@ -143,8 +144,11 @@ impl DemWorld {
         let tc = Instant::now();
         let wall = params.wall.enabled;
         // Beam sums in rank order: the records a particle reads are near each other.
-        let records: &[[f64; 9]] = records;
-        sum_beam_records(beam_sum, records, sums);
+        match &*records {
+            Records::F64(r) => sum_beam_records(beam_sum, r, sums),
+            Records::F32(r) => sum_beam_records(beam_sum, r, sums),
+            Records::Empty => beam_sum.iter_mut().for_each(|s| *s = [0.0; 6]),
+        }
         let beam_sum: &[[f64; 6]] = beam_sum;
         let rank: &[u32] = rank;
         let active_out: &[PairOut] = active_out;
@@ -245,7 +249,7 @@ impl From<ContactForce> for PairOut {
 /// `record · 2 + (1 if the particle is the beam's j end)`, in the fixed order of
 /// [`BondSet::links`] (the same bytes on any number of threads): `−F_j, T_i` at end `i`,
 /// `F_j, T_j` at end `j`.
-fn sum_beam_records(beam_sum: &mut [[f64; 6]], records: &[[f64; 9]], sums: &Csr<u32>) {
+fn sum_beam_records<R: LoadRecord>(beam_sum: &mut [[f64; 6]], records: &[R], sums: &Csr<u32>) {
     let piece = verlet::piece(beam_sum.len());
     beam_sum
         .par_chunks_mut(piece)
@@ -261,8 +265,8 @@ fn sum_beam_records(beam_sum: &mut [[f64; 6]], records: &[[f64; 9]], sums: &Csr<
                     let j = (e & 1) as usize;
                     let sign = [-1.0, 1.0][j];
                     let t = 3 + 3 * j;
-                    sf += Vec3::new(o[0], o[1], o[2]) * sign;
-                    st += Vec3::new(o[t], o[t + 1], o[t + 2]);
+                    sf += Vec3::new(o.at(0), o.at(1), o.at(2)) * sign;
+                    st += Vec3::new(o.at(t), o.at(t + 1), o.at(t + 2));
                 }
                 *out = [sf.x, sf.y, sf.z, st.x, st.y, st.z];
             }

@@ -156,7 +156,7 @@ pub struct DemWorld {
     /// Chunk lane (`chunk · LANES + lane`) of each beam.
     beam_lane: Vec<u32>,
     /// Loads `(F_j, T_i, T_j)` of every beam, per chunk lane (written contiguously).
-    records: Vec<[f64; 9]>,
+    records: beams::Records,
     /// Morton rank of each particle, and the particles in rank order.
     rank: Vec<u32>,
     by_rank: Vec<u32>,
@@ -360,7 +360,7 @@ impl DemWorld {
             chunk_map: Vec::new(),
             ratios: Vec::new(),
             beam_lane: Vec::new(),
-            records: Vec::new(),
+            records: beams::Records::Empty,
             rank: Vec::new(),
             by_rank: Vec::new(),
             rank_frames: Vec::new(),
