@@ -242,6 +242,13 @@ pub fn law(x: &MixedIn) -> MixedOut {
     }
 }
 
+/// The load ratios of the lanes from the f64 elongation and the f32 angle (0 in dead lanes).
+#[inline(always)]
+pub fn ratios(o: &MixedOut, dl: &Lanes, b: &BeamChunk, mat: &BeamMaterial) -> Lanes {
+    let r = mat.ratio_lanes(dl, &b.inv_l0_strain, &lmap(|k| o.theta[k] as f64));
+    lmap(|k| f64::from_bits(r[k].to_bits() & b.live[k]))
+}
+
 /// The f64 stage after the law: loads widened and masked, the load ratio from the f64
 /// elongation.
 #[inline(always)]
@@ -261,10 +268,7 @@ pub fn widen(o: &MixedOut, dl: &Lanes, b: &BeamChunk, mat: &BeamMaterial) -> Chu
         force_j: w(&o.force_j),
         torque_i: w(&o.torque_i),
         torque_j: w(&o.torque_j),
-        ratio: {
-            let r = mat.ratio_lanes(dl, &b.inv_l0_strain, &lmap(|k| o.theta[k] as f64));
-            lmap(|k| f64::from_bits(r[k].to_bits() & b.live[k]))
-        },
+        ratio: ratios(o, dl, b, mat),
         ok,
     }
 }

@@ -11,7 +11,9 @@
 
 use super::*;
 use crate::dem::params::Precision;
-use crate::dem::solid::beam_law_mixed::beam_forces_chunk_mixed;
+#[cfg(target_arch = "x86_64")]
+use crate::dem::solid::beam_law_mixed::law_avx2;
+use crate::dem::solid::beam_law_mixed::{law, narrow, ratios, MixedOut};
 use crate::dem::solid::csr::Csr;
 
 /// Beams and particles of one chunk's lanes.
@@ -241,25 +243,92 @@ pub(super) unsafe fn chunk_avx512(
     beam_forces_chunk(c, ei, ej, mat)
 }
 
-/// [`crate::dem::solid::beam_law_mixed::beam_forces_chunk_mixed`] compiled for AVX2 (eight
-/// f32 lanes per register).
+/// One chunk's results under `precision = "mixed"`: the f32 loads of [`MixedOut`] straight
+/// into the f32 records, the ratios; live lanes without the series by the scalar (f64) law,
+/// its loads rounded to f32. Returns the largest ratio.
+#[inline(always)]
+pub(super) fn finish_mixed(
+    out: &MixedOut,
+    lanes_ratio: &Lanes,
+    c: &BeamChunk,
+    m: &ChunkMap,
+    ratio: &mut Lanes,
+    rec: &mut [[f32; 9]],
+    scalar: &impl Fn(usize) -> BeamLoad,
+) -> f64 {
+    let mut r_max = 0.0f64;
+    for (k, rec) in rec.iter_mut().enumerate() {
+        let r = if c.live[k] == 0 {
+            *rec = [0.0; 9];
+            0.0
+        } else if out.series[k] {
+            let (f, ti, tj) = (&out.force_j, &out.torque_i, &out.torque_j);
+            *rec = [
+                f[0][k], f[1][k], f[2][k], ti[0][k], ti[1][k], ti[2][k], tj[0][k], tj[1][k],
+                tj[2][k],
+            ];
+            lanes_ratio[k]
+        } else {
+            let o = scalar(m.beam[k] as usize);
+            let (f, ti, tj) = (o.force_j, o.torque_i, o.torque_j);
+            *rec = LoadRecord::of([f.x, f.y, f.z, ti.x, ti.y, ti.z, tj.x, tj.y, tj.z]);
+            o.ratio
+        };
+        ratio[k] = r;
+        r_max = r_max.max(r);
+    }
+    r_max
+}
+
+/// One group of chunks with the mixed law ([`law_avx2`]) for AVX2.
 ///
 /// # Safety
 /// AVX2 available.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-#[inline(never)]
-pub(super) unsafe fn chunk_avx2_mixed(
-    c: &BeamChunk,
-    ei: &EndLanes,
-    ej: &EndLanes,
+pub(super) unsafe fn beams_avx2_mixed(
+    c: &[BeamChunk],
+    m: &[ChunkMap],
+    r: &mut [Lanes],
+    frames: &[Frame],
     mat: &BeamMaterial,
-) -> ChunkLoads {
-    use crate::dem::solid::beam_law_mixed::{narrow, widen};
-    let (inp, dl) = narrow(c, ei, ej);
-    // SAFETY: AVX2 is available (this function's contract).
-    let out = crate::dem::solid::beam_law_mixed::law_avx2(&inp);
-    widen(&out, &dl, c, mat)
+    rec: &mut [[f32; 9]],
+    scalar: &impl Fn(usize) -> BeamLoad,
+) -> f64 {
+    let mut r_max = 0.0f64;
+    let (mut ei, mut ej) = (EndLanes::default(), EndLanes::default());
+    for (((c, m), r), rec) in c.iter().zip(m).zip(r.iter_mut()).zip(rec.chunks_mut(LANES)) {
+        // SAFETY: AVX2 is available (this function's contract); the chunk map holds ranks,
+        // each < frames.len() (built by `build_chunks` from the same particle count).
+        load_ends_avx2(frames, &m.pi, &mut ei);
+        load_ends_avx2(frames, &m.pj, &mut ej);
+        let (inp, dl) = narrow(c, &ei, &ej);
+        // SAFETY: AVX2 is available (this function's contract).
+        let out = law_avx2(&inp);
+        let lr = ratios(&out, &dl, c, mat);
+        r_max = r_max.max(finish_mixed(&out, &lr, c, m, r, rec, scalar));
+    }
+    r_max
+}
+
+/// [`beams_avx2_mixed`] without AVX2 (the portable [`law`]; the same bits).
+pub(super) fn beams_portable_mixed(
+    c: &[BeamChunk],
+    m: &[ChunkMap],
+    r: &mut [Lanes],
+    frames: &[Frame],
+    mat: &BeamMaterial,
+    rec: &mut [[f32; 9]],
+    scalar: &impl Fn(usize) -> BeamLoad,
+) -> f64 {
+    let mut r_max = 0.0f64;
+    for (((c, m), r), rec) in c.iter().zip(m).zip(r.iter_mut()).zip(rec.chunks_mut(LANES)) {
+        let (inp, dl) = narrow(c, &load_ends(frames, &m.pi), &load_ends(frames, &m.pj));
+        let out = law(&inp);
+        let lr = ratios(&out, &dl, c, mat);
+        r_max = r_max.max(finish_mixed(&out, &lr, c, m, r, rec, scalar));
+    }
+    r_max
 }
 
 /// One group of chunks with the SIMD law compiled for AVX2 (no FMA: no `mul_add` is written,
@@ -279,7 +348,6 @@ pub(super) unsafe fn beams_avx2<R: LoadRecord>(
     rec: &mut [R],
     scalar: &impl Fn(usize) -> BeamLoad,
     avx512: bool,
-    mixed: bool,
 ) -> f64 {
     let mut r_max = 0.0f64;
     let (mut ei, mut ej) = (EndLanes::default(), EndLanes::default());
@@ -289,9 +357,7 @@ pub(super) unsafe fn beams_avx2<R: LoadRecord>(
         load_ends_avx2(frames, &m.pi, &mut ei);
         load_ends_avx2(frames, &m.pj, &mut ej);
         // SAFETY: AVX2, and AVX-512F when `avx512`, are available (this function's contract).
-        let out = if mixed {
-            chunk_avx2_mixed(c, &ei, &ej, mat)
-        } else if avx512 {
+        let out = if avx512 {
             chunk_avx512(c, &ei, &ej, mat)
         } else {
             chunk_avx2(c, &ei, &ej, mat)
@@ -313,13 +379,10 @@ pub(super) fn beams_portable<R: LoadRecord>(
     rec: &mut [R],
     scalar: &impl Fn(usize) -> BeamLoad,
     simd: bool,
-    mixed: bool,
 ) -> f64 {
     let mut r_max = 0.0f64;
     for (((c, m), r), rec) in c.iter().zip(m).zip(r.iter_mut()).zip(rec.chunks_mut(LANES)) {
-        let out = if simd && mixed {
-            beam_forces_chunk_mixed(c, &load_ends(frames, &m.pi), &load_ends(frames, &m.pj), mat)
-        } else if simd {
+        let out = if simd {
             beam_forces_chunk(c, &load_ends(frames, &m.pi), &load_ends(frames, &m.pj), mat)
         } else {
             ChunkLoads {
@@ -344,12 +407,11 @@ struct Pass<'a, S: Fn(usize) -> BeamLoad + Sync> {
     avx2: bool,
     avx512: bool,
     simd: bool,
-    mixed: bool,
 }
 
 impl<S: Fn(usize) -> BeamLoad + Sync> Pass<'_, S> {
-    /// The loads into `records` and the ratios into `ratios`; the largest ratio.
-    fn run<R: LoadRecord>(&self, ratios: &mut [Lanes], records: &mut [R]) -> f64 {
+    /// The loads into the f64 `records` and the ratios into `ratios`; the largest ratio.
+    fn run(&self, ratios: &mut [Lanes], records: &mut [[f64; 9]]) -> f64 {
         let Self {
             chunks,
             chunk_map,
@@ -360,7 +422,6 @@ impl<S: Fn(usize) -> BeamLoad + Sync> Pass<'_, S> {
             avx2,
             avx512,
             simd,
-            mixed,
         } = *self;
         ratios
             .par_chunks_mut(group)
@@ -373,12 +434,46 @@ impl<S: Fn(usize) -> BeamLoad + Sync> Pass<'_, S> {
                     {
                         // SAFETY: AVX2 (and AVX-512F if `avx512`) was detected on this CPU
                         // (`simd_available`); every rank in `m` is < frames.len().
-                        return unsafe {
-                            beams_avx2(c, m, r, frames, mat, rec, scalar, avx512, mixed)
-                        };
+                        return unsafe { beams_avx2(c, m, r, frames, mat, rec, scalar, avx512) };
                     }
                 }
-                beams_portable(c, m, r, frames, mat, rec, scalar, simd, mixed)
+                beams_portable(c, m, r, frames, mat, rec, scalar, simd)
+            })
+            .reduce(|| 0.0, f64::max)
+    }
+
+    /// [`Pass::run`] with the mixed law into f32 `records`.
+    fn run_mixed(&self, ratios: &mut [Lanes], records: &mut [[f32; 9]]) -> f64 {
+        let Self {
+            chunks,
+            chunk_map,
+            frames,
+            mat,
+            scalar,
+            group,
+            avx2,
+            simd,
+            ..
+        } = *self;
+        ratios
+            .par_chunks_mut(group)
+            .zip(records.par_chunks_mut(group * LANES))
+            .zip(chunks.par_chunks(group))
+            .zip(chunk_map.par_chunks(group))
+            .map(|(((r, rec), c), m)| {
+                if avx2 {
+                    #[cfg(target_arch = "x86_64")]
+                    {
+                        // SAFETY: AVX2 was detected on this CPU (`simd_available`); every
+                        // rank in `m` is < frames.len().
+                        return unsafe { beams_avx2_mixed(c, m, r, frames, mat, rec, scalar) };
+                    }
+                }
+                if simd {
+                    beams_portable_mixed(c, m, r, frames, mat, rec, scalar)
+                } else {
+                    beams_portable(c, m, r, frames, mat, rec, scalar, false)
+                }
             })
             .reduce(|| 0.0, f64::max)
     }
@@ -503,7 +598,6 @@ impl DemWorld {
             rank_frames,
             by_rank,
             uniform_rest,
-            params,
             ..
         } = self;
         let mat = *beam_mat;
@@ -519,7 +613,6 @@ impl DemWorld {
             )
         };
         let simd = *uniform_rest && mat.damping_ratio == 0.0;
-        let mixed = params.time.precision == Precision::Mixed;
         let (avx2, avx512) = simd_available();
         let avx2 = simd && avx2;
         let by_rank: &[u32] = by_rank;
@@ -549,11 +642,10 @@ impl DemWorld {
             avx2,
             avx512,
             simd,
-            mixed,
         };
         match records {
             Records::F64(rec) => pass.run(ratios, rec),
-            Records::F32(rec) => pass.run(ratios, rec),
+            Records::F32(rec) => pass.run_mixed(ratios, rec),
             Records::Empty => 0.0,
         }
     }
