@@ -64,6 +64,8 @@ pub fn world_with(s: &Sample, precision: attrition::dem::params::Precision) -> D
     // default `paper` beams cost the same per step (same beam count, same law).
     let mut p = attrition::dem::params::Preset::Table1Beams.params();
     p.beam.compression_breaks = true;
+    // The literal rule needs the rule before issue 22 (the default is now "offset").
+    p.beam.compressed_bending = attrition::dem::params::CompressedBending::Breaks;
     p.wall.enabled = true;
     p.time.precision = precision;
     let mut w = DemWorld::from_sample(&s, &p).unwrap();
