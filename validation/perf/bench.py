@@ -52,6 +52,9 @@ MPIRUN = os.path.join(VENV, "bin", "mpirun")
 LMP_IN = os.path.join(HERE, "in.fixed.lmp")
 NICE = os.environ.get("NICE", "nice -n 19").split()
 PRESET = env_or("PRESET", "paper")
+# Arithmetic of attrition's beam law (issue 25): "f64", or "f64,mixed" to interleave a third
+# run per repetition with [time] precision = "mixed" (recorded as code "attrition_mixed").
+PRECISIONS = [x for x in env_or("PRECISIONS", "f64").split(",") if x]
 
 
 # ---------------------------------------------------------------- process accounting
@@ -169,17 +172,24 @@ def sample_dir(n):
     return os.path.join(WORK, f"n{n}")
 
 
-def run_attrition(n, threads, steps, dt, v0, ke_every=0):
+def run_attrition(n, threads, steps, dt, v0, ke_every=0, precision="f64"):
     sample = os.path.join(sample_dir(n), "sample.json")
     cmd = NICE + [PERF_BIN, "run", sample, str(steps), str(dt), str(v0), str(threads),
                   "--ke-every", str(ke_every), "--preset", PRESET]
+    if precision != "f64":
+        path = os.path.join(WORK, f"precision_{precision}.toml")
+        with open(path, "w") as f:
+            f.write(f'[time]\nprecision = "{precision}"\n')
+        cmd += ["--params", path]
     env = dict(os.environ, RAYON_NUM_THREADS=str(threads))
     out, err, rc, wall, cpu = timed(cmd, env)
     lines = [l for l in out.splitlines() if l.startswith("{")]
     if rc != 0 or not lines:
         return dict(code="attrition", N=n, threads=threads, error=(err or out)[-2000:], rc=rc)
     rec = json.loads(lines[-1])
-    rec.update(command_wall_s=round(wall, 4), tree_cpu_s=round(cpu, 3))
+    rec.update(command_wall_s=round(wall, 4), tree_cpu_s=round(cpu, 3), precision=precision)
+    if precision != "f64":
+        rec["code"] = f"attrition_{precision}"
     return rec
 
 
@@ -280,8 +290,9 @@ def emit(fh, rec, extra):
 def one(fh, args, kind, n, threads, steps, dt, v0, extra, ke_every=0, thermo=1000, tag=""):
     g = gate(args)
     with Monitor() as mon:
-        if kind == "attrition":
-            rec = run_attrition(n, threads, steps, dt, v0, ke_every)
+        if kind.startswith("attrition"):
+            prec = kind[len("attrition_"):] if kind != "attrition" else "f64"
+            rec = run_attrition(n, threads, steps, dt, v0, ke_every, prec)
         else:
             rec = run_lammps(n, threads, steps, dt, v0, thermo, os.path.join(args.out, "lammps"), tag)
     rec.update(g)
@@ -307,7 +318,7 @@ def meta(args):
                 cpu_model=cpu, kernel=os.uname().release,
                 attrition_commit=sh(["git", "rev-parse", "HEAD"]),
                 attrition_dirty=bool(sh(["git", "status", "--porcelain", "--untracked-files=no"])),
-                nice=" ".join(NICE), preset=PRESET, argv=sys.argv[1:],
+                nice=" ".join(NICE), preset=PRESET, precisions=PRECISIONS, argv=sys.argv[1:],
                 lammps_pip=sh([os.path.join(VENV, "bin", "pip"), "list", "--format=freeze"]))
 
 
@@ -318,7 +329,8 @@ def bench(args):
         for n in args.ns:
             for rep in range(1, args.reps + 1):
                 for th in args.threads:
-                    for kind in ("attrition", "lammps"):
+                    kinds = ["attrition"] + [f"attrition_{x}" for x in PRECISIONS if x != "f64"]
+                    for kind in kinds + ["lammps"]:
                         print(f"bench N={n} rep {rep}/{args.reps} {kind} {th} thread(s)/rank(s)",
                               flush=True)
                         one(fh, args, kind, n, th, args.steps, args.dt, args.v0,

@@ -101,7 +101,7 @@ def main():
             continue
         s = scene.setdefault(f"n{r['N']}", dict(attrition_beams=set(), lammps_bonds=set(),
                                                lammps_atoms=set()))
-        if r["code"] == "attrition":
+        if r["code"].startswith("attrition"):
             s["attrition_beams"].add(r["beams"])
         else:
             s["lammps_bonds"].add(r.get("bonds0"))
@@ -118,7 +118,7 @@ def main():
     p("|---|---|---|---|---|---|---|---|---|---|---|")
     for n in ns:
         for th in ths:
-            for code in ("attrition", "lammps"):
+            for code in ("attrition", "attrition_mixed", "lammps"):
                 s = stats.get(f"n{n}", {}).get(code, {}).get(f"threads{th}")
                 if not s:
                     continue
@@ -128,6 +128,9 @@ def main():
                   f"{fmt(s['ke_end_median'], '.4g')} | {s['contended_runs']} |")
 
     ratio_per_core, ratio_wall, scaling = {}, {}, {}
+    # The mixed-precision step (issue 25), when bench.py ran it (PRECISIONS=f64,mixed).
+    mixed = any(k[0] == "attrition_mixed" for k in groups)
+    ratio_per_core_mixed, mixed_over_f64 = {}, {}
     for n in ns:
         k = f"n{n}"
         ratio_per_core[k] = ratio(g(n, "attrition", 1, "ps_per_cpu_s_median"),
@@ -138,6 +141,17 @@ def main():
         scaling[k] = {code: ratio(g(n, code, 2, "ps_per_wall_s_median"),
                                   g(n, code, 1, "ps_per_wall_s_median"))
                       for code in ("attrition", "lammps")}
+        if mixed:
+            scaling[k]["attrition_mixed"] = ratio(g(n, "attrition_mixed", 2, "ps_per_wall_s_median"),
+                                                  g(n, "attrition_mixed", 1, "ps_per_wall_s_median"))
+            ratio_per_core_mixed[k] = ratio(g(n, "attrition_mixed", 1, "ps_per_cpu_s_median"),
+                                            g(n, "lammps", 1, "ps_per_cpu_s_median"))
+            mixed_over_f64[k] = dict(
+                threads1_per_cpu_s=ratio(g(n, "attrition_mixed", 1, "ps_per_cpu_s_median"),
+                                         g(n, "attrition", 1, "ps_per_cpu_s_median")),
+                **{f"threads{th}_per_wall_s": ratio(g(n, "attrition_mixed", th, "ps_per_wall_s_median"),
+                                                    g(n, "attrition", th, "ps_per_wall_s_median"))
+                   for th in ths})
     p("\n## attrition / LAMMPS (medians)\n")
     p("| N | per CPU-s, 1 thread (`ratio_per_core`) | " +
       " | ".join(f"per wall-s, {th} thread(s)" for th in ths) + " |")
@@ -152,6 +166,18 @@ def main():
     for n in ns:
         k = f"n{n}"
         p(f"| {n:,} | {fmt(scaling[k]['attrition'])} | {fmt(scaling[k]['lammps'])} |")
+    if mixed:
+        p("\n## The mixed-precision step (`[time] precision = \"mixed\"`, medians)\n")
+        p("| N | mixed / LAMMPS per CPU-s, 1 thread (`ratio_per_core_mixed`) | mixed / f64, 1 thread per CPU-s | " +
+          " | ".join(f"mixed / f64 per wall-s, {th} thread(s)" for th in ths) +
+          " | mixed 1 → 2 threads |")
+        p("|---|---|---|" + "---|" * len(ths) + "---|")
+        for n in ns:
+            k = f"n{n}"
+            m = mixed_over_f64[k]
+            p(f"| {n:,} | {fmt(ratio_per_core_mixed[k])} | {fmt(m['threads1_per_cpu_s'])} | " +
+              " | ".join(fmt(m[f'threads{th}_per_wall_s']) for th in ths) +
+              f" | {fmt(scaling[k]['attrition_mixed'])} |")
 
     # Stability
     sa = [r for r in stab if r["code"] == "attrition" and "error" not in r]
@@ -207,6 +233,8 @@ def main():
     summary = dict(
         ratio_per_core=ratio_per_core,
         threads2_scaling=scaling,
+        **(dict(ratio_per_core_mixed=ratio_per_core_mixed, mixed_over_f64=mixed_over_f64)
+           if mixed else {}),
         stable_dt=stable_dt,
         stable_dt_detail=dict(
             attrition=dict(dt_factor=ba["dt_factor"] if ba else None, dt_critical=crit_stab,
