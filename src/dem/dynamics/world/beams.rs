@@ -181,6 +181,39 @@ impl Records {
     }
 }
 
+/// The beam network laid out for the chunk law, one job of [`DemWorld`]: the static chunks in
+/// Morton order, their lane maps and masks, the per-lane ratios and load records, the
+/// particles' rank order and frames, and the per-particle sums of the records. Built by
+/// [`DemWorld::build_chunks`]; written by the beam pass, read by the sums
+/// (`contacts.rs`).
+#[derive(Debug, Clone, Default)]
+pub(super) struct BeamChunks {
+    /// The beams in chunks of [`LANES`], in Morton order of their ends (static data).
+    pub(super) chunks: Vec<BeamChunk>,
+    /// Which beams and particles (ranks) each chunk's lanes are.
+    pub(super) chunk_map: Vec<ChunkMap>,
+    /// Load ratios at the last evaluation, per chunk lane.
+    pub(super) ratios: Vec<Lanes>,
+    /// Chunk lane (`chunk · LANES + lane`) of each beam.
+    pub(super) beam_lane: Vec<u32>,
+    /// Loads `(F_j, T_i, T_j)` of every beam, per chunk lane (written contiguously).
+    pub(super) records: Records,
+    /// Morton rank of each particle, and the particles in rank order.
+    pub(super) rank: Vec<u32>,
+    pub(super) by_rank: Vec<u32>,
+    /// The particles' frames in rank order (what the beam chunks read).
+    pub(super) rank_frames: Vec<Frame>,
+    /// Beam force and torque on each particle, in rank order.
+    pub(super) beam_sum: Vec<[f64; 6]>,
+    /// Per rank (CSR: offsets, entries): the records of the particle's beams in the order of
+    /// [`BondSet::links`], as `record · 2 + (1 if the particle is the beam's j end)`.
+    pub(super) sums: Csr<u32>,
+    /// Whether every beam has `rel0 = 1` and `d_i = d_j` (what the chunk law assumes).
+    pub(super) uniform_rest: bool,
+    /// Broken beams counted when the chunk masks were last synchronised with `bonds`.
+    pub(super) masked_broken: usize,
+}
+
 /// Writes one chunk's results: load records and ratios; live lanes without the series
 /// (`ok` false) by the scalar law. Returns the largest ratio.
 #[inline(always)]
@@ -543,44 +576,44 @@ impl DemWorld {
             chunks[q / LANES].l0[q % LANES] = 1.0;
         }
         let identity = |r: &Quat| r.w == 1.0 && r.i == 0.0 && r.j == 0.0 && r.k == 0.0;
-        self.uniform_rest =
+        self.chunked.uniform_rest =
             (0..nb).all(|b| identity(&bonds.rel0[b]) && bonds.dir_i[b] == bonds.dir_j[b]);
         debug_assert!(
-            self.uniform_rest,
+            self.chunked.uniform_rest,
             "a world's beams start at identity orientations"
         );
-        self.masked_broken = bonds.broken_count();
-        self.ratios = vec![[0.0; LANES]; nc];
-        self.chunks = chunks;
-        self.chunk_map = map;
-        self.beam_lane = beam_lane;
-        self.records = Records::zeros(nc * LANES, self.params.time.precision);
-        self.rank_frames = by_rank.iter().map(|&i| p.frame[i as usize]).collect();
-        self.beam_sum = vec![[0.0; 6]; n];
-        let lane = &self.beam_lane;
+        self.chunked.masked_broken = bonds.broken_count();
+        self.chunked.ratios = vec![[0.0; LANES]; nc];
+        self.chunked.chunks = chunks;
+        self.chunked.chunk_map = map;
+        self.chunked.beam_lane = beam_lane;
+        self.chunked.records = Records::zeros(nc * LANES, self.params.time.precision);
+        self.chunked.rank_frames = by_rank.iter().map(|&i| p.frame[i as usize]).collect();
+        self.chunked.beam_sum = vec![[0.0; 6]; n];
+        let lane = &self.chunked.beam_lane;
         let sums = Csr::from_rows(by_rank.iter().map(|&i| {
             bonds
                 .links(i as usize)
                 .iter()
                 .map(move |l| lane[l.bond as usize] * 2 + (l.other < i) as u32)
         }));
-        self.sums = sums;
-        self.rank = rank;
-        self.by_rank = by_rank;
+        self.chunked.sums = sums;
+        self.chunked.rank = rank;
+        self.chunked.by_rank = by_rank;
     }
 
     /// Brings the chunk masks in line with `bonds.broken` after beams were broken by hand.
     pub(super) fn sync_masks(&mut self) {
-        if self.bonds.broken_count() == self.masked_broken {
+        if self.bonds.broken_count() == self.chunked.masked_broken {
             return;
         }
-        for (b, &q) in self.beam_lane.iter().enumerate() {
+        for (b, &q) in self.chunked.beam_lane.iter().enumerate() {
             let (c, k) = (q as usize / LANES, q as usize % LANES);
             if self.bonds.broken[b] {
-                self.chunks[c].live[k] = 0;
+                self.chunked.chunks[c].live[k] = 0;
             }
         }
-        self.masked_broken = self.bonds.broken_count();
+        self.chunked.masked_broken = self.bonds.broken_count();
     }
 
     /// Every beam: its load record and its load ratio; returns the
@@ -591,13 +624,17 @@ impl DemWorld {
             bonds,
             beam_mat,
             beam_k,
-            chunks,
-            chunk_map,
-            ratios,
-            records,
-            rank_frames,
-            by_rank,
-            uniform_rest,
+            chunked:
+                BeamChunks {
+                    chunks,
+                    chunk_map,
+                    ratios,
+                    records,
+                    rank_frames,
+                    by_rank,
+                    uniform_rest,
+                    ..
+                },
             ..
         } = self;
         let mat = *beam_mat;
@@ -655,23 +692,23 @@ impl DemWorld {
     #[allow(clippy::needless_range_loop)]
     pub(super) fn break_beams(&mut self, label: u64) -> Vec<BondId> {
         let mut newly: Vec<u32> = Vec::new();
-        for (c, r) in self.ratios.iter().enumerate() {
+        for (c, r) in self.chunked.ratios.iter().enumerate() {
             for k in 0..LANES {
-                if self.chunks[c].live[k] != 0 && r[k] >= 1.0 {
-                    newly.push(self.chunk_map[c].beam[k]);
+                if self.chunked.chunks[c].live[k] != 0 && r[k] >= 1.0 {
+                    newly.push(self.chunked.chunk_map[c].beam[k]);
                 }
             }
         }
         newly.sort_unstable();
         for &b in &newly {
-            let q = self.beam_lane[b as usize] as usize;
+            let q = self.chunked.beam_lane[b as usize] as usize;
             let (c, k) = (q / LANES, q % LANES);
             self.bonds.break_bond(BondId(b), label);
-            self.chunks[c].live[k] = 0;
-            self.ratios[c][k] = 0.0;
-            self.records.clear(q);
+            self.chunked.chunks[c].live[k] = 0;
+            self.chunked.ratios[c][k] = 0.0;
+            self.chunked.records.clear(q);
         }
-        self.masked_broken = self.bonds.broken_count();
+        self.chunked.masked_broken = self.bonds.broken_count();
         newly.into_iter().map(BondId).collect()
     }
 }

@@ -2,7 +2,7 @@
 //! forces in one slot per pair, the wall, and the per-particle gather of beam and pair forces
 //! in a fixed order (the same bytes on any number of threads).
 
-use super::beams::{LoadRecord, Records};
+use super::beams::{BeamChunks, LoadRecord, Records};
 use super::*;
 use crate::dem::solid::csr::Csr;
 
@@ -96,10 +96,14 @@ impl DemWorld {
             active_out,
             active_pairs,
             params,
-            records,
-            beam_sum,
-            sums,
-            rank,
+            chunked:
+                BeamChunks {
+                    records,
+                    beam_sum,
+                    sums,
+                    rank,
+                    ..
+                },
             pair_spring,
             wall_spring,
             advance,

@@ -100,9 +100,10 @@ impl DemWorld {
     /// Load ratio of every beam at the last force evaluation (0 for broken beams, also for
     /// those that broke in it).
     pub fn load_ratios(&self) -> Vec<f64> {
-        self.beam_lane
+        self.chunked
+            .beam_lane
             .iter()
-            .map(|&q| self.ratios[q as usize / LANES][q as usize % LANES])
+            .map(|&q| self.chunked.ratios[q as usize / LANES][q as usize % LANES])
             .collect()
     }
 }

@@ -58,7 +58,6 @@ mod contacts;
 mod dissipation;
 mod energy;
 
-use beams::ChunkMap;
 use contacts::{PairOut, WallOut};
 pub use dissipation::Dissipation;
 pub use energy::Energies;
@@ -147,30 +146,8 @@ pub struct DemWorld {
     /// The contact law between unbonded spheres and with the wall.
     contact: ContactModel,
     beam_k: Vec<BeamStiffness>,
-    /// The beams in chunks of [`LANES`], in Morton order of their ends (static data).
-    chunks: Vec<BeamChunk>,
-    /// Which beams and particles (ranks) each chunk's lanes are.
-    chunk_map: Vec<ChunkMap>,
-    /// Load ratios at the last evaluation, per chunk lane.
-    ratios: Vec<Lanes>,
-    /// Chunk lane (`chunk · LANES + lane`) of each beam.
-    beam_lane: Vec<u32>,
-    /// Loads `(F_j, T_i, T_j)` of every beam, per chunk lane (written contiguously).
-    records: beams::Records,
-    /// Morton rank of each particle, and the particles in rank order.
-    rank: Vec<u32>,
-    by_rank: Vec<u32>,
-    /// The particles' frames in rank order (what the beam chunks read).
-    rank_frames: Vec<Frame>,
-    /// Beam force and torque on each particle, in rank order.
-    beam_sum: Vec<[f64; 6]>,
-    /// Per rank (CSR: offsets, entries): the records of the particle's beams in the order of
-    /// [`BondSet::links`], as `record · 2 + (1 if the particle is the beam's j end)`.
-    sums: crate::dem::solid::csr::Csr<u32>,
-    /// Whether every beam has `rel0 = 1` and `d_i = d_j` (what the chunk law assumes).
-    uniform_rest: bool,
-    /// Broken beams counted when the chunk masks were last synchronised with `bonds`.
-    masked_broken: usize,
+    /// The beam network laid out for the chunk law ([`beams::BeamChunks`]).
+    chunked: beams::BeamChunks,
     /// Candidate pairs that can interact by Hertz (no intact beam), as pair ids.
     active: Vec<u32>,
     /// Their forces, one slot per entry of `active`.
@@ -356,18 +333,7 @@ impl DemWorld {
             beam_mat,
             contact,
             beam_k: Vec::new(),
-            chunks: Vec::new(),
-            chunk_map: Vec::new(),
-            ratios: Vec::new(),
-            beam_lane: Vec::new(),
-            records: beams::Records::Empty,
-            rank: Vec::new(),
-            by_rank: Vec::new(),
-            rank_frames: Vec::new(),
-            beam_sum: Vec::new(),
-            sums: Default::default(),
-            uniform_rest: false,
-            masked_broken: 0,
+            chunked: beams::BeamChunks::default(),
             active: Vec::new(),
             active_out: Vec::new(),
             active_pairs: Default::default(),
