@@ -25,59 +25,112 @@ pub(super) struct WallOut {
     pub(super) torque: Vec3,
 }
 
+/// The contacts' state, one job of [`DemWorld`]: the candidate pairs that can touch by Hertz
+/// (no intact beam), their forces and per-particle slots, the tangential springs of pairs and
+/// of wall contacts (carried across neighbour rebuilds and [`DemWorld::subset`]), and the
+/// counts of the last force evaluation.
+#[derive(Debug, Clone)]
+pub(super) struct ContactState {
+    /// Candidate pairs that can interact by Hertz (no intact beam), as pair ids.
+    pub(super) active: Vec<u32>,
+    /// Their forces, one slot per entry of `active`.
+    pub(super) active_out: Vec<PairOut>,
+    /// Per-particle CSR over `active` slots: offsets and (slot, particle is j).
+    pub(super) active_pairs: crate::dem::solid::csr::Csr<(u32, bool)>,
+    /// (neighbour builds, broken beams) when `active` was made.
+    pub(super) active_key: (u64, usize),
+    /// Whether the contact law keeps a tangential spring per contact.
+    pub(super) springs: bool,
+    /// The particles `[i, j]` of every `active` slot (the keys of the pair springs across
+    /// neighbour rebuilds), kept only with springs.
+    pub(super) active_ij: Vec<[u32; 2]>,
+    /// Tangential spring of every `active` slot (zero without springs).
+    pub(super) pair_spring: Vec<Vec3>,
+    /// Pair springs carried over from the world this one was cut from ([`DemWorld::subset`]),
+    /// by particle pair, taken up at the next refresh of `active`.
+    pub(super) carried: std::collections::HashMap<[u32; 2], Vec3>,
+    /// Tangential spring of every particle's wall contact (zero without springs).
+    pub(super) wall_spring: Vec<Vec3>,
+    /// The step by which the force evaluation in progress advances the springs (`dt` in
+    /// [`DemWorld::step`], 0 when the forces are only evaluated again).
+    pub(super) advance: f64,
+    pub(super) contacts: usize,
+    pub(super) wall_contacts: usize,
+    /// Dissipative forces of the wall contacts at the last force evaluation.
+    pub(super) wall_out: Vec<WallOut>,
+}
+
 impl DemWorld {
     /// Refreshes the list of candidate pairs without an intact beam (after a neighbour
     /// rebuild or a break); pairs held by an intact beam are skipped by the Hertz loop.
     pub(super) fn refresh_active(&mut self) {
         let key = (self.neighbors.builds(), self.bonds.broken_count());
-        if key == self.active_key {
+        if key == self.contact_state.active_key {
             return;
         }
-        self.active_key = key;
+        self.contact_state.active_key = key;
         let nl = &self.neighbors;
         let bonds = &self.bonds;
-        self.active.clear();
+        self.contact_state.active.clear();
         let bonded_hertz = self.params.contact.bonded_hertz;
         for (k, &b) in nl.bond.iter().enumerate() {
             if b == NO_BOND || bonded_hertz || bonds.broken[b as usize] {
-                self.active.push(k as u32);
+                self.contact_state.active.push(k as u32);
             }
         }
         let n = self.particles.len();
         // Per particle, its active pairs in slot order, as (slot, particle is j).
-        let pairs = self.active.iter().enumerate().flat_map(|(slot, &k)| {
-            let [i, j] = nl.pairs[k as usize];
-            [
-                (i as usize, (slot as u32, false)),
-                (j as usize, (slot as u32, true)),
-            ]
-        });
-        self.active_pairs = Csr::from_pairs(n, pairs);
-        self.active_out
-            .resize(self.active.len(), PairOut::default());
-        if self.springs {
+        let pairs = self
+            .contact_state
+            .active
+            .iter()
+            .enumerate()
+            .flat_map(|(slot, &k)| {
+                let [i, j] = nl.pairs[k as usize];
+                [
+                    (i as usize, (slot as u32, false)),
+                    (j as usize, (slot as u32, true)),
+                ]
+            });
+        self.contact_state.active_pairs = Csr::from_pairs(n, pairs);
+        self.contact_state
+            .active_out
+            .resize(self.contact_state.active.len(), PairOut::default());
+        if self.contact_state.springs {
             self.remap_springs();
         } else {
-            self.pair_spring.resize(self.active.len(), Vec3::zeros());
+            self.contact_state
+                .pair_spring
+                .resize(self.contact_state.active.len(), Vec3::zeros());
         }
     }
 
     /// Carries the pair springs over to the new `active` list, by particle pair (the slots of
     /// a pair change with every neighbour rebuild and break); new pairs start unloaded.
     fn remap_springs(&mut self) {
-        let mut by_pair = std::mem::take(&mut self.carried);
-        for (ij, xi) in self.active_ij.iter().zip(&self.pair_spring) {
+        let mut by_pair = std::mem::take(&mut self.contact_state.carried);
+        for (ij, xi) in self
+            .contact_state
+            .active_ij
+            .iter()
+            .zip(&self.contact_state.pair_spring)
+        {
             if *xi != Vec3::zeros() {
                 by_pair.insert(*ij, *xi);
             }
         }
         let nl = &self.neighbors;
-        self.active_ij.clear();
-        self.active_ij
-            .extend(self.active.iter().map(|&k| nl.pairs[k as usize]));
-        self.pair_spring.clear();
-        self.pair_spring.extend(
-            self.active_ij
+        self.contact_state.active_ij.clear();
+        self.contact_state.active_ij.extend(
+            self.contact_state
+                .active
+                .iter()
+                .map(|&k| nl.pairs[k as usize]),
+        );
+        self.contact_state.pair_spring.clear();
+        self.contact_state.pair_spring.extend(
+            self.contact_state
+                .active_ij
                 .iter()
                 .map(|ij| by_pair.get(ij).copied().unwrap_or_else(Vec3::zeros)),
         );
@@ -92,9 +145,6 @@ impl DemWorld {
             bonds,
             neighbors,
             contact,
-            active,
-            active_out,
-            active_pairs,
             params,
             chunked:
                 BeamChunks {
@@ -104,10 +154,17 @@ impl DemWorld {
                     rank,
                     ..
                 },
-            pair_spring,
-            wall_spring,
-            advance,
-            springs,
+            contact_state:
+                ContactState {
+                    active,
+                    active_out,
+                    active_pairs,
+                    pair_spring,
+                    wall_spring,
+                    advance,
+                    springs,
+                    ..
+                },
             ..
         } = self;
         let advance = *advance;
@@ -227,9 +284,9 @@ impl DemWorld {
             .collect();
         let wall_out = pieces.concat();
         let td = Instant::now();
-        self.contacts = contacts;
-        self.wall_contacts = wall_out.len();
-        self.wall_out = wall_out;
+        self.contact_state.contacts = contacts;
+        self.contact_state.wall_contacts = wall_out.len();
+        self.contact_state.wall_out = wall_out;
         self.store_beam_damping();
         self.timings.pairs += (tc - tb2).as_secs_f64();
         self.timings.gather += (td - tc).as_secs_f64();

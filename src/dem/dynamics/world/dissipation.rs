@@ -108,10 +108,11 @@ impl DemWorld {
             }
         };
         let mut d = Dissipation::default();
-        if self.contacts > 0 {
+        if self.contact_state.contacts > 0 {
             let nl = &self.neighbors;
-            let active = &self.active;
+            let active = &self.contact_state.active;
             let sums: Vec<[f64; 2]> = self
+                .contact_state
                 .active_out
                 .par_chunks(SUM_CHUNK)
                 .enumerate()
@@ -135,7 +136,7 @@ impl DemWorld {
                 d.friction -= h * a[1];
             }
         }
-        for o in &self.wall_out {
+        for o in &self.contact_state.wall_out {
             let (v, w) = mean(o.particle as usize);
             d.normal -= h * o.damping.dot(&v);
             d.friction -= h * (o.friction.dot(&v) + o.torque.dot(&w));

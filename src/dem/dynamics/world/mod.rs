@@ -58,7 +58,6 @@ mod contacts;
 mod dissipation;
 mod energy;
 
-use contacts::{PairOut, WallOut};
 pub use dissipation::Dissipation;
 pub use energy::Energies;
 
@@ -148,34 +147,10 @@ pub struct DemWorld {
     beam_k: Vec<BeamStiffness>,
     /// The beam network laid out for the chunk law ([`beams::BeamChunks`]).
     chunked: beams::BeamChunks,
-    /// Candidate pairs that can interact by Hertz (no intact beam), as pair ids.
-    active: Vec<u32>,
-    /// Their forces, one slot per entry of `active`.
-    active_out: Vec<PairOut>,
-    /// Per-particle CSR over `active` slots: offsets and (slot, particle is j).
-    active_pairs: crate::dem::solid::csr::Csr<(u32, bool)>,
-    /// (neighbour builds, broken beams) when `active` was made.
-    active_key: (u64, usize),
-    /// Whether the contact law keeps a tangential spring per contact.
-    springs: bool,
-    /// The particles `[i, j]` of every `active` slot (the keys of the pair springs across
-    /// neighbour rebuilds), kept only with springs.
-    active_ij: Vec<[u32; 2]>,
-    /// Tangential spring of every `active` slot (zero without springs).
-    pair_spring: Vec<Vec3>,
-    /// Pair springs carried over from the world this one was cut from ([`DemWorld::subset`]),
-    /// by particle pair, taken up at the next refresh of `active`.
-    carried: std::collections::HashMap<[u32; 2], Vec3>,
-    /// Tangential spring of every particle's wall contact (zero without springs).
-    wall_spring: Vec<Vec3>,
-    /// The step by which the force evaluation in progress advances the springs (`dt` in
-    /// [`DemWorld::step`], 0 when the forces are only evaluated again).
-    advance: f64,
-    contacts: usize,
-    wall_contacts: usize,
+    /// The contacts' state: active pairs, their forces and springs, the wall's
+    /// ([`contacts::ContactState`]).
+    contact_state: contacts::ContactState,
     max_ratio: f64,
-    /// Dissipative forces of the wall contacts at the last force evaluation.
-    wall_out: Vec<WallOut>,
     /// Axial damping force on `j` of every beam at the last force evaluation (if damped).
     beam_damp: Vec<Vec3>,
     /// Energy dissipated by the steps so far \[J\].
@@ -192,7 +167,7 @@ const MIN_LEN: usize = 256;
 impl DemWorld {
     /// Particles touching the wall at the last force evaluation.
     pub fn wall_contacts(&self) -> usize {
-        self.wall_contacts
+        self.contact_state.wall_contacts
     }
 
     /// A world at rest in the sample's configuration (which is the beams' rest state), with
@@ -334,26 +309,28 @@ impl DemWorld {
             contact,
             beam_k: Vec::new(),
             chunked: beams::BeamChunks::default(),
-            active: Vec::new(),
-            active_out: Vec::new(),
-            active_pairs: Default::default(),
-            active_key: (u64::MAX, usize::MAX),
-            springs: params.contact.tangential == Tangential::Spring,
-            active_ij: Vec::new(),
-            pair_spring: Vec::new(),
-            carried: Default::default(),
-            wall_spring: Vec::new(),
-            advance: 0.0,
-            contacts: 0,
-            wall_contacts: 0,
+            contact_state: contacts::ContactState {
+                active: Vec::new(),
+                active_out: Vec::new(),
+                active_pairs: Default::default(),
+                active_key: (u64::MAX, usize::MAX),
+                springs: params.contact.tangential == Tangential::Spring,
+                active_ij: Vec::new(),
+                pair_spring: Vec::new(),
+                carried: Default::default(),
+                wall_spring: Vec::new(),
+                advance: 0.0,
+                contacts: 0,
+                wall_contacts: 0,
+                wall_out: Vec::new(),
+            },
             max_ratio: 0.0,
-            wall_out: Vec::new(),
             beam_damp: Vec::new(),
             dissipated: Dissipation::default(),
             timings: StepTimings::default(),
             kicks: verlet::Kicks::default(),
         };
-        w.wall_spring = vec![Vec3::zeros(); np];
+        w.contact_state.wall_spring = vec![Vec3::zeros(); np];
         w.beam_k = (0..nb)
             .map(|b| BeamStiffness::new(&Self::rest(&w.bonds, b), &w.beam_mat))
             .collect();
@@ -391,15 +368,15 @@ impl DemWorld {
             self.critical,
         );
         w.dt = self.dt;
-        if self.springs {
+        if self.contact_state.springs {
             for (k, &i) in old.iter().enumerate() {
-                w.wall_spring[k] = self.wall_spring[i as usize];
+                w.contact_state.wall_spring[k] = self.contact_state.wall_spring[i as usize];
             }
-            for (slot, &[i, j]) in self.active_ij.iter().enumerate() {
+            for (slot, &[i, j]) in self.contact_state.active_ij.iter().enumerate() {
                 let (ni, nj) = (new_index[i as usize], new_index[j as usize]);
-                let xi = self.pair_spring[slot];
+                let xi = self.contact_state.pair_spring[slot];
                 if ni != u32::MAX && nj != u32::MAX && xi != Vec3::zeros() {
-                    w.carried.insert([ni, nj], xi);
+                    w.contact_state.carried.insert([ni, nj], xi);
                 }
             }
         }
@@ -483,9 +460,9 @@ impl DemWorld {
             );
         }
         let t2 = Instant::now();
-        self.advance = dt;
+        self.contact_state.advance = dt;
         self.compute_forces();
-        self.advance = 0.0;
+        self.contact_state.advance = 0.0;
         let t3 = Instant::now();
         verlet::half_kick(&mut self.particles, &self.kicks);
         // First half-kick of the new forces: mean velocity v_{n+1} − (h/2) a.
@@ -518,8 +495,8 @@ impl DemWorld {
             time: self.time,
             newly_broken,
             broken_total: self.bonds.broken_count(),
-            contacts: self.contacts,
-            wall_contacts: self.wall_contacts,
+            contacts: self.contact_state.contacts,
+            wall_contacts: self.contact_state.wall_contacts,
             rebuilt,
             max_load_ratio: max_ratio,
         }
