@@ -231,3 +231,59 @@ fn a_gentle_sequence_keeps_the_initial_cuboid() {
         );
     }
 }
+
+/// A sequence resumed from its checkpoint (written to JSON and read back, as `dem sweep` does
+/// after a kill) gives the rows of the uninterrupted sequence, bit for bit; a checkpoint of
+/// another sequence is refused.
+#[test]
+fn a_sequence_resumed_from_its_checkpoint_is_the_uninterrupted_one() {
+    use attrition::dem::sequence::{run_sequence_from, SequenceState};
+    let sample = dem_common::packed(300, 2);
+    let dem = DemParams::default();
+    let spec = Specimen::new(&sample, &dem).unwrap();
+    let ip = ImpactParams {
+        v0: 60.0,
+        ..ImpactParams::default()
+    };
+    let sp = SequenceParams { impacts: 8 };
+    let mut saved: Vec<String> = Vec::new();
+    let whole = run_sequence_from(
+        &spec,
+        &ip,
+        &sp,
+        0,
+        7,
+        None,
+        |_, _| {},
+        |v| saved.push(serde_json::to_string(&v).unwrap()),
+    )
+    .unwrap();
+    assert_eq!(
+        saved.len(),
+        7,
+        "a checkpoint after every impact but the last"
+    );
+    let state: SequenceState = serde_json::from_str(&saved[3]).unwrap();
+    assert_eq!(state.rows.len(), 5, "impacts 0..=4");
+    assert!(
+        state.rows.last().unwrap().m_r < 1.0,
+        "the checkpoint should hold a damaged residue"
+    );
+    let resumed = run_sequence_from(
+        &spec,
+        &ip,
+        &sp,
+        0,
+        7,
+        Some(state.clone()),
+        |_, _| {},
+        |_| {},
+    )
+    .unwrap();
+    assert_eq!(resumed.rows, whole.rows);
+    assert_eq!(resumed.end, whole.end);
+    assert_eq!(resumed.costs.len(), whole.costs.len());
+    // Another seed's checkpoint: refused by name.
+    let e = run_sequence_from(&spec, &ip, &sp, 0, 8, Some(state), |_, _| {}, |_| {}).unwrap_err();
+    assert!(e.to_string().contains("sequence checkpoint"), "{e}");
+}

@@ -4,8 +4,11 @@
 //! A resumable, shardable sweep ([`attrition::sweep`]): sequence `s` at speed `v0` is one task
 //! (`DIR/tasks/v0_<v0>_s<s>.json`, written atomically when it ends), its seed derived from the
 //! master `--seed` and the task's index, so every sequence is the same whatever the thread
-//! count, the shard split or the order tasks run in. A killed sweep loses only the sequences
-//! in flight; rerunning the same command resumes, rerunning without `--shard` into the
+//! count, the shard split or the order tasks run in. A running sequence writes its state
+//! (`DIR/tasks/<key>.checkpoint`: the residue and the rows so far) at most once a minute, so a
+//! killed sweep loses at most a minute of each sequence in flight; rerunning the same command
+//! resumes every sequence where its checkpoint left it (the same bytes as an uninterrupted
+//! run: tests/dem_sequence.rs) and removes the checkpoints of finished ones, rerunning without `--shard` into the
 //! directory of finished shards merges (`--shard merge` merges without running anything, and
 //! fails naming the missing sequences and the shard indices that own them, from the records
 //! in `DIR/shards/`). A directory made with other parameters or another sample, or holding a
@@ -29,7 +32,9 @@ use super::dem_sequence::{impact_bar, plot_sequences, sequence_params, Resolved}
 use anyhow::{Context, Result};
 use attrition::dem::impact::specimen::Specimen;
 use attrition::dem::impact::{check_v0, ImpactParams};
-use attrition::dem::sequence::{dt_range, run_sequence, SequenceEnd, SequenceResult, SequenceRow};
+use attrition::dem::sequence::{
+    dt_range, run_sequence_from, SequenceEnd, SequenceResult, SequenceRow, SequenceState,
+};
 use attrition::error::InputError;
 use attrition::io::{write_csv, write_json, write_toml, OutLock};
 use attrition::sweep::{self, Shard, ShardArg, Task};
@@ -299,7 +304,26 @@ pub fn run(a: &SweepArgs) -> Result<()> {
                 v0: t.v0,
                 ..ip.clone()
             };
-            let r = run_sequence(&spec, &ip, &sp, t.s, seed, |row, _| progress.impact(t, row))?;
+            let ck = checkpoint_path(&a.out, &t.key());
+            let state = read_checkpoint(&ck);
+            let mut last_save = std::time::Instant::now();
+            let r = run_sequence_from(
+                &spec,
+                &ip,
+                &sp,
+                t.s,
+                seed,
+                state,
+                |row, _| progress.impact(t, row),
+                |view| {
+                    if last_save.elapsed().as_secs_f64() >= CHECKPOINT_SECONDS {
+                        if let Err(e) = write_json(&ck, &view) {
+                            eprintln!("warning: cannot write the checkpoint {}: {e}", ck.display());
+                        }
+                        last_save = std::time::Instant::now();
+                    }
+                },
+            )?;
             progress.sequence(t, &r, sp.impacts);
             Ok::<_, attrition::dem::sequence::SequenceError>(r)
         },
@@ -311,6 +335,13 @@ pub fn run(a: &SweepArgs) -> Result<()> {
     )?;
     progress.bar.finish_and_clear();
     let all: Vec<Option<SequenceResult>> = sweep::collect(&a.out, &tasks)?;
+    // A finished sequence's checkpoint is spent.
+    for (t, r) in tasks.iter().zip(&all) {
+        let ck = checkpoint_path(&a.out, &t.key());
+        if r.is_some() && ck.exists() {
+            std::fs::remove_file(&ck).with_context(|| format!("cannot remove {}", ck.display()))?;
+        }
+    }
     let missing = all.iter().filter(|r| r.is_none()).count();
     if missing > 0 {
         println!(
@@ -499,5 +530,34 @@ fn speed_summary(v0: f64, results: &[SequenceResult]) -> SpeedSummary {
         mean_wall_per_impact_s: wall / impacts.max(1) as f64,
         dt_min: dt_range(rs.iter().flat_map(|r| &r.costs)).map(|r| r.0),
         dt_max: dt_range(rs.iter().flat_map(|r| &r.costs)).map(|r| r.1),
+    }
+}
+
+/// How often a running sequence writes its checkpoint \[s of wall time\]: a killed sweep
+/// loses at most this much of each running sequence (a 400-impact sequence of 12,000
+/// particles runs for hours; of 2,000, minutes).
+const CHECKPOINT_SECONDS: f64 = 60.0;
+
+/// The checkpoint of the sequence task `key`: `DIR/tasks/<key>.checkpoint` (JSON of a
+/// [`SequenceState`]), removed once the sequence's task file is there.
+fn checkpoint_path(out: &std::path::Path, key: &str) -> PathBuf {
+    out.join("tasks").join(format!("{key}.checkpoint"))
+}
+
+/// The checkpoint at `path`, if there is a readable one (a damaged one is reported and the
+/// sequence starts again from the initial body).
+fn read_checkpoint(path: &std::path::Path) -> Option<SequenceState> {
+    if !path.exists() {
+        return None;
+    }
+    match attrition::io::read_json::<SequenceState>(path) {
+        Ok(s) => Some(s),
+        Err(e) => {
+            eprintln!(
+                "warning: ignoring the damaged checkpoint {} ({e}); the sequence starts again",
+                path.display()
+            );
+            None
+        }
     }
 }

@@ -233,6 +233,28 @@ pub enum SequenceError {
     },
 }
 
+/// A sequence interrupted after some impacts: everything the next impact needs (the
+/// residue, the initial index of its particles) and what was recorded so far. Written by a
+/// long sweep as its checkpoint ([`run_sequence_from`]); resuming from it gives the bytes of
+/// the uninterrupted sequence (every impact's orientation comes from `(seed, k)` only).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SequenceState {
+    /// Impact speed \[m/s\] (checked on resume).
+    pub v0: f64,
+    /// Sequence index within its speed (checked on resume).
+    pub sample: u32,
+    /// The sequence's seed (checked on resume).
+    pub seed: u64,
+    /// The residue after the last recorded impact.
+    pub residue: Sample,
+    /// The initial index of every residue particle.
+    pub orig: Vec<u32>,
+    /// The rows so far, impact 0 first.
+    pub rows: Vec<SequenceRow>,
+    /// The cost of every impact so far.
+    pub costs: Vec<ImpactCost>,
+}
+
 /// Runs the sequence of `spec` (the initial body) at `ip.v0` with `seed`, labelled `sample`.
 /// `on_impact(row, residue)` is called for the initial body and after every impact, with the
 /// new residue (for progress and ParaView frames).
@@ -242,22 +264,99 @@ pub fn run_sequence(
     sp: &SequenceParams,
     sample: u32,
     seed: u64,
+    on_impact: impl FnMut(&SequenceRow, &Sample),
+) -> Result<SequenceResult, SequenceError> {
+    run_sequence_from(spec, ip, sp, sample, seed, None, on_impact, |_| {})
+}
+
+/// A borrowed [`SequenceState`]: what [`run_sequence_from`] hands its checkpoint callback after
+/// every impact, serialised as a `SequenceState` (the same fields) without copying the residue.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct SequenceView<'a> {
+    /// See [`SequenceState::v0`].
+    pub v0: f64,
+    /// See [`SequenceState::sample`].
+    pub sample: u32,
+    /// See [`SequenceState::seed`].
+    pub seed: u64,
+    /// See [`SequenceState::residue`].
+    pub residue: &'a Sample,
+    /// See [`SequenceState::orig`].
+    pub orig: &'a [u32],
+    /// See [`SequenceState::rows`].
+    pub rows: &'a [SequenceRow],
+    /// See [`SequenceState::costs`].
+    pub costs: &'a [ImpactCost],
+}
+
+impl SequenceView<'_> {
+    /// The owned state.
+    pub fn to_state(&self) -> SequenceState {
+        SequenceState {
+            v0: self.v0,
+            sample: self.sample,
+            seed: self.seed,
+            residue: self.residue.clone(),
+            orig: self.orig.to_vec(),
+            rows: self.rows.to_vec(),
+            costs: self.costs.to_vec(),
+        }
+    }
+}
+
+/// [`run_sequence`] resumed from `state` (a checkpoint of the same sequence; `None`: from
+/// the initial body), calling `checkpoint(view)` after every impact but the last with the state
+/// the next impact would start from (the caller decides how often to write it). A state of another
+/// speed, sample or seed is refused.
+#[allow(clippy::too_many_arguments)]
+pub fn run_sequence_from(
+    spec: &Specimen,
+    ip: &ImpactParams,
+    sp: &SequenceParams,
+    sample: u32,
+    seed: u64,
+    state: Option<SequenceState>,
     mut on_impact: impl FnMut(&SequenceRow, &Sample),
+    mut checkpoint: impl FnMut(SequenceView<'_>),
 ) -> Result<SequenceResult, SequenceError> {
     sp.validate()?;
     ip.validate()?;
     let reference = Reference::of(spec.sample);
     let readings = IntactReadings::of(spec.sample);
-    let mut residue = spec.sample.clone();
-    // The initial index of every residue particle (for the readings of S/S0).
-    let mut orig: Vec<u32> = (0..residue.len() as u32).collect();
-    let first = SequenceRow::new(ip.v0, sample, 0, &residue, &describe(&residue, &reference))
-        .with_readings(&readings, &residue, &orig);
-    on_impact(&first, &residue);
-    let mut rows = vec![first];
-    let mut costs = Vec::new();
+    let (mut residue, mut orig, mut rows, mut costs) = match state {
+        Some(st) => {
+            if st.v0 != ip.v0 || st.sample != sample || st.seed != seed || st.rows.is_empty() {
+                return Err(SequenceError::Input(InputError::new(
+                    "sequence checkpoint",
+                    format!("v0 {} sample {} seed {}", st.v0, st.sample, st.seed),
+                    format!(
+                        "must be a checkpoint of this sequence (v0 {}, sample {sample}, seed \
+                         {seed}) with its initial row: delete it to start the sequence again",
+                        ip.v0
+                    ),
+                )));
+            }
+            (st.residue, st.orig, st.rows, st.costs)
+        }
+        None => {
+            let residue = spec.sample.clone();
+            let orig: Vec<u32> = (0..residue.len() as u32).collect();
+            let first =
+                SequenceRow::new(ip.v0, sample, 0, &residue, &describe(&residue, &reference))
+                    .with_readings(&readings, &residue, &orig);
+            on_impact(&first, &residue);
+            (residue, orig, vec![first], Vec::new())
+        }
+    };
     let mut end = SequenceEnd::Completed;
-    for k in 1..=sp.impacts as u32 {
+    if residue.len() <= 1 {
+        end = SequenceEnd::Destroyed;
+    }
+    let done = rows.len() as u32 - 1;
+    for k in done + 1..=sp.impacts as u32 {
+        if end == SequenceEnd::Destroyed {
+            break;
+        }
         let t0 = Instant::now();
         let part = spec.part(&residue);
         let (r, w) = impact_outcome(&part, ip, crate::sweep::task_seed(seed, k as u64), |_| {})
@@ -294,7 +393,17 @@ pub fn run_sequence(
         rows.push(row);
         if residue.len() <= 1 {
             end = SequenceEnd::Destroyed;
-            break;
+        }
+        if k < sp.impacts as u32 && end != SequenceEnd::Destroyed {
+            checkpoint(SequenceView {
+                v0: ip.v0,
+                sample,
+                seed,
+                residue: &residue,
+                orig: &orig,
+                rows: &rows,
+                costs: &costs,
+            });
         }
     }
     Ok(SequenceResult {
