@@ -451,6 +451,8 @@ pub const IMPLIED_BY_OLDER_RECORDS: &[(&str, &str)] = &[
     ("wall.hertz_modulus", "\"combined\""),
     ("sequence.residue", "\"damaged\""),
     ("extra_beam_reach", "0.0"),
+    // Every record before issue 25 ran the beam law in f64.
+    ("time.precision", "\"f64\""),
     // The `[step]` of a sweep has always been its beam network's step (an impact's contact
     // limit is recorded per impact), set by the beams or by a given `time.dt` (which
     // `step.given` and `dem.time.dt` record).
