@@ -519,6 +519,10 @@ fn diff_into(key: &str, old: &toml::Value, new: &toml::Value, out: &mut Vec<Stri
                 }
             }
         }
+        // A raised step cap is no difference: every finished task met the stop criterion
+        // below the old cap, and would be the same under a larger one (a lowered cap could
+        // leave finished tasks that the new one would have refused).
+        (Value::Integer(a), Value::Integer(b)) if key.ends_with("impact.max_steps") && b >= a => {}
         (a, b) if a != b => out.push(format!(
             "{}: was {a}, now {b}",
             if key.is_empty() { "(all)" } else { key }
@@ -652,6 +656,19 @@ mod tests {
         assert!(param_diff(&old, &step("beams")).is_empty());
         let d = param_diff(&old, &step("contacts"));
         assert!(d.len() == 1 && d[0].contains("step.limited_by"), "{d:?}");
+    }
+
+    /// A study stopped by its step cap resumes with a larger cap (`--max-steps`), not with a
+    /// smaller one.
+    #[test]
+    fn a_raised_step_cap_resumes_a_lowered_one_does_not() {
+        let cap = |n: u64| -> toml::Value {
+            toml::from_str(&format!("[impact]\nmax_steps = {n}\ngap = 0.5\n")).unwrap()
+        };
+        assert!(param_diff(&cap(500_000), &cap(2_000_000)).is_empty());
+        assert!(param_diff(&cap(500_000), &cap(500_000)).is_empty());
+        let d = param_diff(&cap(500_000), &cap(100_000));
+        assert!(d.len() == 1 && d[0].contains("impact.max_steps"), "{d:?}");
     }
 
     use std::sync::atomic::AtomicUsize;

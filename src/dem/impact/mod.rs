@@ -229,7 +229,8 @@ pub enum ImpactError {
     #[error(
         "the impact at v0 = {v0} m/s did not complete its rebound within max_steps = {steps} \
          steps ({wall_contacts} particles still on the wall, {approaching} of {fragments} \
-         fragments moving toward it); raise max_steps"
+         fragments moving toward it); raise max_steps (--max-steps: a study resumes with a \
+         larger cap)"
     )]
     StepCap {
         /// Impact speed \[m/s\].

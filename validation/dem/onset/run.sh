@@ -12,7 +12,9 @@
 #
 # Outputs under validation/dem/onset/VARIANT/ (phases/nN, sequences/, onset_summary.json).
 # Resumable: every phase and sweep run resumes from its task files; rerun the same command.
-# Environment: BIN (default target/release/attrition), THREADS (2), SIZES, SKIP_SEQ=1.
+# Environment: BIN (default target/release/attrition), THREADS (2), SIZES, SKIP_SEQ=1,
+# PHASES_FLAGS (extra `dem phases` flags, e.g. "--max-steps 2000000": a study stopped by the
+# step cap resumes with a larger one).
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
 v=${1:?usage: run.sh VARIANT}
@@ -32,7 +34,7 @@ for n in $sizes; do
   [ -f "$samples/n$n/sample.json" ] || "$bin" dem pack --particles "$n" --seed 1 $pack_flags --out "$samples/n$n" > /dev/null
   "$bin" dem phases --sample "$samples/n$n/sample.json" --params "$params" \
     --v0-min 2 --v0-max 400 --velocities 10 --samples 8 --va-tolerance 0.03 --seed 1 \
-    --threads "$threads" --out "$out/phases/n$n" > "$out/phases/n$n.log" 2>&1
+    ${PHASES_FLAGS:-} --threads "$threads" --out "$out/phases/n$n" > "$out/phases/n$n.log" 2>&1
 done
 if [ -z "${SKIP_SEQ:-}" ]; then
   [ -f "$samples/n2000/sample.json" ] || "$bin" dem pack --particles 2000 --seed 1 $pack_flags --out "$samples/n2000" > /dev/null
