@@ -121,7 +121,9 @@ fn a_merge_refuses_shards_of_another_seed_sample_or_parameters() {
     let cases: &[(&str, &[&str], &str)] = &[
         ("5", &[], "seed: was 5, now 4"),
         ("4", &["--pack-seed", "2"], "sample_fingerprint"),
-        ("4", &["--max-steps", "99999"], "impact.max_steps"),
+        // A shard run with a larger step cap than the merge's: a lowered cap is a difference
+        // (a raised one is not: every finished task met the criterion below the old cap).
+        ("4", &["--max-steps", "999999"], "impact.max_steps"),
     ];
     for (k, (seed, extra, needle)) in cases.iter().enumerate() {
         let y = format!("y{k}");
