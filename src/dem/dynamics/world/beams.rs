@@ -443,72 +443,57 @@ struct Pass<'a, S: Fn(usize) -> BeamLoad + Sync> {
 }
 
 impl<S: Fn(usize) -> BeamLoad + Sync> Pass<'_, S> {
+    /// One contiguous run of `group` chunks per parallel piece: `piece(chunks, maps, ratios,
+    /// records)` computes it and returns its largest ratio; the largest over all pieces.
+    fn each_group<R: Send>(
+        &self,
+        ratios: &mut [Lanes],
+        records: &mut [R],
+        piece: impl Fn(&[BeamChunk], &[ChunkMap], &mut [Lanes], &mut [R]) -> f64 + Sync,
+    ) -> f64 {
+        ratios
+            .par_chunks_mut(self.group)
+            .zip(records.par_chunks_mut(self.group * LANES))
+            .zip(self.chunks.par_chunks(self.group))
+            .zip(self.chunk_map.par_chunks(self.group))
+            .map(|(((r, rec), c), m)| piece(c, m, r, rec))
+            .reduce(|| 0.0, f64::max)
+    }
+
     /// The loads into the f64 `records` and the ratios into `ratios`; the largest ratio.
     fn run(&self, ratios: &mut [Lanes], records: &mut [[f64; 9]]) -> f64 {
-        let Self {
-            chunks,
-            chunk_map,
-            frames,
-            mat,
-            scalar,
-            group,
-            avx2,
-            avx512,
-            simd,
-        } = *self;
-        ratios
-            .par_chunks_mut(group)
-            .zip(records.par_chunks_mut(group * LANES))
-            .zip(chunks.par_chunks(group))
-            .zip(chunk_map.par_chunks(group))
-            .map(|(((r, rec), c), m)| {
-                if avx2 {
-                    #[cfg(target_arch = "x86_64")]
-                    {
-                        // SAFETY: AVX2 (and AVX-512F if `avx512`) was detected on this CPU
-                        // (`simd_available`); every rank in `m` is < frames.len().
-                        return unsafe { beams_avx2(c, m, r, frames, mat, rec, scalar, avx512) };
-                    }
+        let (frames, mat, scalar) = (self.frames, self.mat, self.scalar);
+        self.each_group(ratios, records, |c, m, r, rec| {
+            if self.avx2 {
+                #[cfg(target_arch = "x86_64")]
+                {
+                    // SAFETY: AVX2 (and AVX-512F if `avx512`) was detected on this CPU
+                    // (`simd_available`); every rank in `m` is < frames.len().
+                    return unsafe { beams_avx2(c, m, r, frames, mat, rec, scalar, self.avx512) };
                 }
-                beams_portable(c, m, r, frames, mat, rec, scalar, simd)
-            })
-            .reduce(|| 0.0, f64::max)
+            }
+            beams_portable(c, m, r, frames, mat, rec, scalar, self.simd)
+        })
     }
 
     /// [`Pass::run`] with the mixed law into f32 `records`.
     fn run_mixed(&self, ratios: &mut [Lanes], records: &mut [[f32; 9]]) -> f64 {
-        let Self {
-            chunks,
-            chunk_map,
-            frames,
-            mat,
-            scalar,
-            group,
-            avx2,
-            simd,
-            ..
-        } = *self;
-        ratios
-            .par_chunks_mut(group)
-            .zip(records.par_chunks_mut(group * LANES))
-            .zip(chunks.par_chunks(group))
-            .zip(chunk_map.par_chunks(group))
-            .map(|(((r, rec), c), m)| {
-                if avx2 {
-                    #[cfg(target_arch = "x86_64")]
-                    {
-                        // SAFETY: AVX2 was detected on this CPU (`simd_available`); every
-                        // rank in `m` is < frames.len().
-                        return unsafe { beams_avx2_mixed(c, m, r, frames, mat, rec, scalar) };
-                    }
+        let (frames, mat, scalar) = (self.frames, self.mat, self.scalar);
+        self.each_group(ratios, records, |c, m, r, rec| {
+            if self.avx2 {
+                #[cfg(target_arch = "x86_64")]
+                {
+                    // SAFETY: AVX2 was detected on this CPU (`simd_available`); every
+                    // rank in `m` is < frames.len().
+                    return unsafe { beams_avx2_mixed(c, m, r, frames, mat, rec, scalar) };
                 }
-                if simd {
-                    beams_portable_mixed(c, m, r, frames, mat, rec, scalar)
-                } else {
-                    beams_portable(c, m, r, frames, mat, rec, scalar, false)
-                }
-            })
-            .reduce(|| 0.0, f64::max)
+            }
+            if self.simd {
+                beams_portable_mixed(c, m, r, frames, mat, rec, scalar)
+            } else {
+                beams_portable(c, m, r, frames, mat, rec, scalar, false)
+            }
+        })
     }
 }
 
