@@ -134,6 +134,13 @@ fn the_step_cap_is_an_error_not_a_silent_stop() {
     };
     let e = impact(sample(), &DemParams::default(), &p, 1).unwrap_err();
     assert!(e.to_string().contains("max_steps = 20"), "{e}");
+    // It says what keeps the run going: the body, still moving toward the wall, and what the
+    // fast-forward sees.
+    let s = e.to_string();
+    assert!(
+        s.contains("a fragment of") && s.contains("fast-forward:"),
+        "{s}"
+    );
 }
 
 #[test]

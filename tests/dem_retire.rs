@@ -11,12 +11,16 @@
 //!   nor the broken beams, costs fewer particle-steps, and the energy balance still closes
 //!   (within the 4e-3 E_0 of `tests/dem_impact_balance.rs` for damaging impacts);
 //! * `flight_horizon` of two spheres flying apart is infinite; of two spheres approaching head
-//!   on it is the gap's closing time, and never later.
+//!   on it is the gap's closing time, and never later;
+//! * a sphere spinning at 1e6 rad/s is carried along a 0.5 s free flight exactly (its spin
+//!   constant, its orientation turned by ω t): the stepped rotation of a many-particle cluster
+//!   would need 5e7 steps, and a fast-forward that fails for one cluster fails for all (the
+//!   400 m/s impact of the 12,000-particle onset study ran into its step cap that way).
 
 mod dem_common;
 
 use attrition::dem::dynamics::world::DemWorld;
-use attrition::dem::impact::flight::{contact_clusters, flight_horizon};
+use attrition::dem::impact::flight::{advance_rigidly, contact_clusters, flight_horizon};
 use attrition::dem::impact::fragments::{fragment_motions, fragments_of};
 use attrition::dem::impact::{impact, impact_world, ImpactParams};
 use attrition::dem::params::DemParams;
@@ -138,6 +142,45 @@ fn the_flight_horizon_of_two_free_spheres() {
     w.particles.velocity[1].z = 0.5;
     let m = fragment_motions(&w, &cl);
     assert_eq!(flight_horizon(&w, &cl, &m, margin), Some(f64::INFINITY));
+}
+
+#[test]
+fn a_fast_spinning_sphere_is_carried_along_a_long_flight_exactly() {
+    let two = lattice_sample(&LatticeParams::new(2, 1, 1, 1));
+    let mut w = DemWorld::from_sample(&two, &DemParams::default()).unwrap();
+    w.bonds.break_bond(BondId(0), 0);
+    let r = w.particles.radius.clone();
+    w.particles.position[0] = Vec3::new(0.0, 0.0, 1.0);
+    w.particles.position[1] = Vec3::new(3.0 * (r[0] + r[1]), 0.0, 1.0);
+    w.particles.velocity[0] = Vec3::new(-2.0, 0.0, 0.5);
+    w.particles.velocity[1] = Vec3::new(2.0, 0.0, 0.5);
+    let spin = Vec3::new(3.0e5, -4.0e5, 1.2e5) * (1.0e6 / 5.14782e5);
+    w.particles.omega[0] = spin;
+    w.refresh();
+    let f = fragments_of(&w);
+    let cl = contact_clusters(&w, &f, 0.0);
+    assert_eq!(cl.count(), 2);
+    let m = fragment_motions(&w, &cl);
+    let (x0, q0) = (w.particles.position.clone(), w.particles.orientation[0]);
+    let t = 0.5;
+    assert!(
+        advance_rigidly(&mut w, &cl, &m, 0.01 * r[0], t),
+        "the flight of a sphere spinning at {:.2e} rad/s could not be followed",
+        spin.norm()
+    );
+    for i in 0..2 {
+        let x = x0[i] + m[cl.label[i] as usize].velocity * t;
+        assert!((w.particles.position[i] - x).norm() < 1e-12, "sphere {i}");
+    }
+    assert!((w.particles.omega[0] - spin).norm() < 1e-9 * spin.norm());
+    // The orientation turned by exp(ω t) (the angle modulo 2π: compare the rotations).
+    let want = Quat::from_scaled_axis(spin * t) * q0;
+    let got = w.particles.orientation[0];
+    assert!(
+        got.angle_to(&want) < 1e-6,
+        "orientation off by {:e} rad",
+        got.angle_to(&want)
+    );
 }
 
 #[test]

@@ -111,6 +111,18 @@ fn flight(
         return Flight::Touches { t: 0.0 };
     };
     let omega0 = inv * l;
+    if let (1, Some(ts), false) = (members.len(), t_stop, watch_wall) {
+        // A single sphere (isotropic inertia) turns at its constant ω: exact, however fast
+        // it spins. The stepped rotation below would need |ω| t / 0.01 steps, beyond its
+        // cap for a chip spinning at 1e6 rad/s over a 0.1 s flight, and the fast-forward of
+        // every cluster beside it would fail (issue 22: the 400 m/s impact at 12,000
+        // particles ran into its step cap that way).
+        return Flight::Stopped {
+            rot: Rotation3::new(omega0 * ts),
+            omega: omega0,
+            omega0,
+        };
+    }
     // The margin covers the fragment's vibrations; a fragment already closer to the wall
     // than the margin (not touching it) gets half its present clearance instead.
     let clearance = members
@@ -371,7 +383,8 @@ pub fn fast_forward(
         return None;
     }
     let m = fragment_motions(w, &cl);
-    let t = flight_horizon(w, &cl, &m, margin)?;
+    let t = flight_horizon(w, &cl, &m, margin);
+    let t = t?;
     if !(t.is_finite() && t > 2.0 * lead) {
         return None;
     }

@@ -229,8 +229,8 @@ pub enum ImpactError {
     #[error(
         "the impact at v0 = {v0} m/s did not complete its rebound within max_steps = {steps} \
          steps ({wall_contacts} particles still on the wall, {approaching} of {fragments} \
-         fragments moving toward it); raise max_steps (--max-steps: a study resumes with a \
-         larger cap)"
+         fragments moving toward it{detail}); raise max_steps (--max-steps: a study resumes \
+         with a larger cap)"
     )]
     StepCap {
         /// Impact speed \[m/s\].
@@ -243,6 +243,9 @@ pub enum ImpactError {
         approaching: usize,
         /// Fragments at the end.
         fragments: usize,
+        /// What keeps the run going: the fragments not yet receding (size, height, velocity)
+        /// and the state of the fast-forward ([`stop::step_cap_detail`]), `"; …"`.
+        detail: String,
     },
 }
 
@@ -487,6 +490,7 @@ fn impact_on_pool(
                 wall_contacts: c.wall_contacts,
                 approaching: c.not_receding,
                 fragments: c.fragments,
+                detail: crate::dem::impact::stop::step_cap_detail(&w, &frag, &m, margin),
             });
         }
         let info = w.step();

@@ -123,6 +123,59 @@ pub fn stop_check_flags(
     (c, done)
 }
 
+/// What keeps an impact from ending, for the step-cap error ([`crate::dem::impact::ImpactError::StepCap`]):
+/// up to three fragments not yet receding (particles, centre-of-mass height and velocity,
+/// bounding radius, the lowest sphere's gap to the wall), then the fast-forward's view (how
+/// many clusters, the flight horizon it found; `margin` \[m\] as in the run). Starts with
+/// `"; "`, empty when nothing is pending.
+pub fn step_cap_detail(w: &DemWorld, f: &Fragments, v: &[FragmentMotion], margin: f64) -> String {
+    use crate::dem::impact::flight::{contact_clusters, flight_horizon, MAX_CLUSTERS};
+    use std::fmt::Write;
+    let p = &w.particles;
+    let mut lowest = vec![f64::INFINITY; v.len()];
+    for i in 0..p.len() {
+        let k = f.label[i] as usize;
+        lowest[k] = lowest[k].min(p.position[i].z - p.radius[i]);
+    }
+    let pending: Vec<usize> = (0..v.len())
+        .filter(|&k| v[k].particles > 1 && !(v[k].velocity.z > 0.0 && v[k].clear()))
+        .collect();
+    let mut s = String::new();
+    for &k in pending.iter().take(3) {
+        let m = &v[k];
+        let _ = write!(
+            s,
+            "; a fragment of {} particles, centre {:.3e} m above the wall (bounding radius \
+             {:.3e} m, lowest sphere {:.3e} m above it), velocity ({:.3e}, {:.3e}, {:.3e}) m/s",
+            m.particles, m.centre.z, m.bound, lowest[k], m.velocity.x, m.velocity.y, m.velocity.z
+        );
+    }
+    if pending.len() > 3 {
+        let _ = write!(s, "; {} more such fragments", pending.len() - 3);
+    }
+    let cl = contact_clusters(w, f, margin);
+    let mc = fragment_motions(w, &cl);
+    match flight_horizon(w, &cl, &mc, margin) {
+        Some(t) => {
+            let _ = write!(
+                s,
+                "; fast-forward: {} clusters, flight horizon {t:.3e} s ({:.1} steps)",
+                cl.count(),
+                t / w.dt()
+            );
+        }
+        None => {
+            let _ = write!(
+                s,
+                "; fast-forward: {} clusters (more than {MAX_CLUSTERS}, or too many close \
+                 pairs): none",
+                cl.count()
+            );
+        }
+    }
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
