@@ -641,6 +641,45 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
     }
 }
 
+/// What `attrition analyze` computes beyond the data: the bootstrap of its errors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AnalyzeParams {
+    /// Bootstrap resamplings of the sequences (within every speed) for the errors. Default
+    /// 200. Range: 2 to 100,000.
+    pub bootstrap: usize,
+    /// Seed of the bootstrap (ChaCha8). Default 1.
+    pub seed: u64,
+}
+
+impl Default for AnalyzeParams {
+    fn default() -> Self {
+        Self {
+            bootstrap: 200,
+            seed: 1,
+        }
+    }
+}
+
+impl AnalyzeParams {
+    /// Checks every field; the error names the flag.
+    pub fn validate(&self) -> Result<(), crate::error::InputError> {
+        if !(2..=100_000).contains(&self.bootstrap) {
+            return Err(crate::error::InputError::new(
+                "--bootstrap",
+                self.bootstrap,
+                "must be 2 to 100,000 resamplings",
+            ));
+        }
+        Ok(())
+    }
+
+    /// [`scaling_laws_with_errors`] with these parameters.
+    pub fn laws(&self, groups: &[SpeedGroup]) -> (Laws, Vec<Laws>) {
+        scaling_laws_with_errors(groups, self.bootstrap, self.seed)
+    }
+}
+
 /// The laws and their bootstrap replicates (`b` resamplings of the sequences within every
 /// speed, ChaCha8 from `seed`), in parallel; the replicates depend on the seed only.
 pub fn scaling_laws_with_errors(groups: &[SpeedGroup], b: usize, seed: u64) -> (Laws, Vec<Laws>) {

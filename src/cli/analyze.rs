@@ -19,9 +19,7 @@
 
 use anyhow::{bail, Context, Result};
 use attrition::analysis::phase_diagram::{mean_with_error, ratio_with_error, Estimate};
-use attrition::analysis::scaling::{
-    estimate, group, mean_curve, scaling_laws_with_errors, Laws, SpeedGroup,
-};
+use attrition::analysis::scaling::{estimate, group, mean_curve, AnalyzeParams, Laws, SpeedGroup};
 use attrition::dem::sequence::{SequenceResult, SequenceRow};
 use attrition::io::plot::{Figure, Mark, Panel, Series};
 use attrition::io::{read_csv, write_csv, write_json, OutLock};
@@ -29,7 +27,8 @@ use clap::Args;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// Options of `attrition analyze`.
+/// Options of `attrition analyze` (the defaults of what it computes are
+/// [`AnalyzeParams::default`]'s).
 #[derive(Debug, Args)]
 pub struct AnalyzeArgs {
     /// A directory written by `attrition dem sweep`.
@@ -38,11 +37,11 @@ pub struct AnalyzeArgs {
     /// and v_c/v_f.
     #[arg(long)]
     pub phases: Option<PathBuf>,
-    /// Bootstrap resamplings of the sequences (for the errors), >= 2.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 200)]
+    /// Bootstrap resamplings of the sequences (for the errors), 2 to 100,000.
+    #[arg(long, allow_hyphen_values = true, default_value_t = AnalyzeParams::default().bootstrap)]
     pub bootstrap: usize,
     /// Seed of the bootstrap.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 1, value_parser = super::parse_seed)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = AnalyzeParams::default().seed, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Read the sequences finished so far from SWEEP_DIR/tasks (a sweep still running).
     #[arg(long)]
@@ -53,9 +52,36 @@ pub struct AnalyzeArgs {
     /// Output directory (default: SWEEP_DIR).
     #[arg(long)]
     pub out: Option<PathBuf>,
+}
+
+/// What `analyze` reads and where it writes (what it computes is [`AnalyzeParams`]): the
+/// sweep, the phase diagram, whether to read the tasks of a running sweep, threads, the
+/// output directory (default the sweep's) and whether to print.
+#[derive(Debug, Clone, Default)]
+pub struct AnalyzeRun {
+    /// The `dem sweep` directory.
+    pub sweep: PathBuf,
+    /// Its sample's `phases_summary.json`.
+    pub phases: Option<PathBuf>,
+    /// Read the finished sequences from `sweep/tasks`.
+    pub partial: bool,
+    /// Worker threads (0 = one per core).
+    pub threads: usize,
+    /// Output directory (default: `sweep`).
+    pub out: Option<PathBuf>,
     /// Print nothing (the files only): for callers that redraw the figures.
-    #[arg(skip)]
     pub quiet: bool,
+}
+
+impl AnalyzeRun {
+    /// The sweep `sweep`, written into itself, with the phase diagram `phases`.
+    pub fn of(sweep: PathBuf, phases: Option<PathBuf>) -> Self {
+        Self {
+            sweep,
+            phases,
+            ..Self::default()
+        }
+    }
 }
 
 #[derive(Debug, Serialize)]
@@ -155,7 +181,7 @@ struct MassRow {
     sequences: usize,
 }
 
-fn read_rows(a: &AnalyzeArgs) -> Result<Vec<SequenceRow>> {
+fn read_rows(a: &AnalyzeRun) -> Result<Vec<SequenceRow>> {
     let csv = a.sweep.join("sequences.csv");
     if !a.partial {
         if !csv.exists() {
@@ -271,13 +297,26 @@ fn check_phases_match(phases: &Path, sweep: &Path) -> Result<()> {
 
 /// Runs `attrition analyze`.
 pub fn run(a: &AnalyzeArgs) -> Result<()> {
-    if !(2..=100_000).contains(&a.bootstrap) {
-        bail!(attrition::error::InputError::new(
-            "--bootstrap",
-            a.bootstrap,
-            "must be 2 to 100,000 resamplings"
-        ));
-    }
+    let r = AnalyzeRun {
+        sweep: a.sweep.clone(),
+        phases: a.phases.clone(),
+        partial: a.partial,
+        threads: a.threads,
+        out: a.out.clone(),
+        quiet: false,
+    };
+    run_params(
+        &r,
+        &AnalyzeParams {
+            bootstrap: a.bootstrap,
+            seed: a.seed,
+        },
+    )
+}
+
+/// The analysis `p` of the sweep `a.sweep` (reading and writing as `a` says).
+pub fn run_params(a: &AnalyzeRun, p: &AnalyzeParams) -> Result<()> {
+    p.validate()?;
     let v_f = a.phases.as_deref().map(read_vf).transpose()?;
     if let Some(p) = &a.phases {
         check_phases_match(p, &a.sweep)?;
@@ -331,8 +370,8 @@ pub fn run(a: &AnalyzeArgs) -> Result<()> {
             )
         ));
     }
-    let (laws, reps) = scaling_laws_with_errors(&groups, a.bootstrap, a.seed);
-    let json = summarise(&laws, &reps, &groups, v_f, a);
+    let (laws, reps) = p.laws(&groups);
+    let json = summarise(&laws, &reps, &groups, v_f, a, p);
     write_json(&out.join("scaling.json"), &json)?;
     write_csv(
         &out.join("mass_curves.csv"),
@@ -350,7 +389,8 @@ fn summarise(
     reps: &[Laws],
     groups: &[SpeedGroup],
     v_f: Option<Estimate>,
-    a: &AnalyzeArgs,
+    a: &AnalyzeRun,
+    p: &AnalyzeParams,
 ) -> ScalingJson {
     let rep =
         |f: &dyn Fn(&Laws) -> Option<f64>| -> Vec<f64> { reps.iter().filter_map(f).collect() };
@@ -422,7 +462,7 @@ fn summarise(
         abrasion_speeds: laws.abrasion.clone(),
         n_max: laws.n_max,
         sequences: groups.iter().map(|g| g.sequences.len()).sum(),
-        bootstrap: a.bootstrap,
+        bootstrap: p.bootstrap,
         partial: a.partial,
         paper: Paper {
             vc_over_vf: [0.224, 0.005],

@@ -34,7 +34,7 @@ use attrition::analysis::phase_diagram::{
 };
 use attrition::dem::dynamics::step::{StepLimit, TimeStep};
 use attrition::dem::impact::phase_sweep::{
-    grid_bracket, impact_row, onset_bisection, GridImpact, OnsetRow, PhasesParams,
+    grid_bracket, impact_row, onset_bisection, GridImpact, OnsetRow, PhasesParams, PhasesStudy,
 };
 use attrition::dem::impact::row::ImpactRow;
 use attrition::dem::impact::specimen::Specimen;
@@ -74,10 +74,10 @@ pub struct PhasesArgs {
     #[arg(long, default_value_t = PhasesParams::default().va_tolerance, allow_hyphen_values = true)]
     pub va_tolerance: f64,
     /// Master seed: orientation s is drawn from a seed derived from it and s.
-    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
+    #[arg(long, default_value_t = PhasesStudy::default().seed, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Safety cap on the steps of one impact (reaching it is an error).
-    #[arg(long, allow_hyphen_values = true, default_value_t = ImpactParams::default().max_steps)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = PhasesStudy::default().max_steps)]
     pub max_steps: u64,
     /// Worker threads (0 = one per core). Results do not depend on it.
     #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
@@ -252,6 +252,15 @@ fn progress(n: usize, what: &str) -> ProgressBar {
 }
 
 impl PhasesArgs {
+    /// The flags as library parameters; the errors name the flag.
+    pub fn study(&self) -> Result<PhasesStudy> {
+        Ok(PhasesStudy {
+            grid: self.phases_params()?,
+            seed: self.seed,
+            max_steps: self.max_steps,
+        })
+    }
+
     fn phases_params(&self) -> Result<PhasesParams> {
         if !(2..=10_000).contains(&self.velocities) {
             bail!(attrition::error::InputError::new(
@@ -285,17 +294,40 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         let _lock = attrition::io::OutLock::acquire(&a.out)?;
         return plot::plot(&a.out);
     }
-    let pp = a.phases_params()?;
-    let shard_arg: ShardArg = a.shard.parse()?;
+    run_study(&a.source, &a.study()?, a.threads, &a.shard, &a.out)
+}
+
+/// Where and how a phase diagram runs, for the stages of [`run_study`].
+struct Job<'a> {
+    source: &'a SampleSource,
+    seed: u64,
+    threads: usize,
+    out: &'a Path,
+}
+
+/// The phase diagram `study` of the body `source` into `out` (`threads`: 0 = one per core;
+/// `shard`: the value of `--shard`); resumes from the task files there.
+pub fn run_study(
+    source: &SampleSource,
+    study: &PhasesStudy,
+    threads: usize,
+    shard: &str,
+    out: &Path,
+) -> Result<()> {
+    study.grid.validate()?;
+    let pp = study.grid.clone();
+    let shard_arg: ShardArg = shard.parse()?;
     let (shard, merge) = match shard_arg {
         ShardArg::Run(s) => (s, false),
         ShardArg::Merge => (Shard::default(), true),
     };
-    let ip = ImpactParams {
-        max_steps: a.max_steps,
-        ..ImpactParams::default()
+    let ip = study.impact()?;
+    let a = &Job {
+        source,
+        seed: study.seed,
+        threads,
+        out,
     };
-    ip.validate()?;
     let dem = a.source.dem_params()?;
     a.source.check()?;
     let sample_desc = match (&a.source.sample, a.source.particles) {
@@ -307,8 +339,8 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         _ => unreachable!("checked"),
     };
     super::configure_threads(a.threads)?;
-    super::refuse_other_study(&a.out, "dem phases")?;
-    let _lock = attrition::io::OutLock::acquire_shard(&a.out, shard.part, shard.count)?;
+    super::refuse_other_study(a.out, "dem phases")?;
+    let _lock = attrition::io::OutLock::acquire_shard(a.out, shard.part, shard.count)?;
     let (sample, _) = a.source.load()?;
     // The critical step once for the whole sweep (rotations do not change it).
     let spec = Specimen::new(&sample, &dem)?;
@@ -322,10 +354,10 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         step: spec.step,
     };
     let ppath = a.out.join("params.toml");
-    check_resume(&a.out, &ppath, &resolved)?;
-    sweep::check_shard_params(&a.out, &resolved)
+    check_resume(a.out, &ppath, &resolved)?;
+    sweep::check_shard_params(a.out, &resolved)
         .map_err(|e| anyhow::anyhow!("invalid --out {e}"))?;
-    let (n_missing, report) = sweep::missing_report(&a.out, &grid_tasks(&pp), "grid impacts");
+    let (n_missing, report) = sweep::missing_report(a.out, &grid_tasks(&pp), "grid impacts");
     if merge && n_missing > 0 {
         bail!(
             "cannot merge {}: {report}; run the missing shards (or rerun without --shard to run \
@@ -333,7 +365,7 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
             a.out.display()
         );
     }
-    if shard.count == 1 && n_missing > 0 && !sweep::shard_records(&a.out)?.is_empty() {
+    if shard.count == 1 && n_missing > 0 && !sweep::shard_records(a.out)?.is_empty() {
         eprintln!("note: {report}; running them here");
     }
     if !merge {
@@ -417,17 +449,17 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
         sample: sample_desc,
     };
     write_csv(&a.out.join("phases.csv"), &rows)?;
-    write_fragments(&a.out, &grid_impacts, v_f.value, sample.len())?;
+    write_fragments(a.out, &grid_impacts, v_f.value, sample.len())?;
     write_json(&a.out.join("phases_summary.json"), &summary)?;
-    plot::plot(&a.out)?;
-    print_summary(&summary, &step, &a.out);
+    plot::plot(a.out)?;
+    print_summary(&summary, &step, a.out);
     Ok(())
 }
 
 /// The grid impacts (velocities × orientations) this shard owns; `None` while some are
 /// missing (other shards). Returns every grid impact and the number this invocation ran.
 fn run_grid(
-    a: &PhasesArgs,
+    a: &Job<'_>,
     spec: &Specimen,
     ip: &ImpactParams,
     pp: &PhasesParams,
@@ -438,12 +470,12 @@ fn run_grid(
     let owned = (0..tasks.len()).filter(|&i| shard.owns(i)).count();
     record(a, shard, "running", "grid", owned, resolved)?;
     let todo = (0..tasks.len())
-        .filter(|&i| shard.owns(i) && !task_path(&a.out, &tasks[i].key()).exists())
+        .filter(|&i| shard.owns(i) && !task_path(a.out, &tasks[i].key()).exists())
         .count();
     let t0 = std::time::Instant::now();
     let pb = progress(todo, "impacts");
     let info = sweep::run(
-        &a.out,
+        a.out,
         &tasks,
         a.seed,
         shard,
@@ -462,7 +494,7 @@ fn run_grid(
     let info = info?;
     pb.finish_and_clear();
     let grid_wall = t0.elapsed().as_secs_f64();
-    let rows: Vec<Option<GridImpact>> = sweep::collect(&a.out, &tasks)?;
+    let rows: Vec<Option<GridImpact>> = sweep::collect(a.out, &tasks)?;
     let missing = rows.iter().filter(|r| r.is_none()).count();
     eprintln!(
         "grid: {} impacts in this shard ({} resumed, {} run in {:.1} s); {} of {} missing overall",
@@ -496,14 +528,14 @@ fn grid_tasks(pp: &PhasesParams) -> Vec<GridTask> {
 
 /// Records the state of this shard's run in `DIR/shards/` (nothing for an unsharded run).
 fn record(
-    a: &PhasesArgs,
+    a: &Job<'_>,
     shard: Shard,
     state: &str,
     stage: &str,
     owned: usize,
     resolved: &Resolved,
 ) -> Result<()> {
-    sweep::ShardRecord::new(shard, state, stage, owned, resolved)?.write(&a.out)?;
+    sweep::ShardRecord::new(shard, state, stage, owned, resolved)?.write(a.out)?;
     Ok(())
 }
 
@@ -528,7 +560,7 @@ fn check_resume(out: &Path, ppath: &Path, resolved: &Resolved) -> Result<()> {
 /// some are missing (other shards): then the summary waits. Returns the onsets, the
 /// orientations without a bracket and the impacts the bisections of this invocation ran.
 fn run_onsets(
-    a: &PhasesArgs,
+    a: &Job<'_>,
     spec: &Specimen,
     ip: &ImpactParams,
     pp: &PhasesParams,
@@ -549,7 +581,7 @@ fn run_onsets(
         }
     }
     if merge {
-        let (n, report) = sweep::missing_report(&a.out, &onset_tasks, "onset bisections");
+        let (n, report) = sweep::missing_report(a.out, &onset_tasks, "onset bisections");
         if n > 0 {
             bail!(
                 "cannot merge {}: the grid is complete, but {report}; run the missing shards \
@@ -561,12 +593,12 @@ fn run_onsets(
     let owned = (0..onset_tasks.len()).filter(|&i| shard.owns(i)).count();
     record(a, shard, "running", "onsets", owned, resolved)?;
     let todo = (0..onset_tasks.len())
-        .filter(|&i| shard.owns(i) && !task_path(&a.out, &onset_tasks[i].key()).exists())
+        .filter(|&i| shard.owns(i) && !task_path(a.out, &onset_tasks[i].key()).exists())
         .count();
     let pb = progress(todo, "v_a bisections");
     let bisection_impacts = AtomicUsize::new(0);
     let done = sweep::run(
-        &a.out,
+        a.out,
         &onset_tasks,
         a.seed,
         shard,
@@ -581,7 +613,7 @@ fn run_onsets(
     record(a, shard, state, "onsets", owned, resolved)?;
     done?;
     pb.finish_and_clear();
-    let onsets: Vec<Option<OnsetRow>> = sweep::collect(&a.out, &onset_tasks)?;
+    let onsets: Vec<Option<OnsetRow>> = sweep::collect(a.out, &onset_tasks)?;
     if onsets.iter().any(|o| o.is_none()) {
         eprintln!("onset bisections incomplete (other shards?): the summary waits for them");
         return Ok(None);

@@ -28,10 +28,11 @@
 //!   `timing.csv` holds the one it ran with).
 
 use super::dem_impact::{cpu_seconds, SampleSource};
-use super::dem_sequence::{impact_bar, plot_sequences, sequence_params, Resolved};
+use super::dem_sequence::{impact_bar, plot_sequences, Resolved};
 use anyhow::{Context, Result};
 use attrition::dem::impact::specimen::Specimen;
-use attrition::dem::impact::{check_v0, ImpactParams};
+use attrition::dem::impact::ImpactParams;
+use attrition::dem::sequence::sweep::{SweepParams, SweepSpeeds};
 use attrition::dem::sequence::{
     dt_range, run_sequence_from, SequenceEnd, SequenceResult, SequenceRow, SequenceState,
 };
@@ -53,31 +54,31 @@ pub struct SweepArgs {
     #[arg(long, value_name = "A,B,…", conflicts_with_all = ["v0_min", "v0_max", "velocities"])]
     pub v0: Option<String>,
     /// Smallest speed of a log-spaced range [m/s], > 0.
-    #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = SweepParams::default_range().0, allow_hyphen_values = true)]
     pub v0_min: f64,
     /// Largest speed of the range [m/s], > --v0-min.
-    #[arg(long, default_value_t = 100.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = SweepParams::default_range().1, allow_hyphen_values = true)]
     pub v0_max: f64,
     /// Number of log-spaced speeds, >= 2 (or 1 with --v0-min = --v0-max).
-    #[arg(long, default_value_t = 5, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = SweepParams::default_range().2 as i64, allow_hyphen_values = true)]
     pub velocities: i64,
     /// Sequences per speed K (independent orientation streams of the sample), >= 1 (the old
     /// name --samples still works).
     #[arg(
         long,
         visible_alias = "samples",
-        default_value_t = 4,
+        default_value_t = SweepParams::default().sequences as i64,
         allow_hyphen_values = true
     )]
     pub sequences: i64,
     /// Largest number of impacts per sequence N_max, >= 1.
-    #[arg(long, default_value_t = 400, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = SweepParams::default().impacts as i64, allow_hyphen_values = true)]
     pub impacts: i64,
     /// Master seed: sequence s at speed k is drawn from a seed derived from it and the task index.
-    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
+    #[arg(long, default_value_t = SweepParams::default().seed, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Safety cap on the steps of one impact (reaching it is an error).
-    #[arg(long, allow_hyphen_values = true, default_value_t = ImpactParams::default().max_steps)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = SweepParams::default().max_steps)]
     pub max_steps: u64,
     /// Worker threads (0 = one per core); sequences run in parallel. Results do not depend on it.
     #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
@@ -169,142 +170,125 @@ struct TimingRow {
     wall_s: f64,
 }
 
-/// The speeds the flags ask for, validated.
-pub(super) fn speeds(a: &SweepArgs) -> Result<Vec<f64>, InputError> {
-    if let Some(list) = &a.v0 {
-        let v: Vec<f64> = list
-            .split(',')
-            .map(str::trim)
-            .filter(|s| !s.is_empty())
-            .map(|s| {
-                let v = s.parse::<f64>().map_err(|_| {
-                    InputError::new("--v0", s, "every speed must be a number [m/s]")
-                })?;
-                check_v0("--v0", v)?;
-                Ok(v)
-            })
-            .collect::<Result<_, _>>()?;
-        if v.is_empty() {
-            return Err(InputError::new(
-                "--v0",
-                format!("'{list}'"),
-                "give at least one speed, e.g. --v0 20,30,40",
-            ));
-        }
-        let mut sorted = v.clone();
-        sorted.sort_by(f64::total_cmp);
-        sorted.dedup();
-        if sorted.len() != v.len() {
-            return Err(InputError::new("--v0", list, "every speed at most once"));
-        }
-        attrition::sweep::check_distinct_speeds("--v0", &v)?;
-        return Ok(v);
+impl SweepArgs {
+    /// The flags as library parameters ([`SweepParams`]; its `validate` checks the rest).
+    /// The errors name the flag.
+    pub fn params(&self) -> Result<SweepParams, InputError> {
+        let speeds = match &self.v0 {
+            Some(list) => SweepSpeeds::parse_list(list)?,
+            None => SweepSpeeds::LogRange {
+                min: self.v0_min,
+                max: self.v0_max,
+                count: usize::try_from(self.velocities).map_err(|_| {
+                    InputError::new(
+                        "--velocities",
+                        self.velocities,
+                        "must be 2 to 10,000 log-spaced speeds (or use --v0 A,B,…)",
+                    )
+                })?,
+            },
+        };
+        let sequences = usize::try_from(self.sequences).map_err(|_| {
+            InputError::new(
+                "--sequences",
+                self.sequences,
+                "must be 1 to 100,000 sequences per speed",
+            )
+        })?;
+        let impacts = usize::try_from(self.impacts).map_err(|_| {
+            InputError::new(
+                "--impacts",
+                self.impacts,
+                "must be >= 1 impact per sequence (N_max; the paper's is 400)",
+            )
+        })?;
+        Ok(SweepParams {
+            speeds,
+            sequences,
+            impacts,
+            seed: self.seed,
+            max_steps: self.max_steps,
+        })
     }
-    check_v0("--v0-min", a.v0_min)?;
-    if a.velocities == 1 && a.v0_max == a.v0_min {
-        return Ok(vec![a.v0_min]);
-    }
-    if !(a.v0_max.is_finite() && a.v0_max > a.v0_min) {
-        return Err(InputError::new(
-            "--v0-max",
-            a.v0_max,
-            format!("must be finite and > --v0-min = {}", a.v0_min),
-        ));
-    }
-    if !(2..=10_000).contains(&a.velocities) {
-        return Err(InputError::new(
-            "--velocities",
-            a.velocities,
-            "must be 2 to 10,000 log-spaced speeds (or use --v0 A,B,…)",
-        ));
-    }
-    let v = attrition::sweep::log_speeds(a.v0_min, a.v0_max, a.velocities as usize);
-    attrition::sweep::check_distinct_speeds("--v0-min/--v0-max/--velocities", &v)?;
-    Ok(v)
 }
 
 /// Runs `attrition dem sweep`.
 pub fn run(a: &SweepArgs) -> Result<()> {
-    let speeds = speeds(a)?;
-    if !(1..=100_000).contains(&a.sequences) {
-        return Err(InputError::new(
-            "--sequences",
-            a.sequences,
-            "must be 1 to 100,000 sequences per speed",
-        )
-        .into());
-    }
-    let samples = a.sequences as usize;
-    let sp = sequence_params(a.impacts)?;
-    let (shard, merge) = match a.shard.parse()? {
+    run_params(&a.source, &a.params()?, a.threads, &a.shard, &a.out)
+}
+
+/// The sweep `p` of the body `source` into `out` (`threads`: 0 = one per core; `shard`: the
+/// value of `--shard`).
+pub fn run_params(
+    source: &SampleSource,
+    p: &SweepParams,
+    threads: usize,
+    shard: &str,
+    out: &std::path::Path,
+) -> Result<()> {
+    let speeds = p.validate().map_err(super::flag_error::<SweepArgs>)?;
+    let samples = p.sequences;
+    let sp = p.sequence()?;
+    let (shard, merge) = match shard.parse()? {
         ShardArg::Run(s) => (s, false),
         ShardArg::Merge => (Shard::default(), true),
     };
-    let ip = ImpactParams {
-        max_steps: a.max_steps,
-        ..ImpactParams::default()
-    };
-    for &v0 in &speeds {
-        ImpactParams { v0, ..ip.clone() }
-            .validate()
-            .map_err(super::flag_error::<SweepArgs>)?;
-    }
-    let dem = a.source.dem_params()?;
-    a.source.check()?;
-    super::configure_threads(a.threads)?;
-    super::refuse_other_study(&a.out, "dem sweep")?;
-    let _lock = OutLock::acquire_shard(&a.out, shard.part, shard.count)?;
-    let (sample, desc) = a.source.load()?;
+    let ip = p.impact();
+    let dem = source.dem_params()?;
+    source.check()?;
+    super::configure_threads(threads)?;
+    super::refuse_other_study(out, "dem sweep")?;
+    let _lock = OutLock::acquire_shard(out, shard.part, shard.count)?;
+    let (sample, desc) = source.load()?;
     let spec = Specimen::new(&sample, &dem)?;
     let resolved = SweepResolved {
         speeds: speeds.clone(),
         samples,
-        base: Resolved::new(a.seed, &desc, &spec, &sp, &ip),
+        base: Resolved::new(p.seed, &desc, &spec, &sp, &ip),
     };
-    super::check_resume(&a.out, "sweep", &resolved)?;
-    sweep::check_shard_params(&a.out, &resolved)
-        .map_err(|e| anyhow::anyhow!("invalid --out {e}"))?;
+    super::check_resume(out, "sweep", &resolved)?;
+    sweep::check_shard_params(out, &resolved).map_err(|e| anyhow::anyhow!("invalid --out {e}"))?;
 
     let tasks: Vec<SeqTask> = speeds
         .iter()
         .flat_map(|&v0| (0..samples as u32).map(move |s| SeqTask { v0, s }))
         .collect();
-    if !a.out.join("params.toml").exists() {
+    if !out.join("params.toml").exists() {
         // No record of the parameters: the task files' own seeds say which seed made them
         // (issue 24 defect 8).
-        sweep::check_task_seeds(&a.out, &tasks, a.seed, "--seed")?;
+        sweep::check_task_seeds(out, &tasks, p.seed, "--seed")?;
     }
-    let (n_missing, report) = sweep::missing_report(&a.out, &tasks, "sequences");
+    let (n_missing, report) = sweep::missing_report(out, &tasks, "sequences");
     if merge && n_missing > 0 {
         anyhow::bail!(
             "cannot merge {}: {report}; run the missing shards (or rerun without --shard to run \
              the missing sequences here), then merge again",
-            a.out.display()
+            out.display()
         );
     }
-    if shard.count == 1 && n_missing > 0 && !sweep::shard_records(&a.out)?.is_empty() {
+    if shard.count == 1 && n_missing > 0 && !sweep::shard_records(out)?.is_empty() {
         eprintln!("note: {report}; running them here");
     }
-    write_toml(&a.out.join("params.toml"), &resolved)?;
+    write_toml(&out.join("params.toml"), &resolved)?;
     let owned = (0..tasks.len()).filter(|&i| shard.owns(i)).count();
     let record = |state: &str| sweep::ShardRecord::new(shard, state, "sequences", owned, &resolved);
-    record("running")?.write(&a.out)?;
+    record("running")?.write(out)?;
     let todo = (0..tasks.len())
-        .filter(|&i| shard.owns(i) && !sweep::task_path(&a.out, &tasks[i].key()).exists())
+        .filter(|&i| shard.owns(i) && !sweep::task_path(out, &tasks[i].key()).exists())
         .count();
     let progress = Progress::new(impact_bar((todo * sp.impacts) as u64, "sequences"));
     let c0 = cpu_seconds();
     let info = sweep::run(
-        &a.out,
+        out,
         &tasks,
-        a.seed,
+        p.seed,
         shard,
         |_, t, seed| {
             let ip = ImpactParams {
                 v0: t.v0,
                 ..ip.clone()
             };
-            let ck = checkpoint_path(&a.out, &t.key());
+            let ck = checkpoint_path(out, &t.key());
             let state = read_checkpoint(&ck);
             let mut last_save = std::time::Instant::now();
             let r = run_sequence_from(
@@ -329,15 +313,15 @@ pub fn run(a: &SweepArgs) -> Result<()> {
         },
         |_| {},
     );
-    record(if info.is_ok() { "finished" } else { "failed" })?.write(&a.out)?;
+    record(if info.is_ok() { "finished" } else { "failed" })?.write(out)?;
     let info = info.context(
         "the sweep stopped; finished sequences are kept in DIR/tasks and a rerun resumes",
     )?;
     progress.bar.finish_and_clear();
-    let all: Vec<Option<SequenceResult>> = sweep::collect(&a.out, &tasks)?;
+    let all: Vec<Option<SequenceResult>> = sweep::collect(out, &tasks)?;
     // A finished sequence's checkpoint is spent.
     for (t, r) in tasks.iter().zip(&all) {
-        let ck = checkpoint_path(&a.out, &t.key());
+        let ck = checkpoint_path(out, &t.key());
         if r.is_some() && ck.exists() {
             std::fs::remove_file(&ck).with_context(|| format!("cannot remove {}", ck.display()))?;
         }
@@ -353,7 +337,7 @@ pub fn run(a: &SweepArgs) -> Result<()> {
             info.ran,
             info.resumed,
             tasks.len(),
-            a.out.display()
+            out.display()
         );
         return Ok(());
     }
@@ -378,7 +362,7 @@ pub fn run(a: &SweepArgs) -> Result<()> {
         threads: rayon::current_num_threads(),
         sample: desc,
     };
-    write_merged(&a.out, &results, &timing, &summary)
+    write_merged(out, &results, &timing, &summary)
 }
 
 /// The progress of a sweep: the bar, and without a terminal (a batch job's log) a heartbeat

@@ -107,16 +107,17 @@ fn analyze_n2000(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
     keep_pngs(
         fig,
         |tmp| {
-            super::analyze::run(&super::analyze::AnalyzeArgs {
-                sweep: root.join(SWEEP_N2000),
-                phases: Some(root.join(PHASES_N2000).join("phases_summary.json")),
-                bootstrap: 200,
-                seed: 1,
-                partial: false,
-                threads: 0,
-                out: Some(tmp.to_path_buf()),
-                quiet: true,
-            })
+            super::analyze::run_params(
+                &super::analyze::AnalyzeRun {
+                    out: Some(tmp.to_path_buf()),
+                    quiet: true,
+                    ..super::analyze::AnalyzeRun::of(
+                        root.join(SWEEP_N2000),
+                        Some(root.join(PHASES_N2000).join("phases_summary.json")),
+                    )
+                },
+                &attrition::analysis::scaling::AnalyzeParams::default(),
+            )
         },
         &[
             ("scaling_mass.png", "dem_scaling_mass_n2000.png"),

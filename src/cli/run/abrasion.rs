@@ -11,10 +11,10 @@
 //! 400 impacts on the default model).
 
 use super::super::dem_impact::SampleSource;
-use super::super::dem_phases::{self, PhasesArgs, Summary};
+use super::super::dem_phases::{self, Summary};
 use anyhow::{Context, Result};
 use attrition::analysis::phase_diagram::Estimate;
-use attrition::dem::impact::ImpactParams;
+use attrition::dem::impact::phase_sweep::{PhasesParams, PhasesStudy};
 use std::path::Path;
 
 /// `v_c / v_f` of the default model: `analyze` of validation/dem/sequences/n2000_offset_healed
@@ -131,21 +131,18 @@ pub fn body_phases(source: &SampleSource, threads: usize, out: &Path) -> Result<
                  quick one into {} …",
                 dir.display()
             );
-            dem_phases::run(&PhasesArgs {
-                source: source.clone(),
-                v0_min: 2.0,
-                v0_max: 400.0,
-                velocities: 10,
-                orientations: 4,
-                va_tolerance: 0.05,
-                seed: 1,
-                max_steps: ImpactParams::default().max_steps,
-                threads,
-                shard: "0/1".into(),
-                replot: false,
-                out: dir.clone(),
-            })
-            .context("the quick phase diagram of `attrition run` failed")?;
+            let study = PhasesStudy {
+                grid: PhasesParams {
+                    v0_min: 2.0,
+                    v0_max: 400.0,
+                    velocities: 10,
+                    samples: 4,
+                    va_tolerance: 0.05,
+                },
+                ..PhasesStudy::default()
+            };
+            dem_phases::run_study(source, &study, threads, "0/1", &dir)
+                .context("the quick phase diagram of `attrition run` failed")?;
             let s = dem_phases::read_summary(&dir)?;
             BodyPhases::from_summary(
                 &s,

@@ -24,11 +24,12 @@
 mod abrasion;
 mod summary;
 
-use super::analyze::AnalyzeArgs;
+use super::analyze::AnalyzeRun;
 use super::dem_impact::{DemParamsSource, SampleSource};
-use super::dem_sweep::SweepArgs;
 use anyhow::{bail, Context, Result};
+use attrition::analysis::scaling::AnalyzeParams;
 use attrition::compare::CompareParams;
+use attrition::dem::sequence::sweep::{SweepParams, SweepSpeeds};
 use attrition::io::{write_atomic, OutLock};
 use clap::Args;
 use std::path::PathBuf;
@@ -125,33 +126,31 @@ pub fn run(a: &RunArgs) -> Result<()> {
             params: None,
         },
     };
-    let sweep = SweepArgs {
-        source,
+    let mut sweep = SweepParams {
         // Without --v0 (and without --full) the speeds are chosen below, from the body's
-        // phases; the range fields are then unused.
-        v0: if a.full { None } else { a.v0.clone() },
-        v0_min: 17.37,
-        v0_max: 104.2,
-        velocities: 8,
-        sequences: if a.full { 8 } else { samples },
-        impacts: if a.full { 400 } else { impacts },
-        seed: 1,
-        max_steps: attrition::dem::impact::ImpactParams::default().max_steps,
-        threads: a.threads,
-        shard: "0/1".into(),
-        out: dem.clone(),
+        // phases; the range is then unused.
+        speeds: match &a.v0 {
+            Some(list) if !a.full => SweepSpeeds::parse_list(list)?,
+            _ => SweepSpeeds::LogRange {
+                min: 17.37,
+                max: 104.2,
+                count: 8,
+            },
+        },
+        sequences: if a.full { 8 } else { samples as usize },
+        impacts: if a.full { 400 } else { impacts as usize },
+        ..SweepParams::default()
     };
     // --particles and --v0 by the sweep's own checks.
-    sweep.source.check_particles()?;
-    if sweep.v0.is_some() || a.full {
-        super::dem_sweep::speeds(&sweep)?;
+    source.check_particles()?;
+    if a.v0.is_some() || a.full {
+        sweep.speed_list()?;
     }
     // Before anything uses rayon (packing the body does): the pool is built once.
     super::configure_threads(a.threads)?;
     let _lock = OutLock::acquire(&a.out)?;
     let t0 = std::time::Instant::now();
-    let mut sweep = sweep;
-    let phases = abrasion::body_phases(&sweep.source, a.threads, &a.out)?;
+    let phases = abrasion::body_phases(&source, a.threads, &a.out)?;
     let chosen = !a.full && a.v0.is_none();
     if chosen {
         let v = abrasion::abrasion_speeds(phases.v_a.value, phases.v_c, 2);
@@ -165,14 +164,9 @@ pub fn run(a: &RunArgs) -> Result<()> {
                 phases.source
             );
         }
-        sweep.v0 = Some(
-            v.iter()
-                .map(|x| format!("{x}"))
-                .collect::<Vec<_>>()
-                .join(","),
-        );
+        sweep.speeds = SweepSpeeds::List(v);
     }
-    let speeds = super::dem_sweep::speeds(&sweep)?;
+    let speeds = sweep.speed_list()?;
     eprintln!(
         "v_a = {:.2} m/s, v_c = {:.2} m/s ({}); DEM speeds {}",
         phases.v_a.value,
@@ -187,17 +181,15 @@ pub fn run(a: &RunArgs) -> Result<()> {
     super::csf::run_default(&a.out.join("csf"))?;
     super::gcf::run_default(&a.out.join("gcf"))?;
     eprintln!("DEM sequences into {} …", dem.display());
-    super::dem_sweep::run(&sweep).context("the DEM sweep of `attrition run` failed")?;
-    super::analyze::run(&AnalyzeArgs {
-        sweep: dem.clone(),
-        phases: None,
-        bootstrap: 200,
-        seed: 1,
-        partial: false,
-        threads: a.threads,
-        out: None,
-        quiet: false,
-    })?;
+    super::dem_sweep::run_params(&source, &sweep, a.threads, "0/1", &dem)
+        .context("the DEM sweep of `attrition run` failed")?;
+    super::analyze::run_params(
+        &AnalyzeRun {
+            threads: a.threads,
+            ..AnalyzeRun::of(dem.clone(), None)
+        },
+        &AnalyzeParams::default(),
+    )?;
     let cmp = a.out.join("compare");
     super::compare::run_params(
         &CompareParams {

@@ -91,6 +91,43 @@ impl PhasesParams {
     }
 }
 
+/// What `attrition dem phases` computes (and `attrition run` composes for its quick phase
+/// diagram): the grid and its bisection, the master seed of the orientations, the step cap of
+/// an impact. How it runs (threads, shard, output directory) is the caller's. The flags take
+/// their defaults from [`PhasesStudy::default`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PhasesStudy {
+    /// The grid and the `v_a` bisection. Default [`PhasesParams::default`].
+    pub grid: PhasesParams,
+    /// Master seed: orientation `s` is drawn from [`orientation_seed`]`(seed, s)`. Default 1.
+    pub seed: u64,
+    /// Safety cap on the steps of one impact ([`ImpactParams::max_steps`]). Default 500,000.
+    pub max_steps: u64,
+}
+
+impl Default for PhasesStudy {
+    fn default() -> Self {
+        Self {
+            grid: PhasesParams::default(),
+            seed: 1,
+            max_steps: ImpactParams::default().max_steps,
+        }
+    }
+}
+
+impl PhasesStudy {
+    /// The impact parameters of the study: the defaults with its step cap, validated (the
+    /// error names the field).
+    pub fn impact(&self) -> Result<ImpactParams, InputError> {
+        let ip = ImpactParams {
+            max_steps: self.max_steps,
+            ..ImpactParams::default()
+        };
+        ip.validate()?;
+        Ok(ip)
+    }
+}
+
 /// The orientation seed of sample `s` of a sweep with master seed `master`.
 pub fn orientation_seed(master: u64, s: usize) -> u64 {
     crate::sweep::task_seed(master, s as u64)

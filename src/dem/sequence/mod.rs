@@ -23,6 +23,7 @@
 //! ([`Specimen::impact_step`]) and records it ([`ImpactCost::dt`]).
 
 pub mod residue;
+pub mod sweep;
 
 use crate::dem::impact::fragments::fragments_of;
 use crate::dem::impact::specimen::Specimen;
