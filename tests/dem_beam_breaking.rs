@@ -8,31 +8,18 @@ mod dem_common;
 
 use attrition::dem::dynamics::world::DemWorld;
 use attrition::dem::params::DemParams;
-use attrition::math::{Quat, Vec3};
-use dem_common::spheres;
+use attrition::math::Vec3;
+use dem_common::{held_pair_breaks, spheres, PAIR_R as R};
 
-const R: f64 = 2.5e-4;
-
-/// Two particles bonded at rest length `2R`, then `j` moved to strain `eps` and turned by
-/// `theta` about z (so `Θ_j = theta`, `Θ_i = 0`); returns whether the beam broke in one step.
-fn breaks(eps: f64, theta: f64) -> bool {
-    breaks_with(eps, theta, DemParams::default())
+/// [`dem_common::held_pair_breaks`] under `params`.
+fn breaks_with(eps: f64, theta: f64, params: DemParams) -> bool {
+    held_pair_breaks(eps, theta, params)
 }
 
-fn breaks_with(eps: f64, theta: f64, mut params: DemParams) -> bool {
-    let mut s = spheres(&[[0.0, 0.0, 1e-3], [2.0 * R, 0.0, 1e-3]], &[R, R]);
-    s.beams = vec![[0, 1]];
-    params.time.dt = Some(1e-9);
-    let mut w = DemWorld::from_sample(&s, &params).unwrap();
-    w.particles.driven = vec![true, true];
-    w.particles.position[1] = Vec3::new(2.0 * R * (1.0 + eps), 0.0, 1e-3);
-    w.particles.orientation[1] = Quat::from_scaled_axis(Vec3::z() * theta);
-    w.refresh();
-    let info = w.step();
-    assert_eq!(w.particles.position[1].x, 2.0 * R * (1.0 + eps));
-    let broke = info.newly_broken.len() == 1;
-    assert_eq!(broke, w.bonds.broken[0]);
-    broke
+/// Whether the beam of the held pair breaks at strain `eps` and end rotation `theta`, with
+/// the default parameters.
+fn breaks(eps: f64, theta: f64) -> bool {
+    held_pair_breaks(eps, theta, DemParams::default())
 }
 
 #[test]

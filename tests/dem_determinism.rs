@@ -6,31 +6,16 @@
 
 mod dem_common;
 
-use attrition::dem::dynamics::world::DemWorld;
 use attrition::dem::params::DemParams;
-use attrition::math::Vec3;
-use dem_common::{block, kick, with_threads};
+use dem_common::{falling_block, state_bits, with_threads};
 
 fn run() -> (Vec<u64>, Vec<bool>, usize) {
-    let mut s = block(14, 12, 12, 4);
-    for p in s.positions.iter_mut() {
-        p[2] += 5e-6;
-    }
-    let mut w = DemWorld::from_sample(&s, &DemParams::default()).unwrap();
-    for v in w.particles.velocity.iter_mut() {
-        *v = Vec3::new(0.0, 0.0, -160.0);
-    }
-    kick(&mut w, 0.5, 0.0, 9);
-    w.run(300);
-    let mut bits = Vec::new();
-    for i in 0..w.particles.len() {
-        let p = &w.particles;
-        for v in [p.position[i], p.velocity[i], p.omega[i]] {
-            bits.extend(v.iter().map(|x| x.to_bits()));
-        }
-        bits.extend(p.orientation[i].coords.iter().map(|x| x.to_bits()));
-    }
-    (bits, w.bonds.broken.clone(), w.bonds.broken_count())
+    let w = falling_block(&DemParams::default());
+    (
+        state_bits(&w),
+        w.bonds.broken.clone(),
+        w.bonds.broken_count(),
+    )
 }
 
 #[test]

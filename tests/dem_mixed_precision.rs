@@ -16,8 +16,11 @@ use attrition::dem::dynamics::world::DemWorld;
 use attrition::dem::impact::{impact, ImpactParams, ImpactResult};
 use attrition::dem::params::{DemParams, Precision};
 use attrition::dem::solid::sample::Sample;
-use attrition::math::{Quat, Vec3};
-use dem_common::{block, kick, spheres, unbreakable, undamped, with_threads};
+use attrition::math::Vec3;
+use dem_common::{
+    block, falling_block, held_pair_breaks, kick, spheres, state_bits, unbreakable, undamped,
+    with_threads, PAIR_R as R,
+};
 use std::sync::OnceLock;
 
 fn mixed(mut p: DemParams) -> DemParams {
@@ -82,22 +85,9 @@ fn impact_energy_balance_as_in_f64() {
     }
 }
 
-const R: f64 = 2.5e-4;
-
-/// Two held particles bonded at rest length `2R`, `j` moved to strain `eps` and turned by
-/// `theta` about z; whether the beam broke in one step.
+/// [`dem_common::held_pair_breaks`]: the held pair of tests/dem_beam_breaking.rs.
 fn breaks(eps: f64, theta: f64, params: DemParams) -> bool {
-    let mut s = spheres(&[[0.0, 0.0, 1e-3], [2.0 * R, 0.0, 1e-3]], &[R, R]);
-    s.beams = vec![[0, 1]];
-    let mut params = params;
-    params.time.dt = Some(1e-9);
-    let mut w = DemWorld::from_sample(&s, &params).unwrap();
-    w.particles.driven = vec![true, true];
-    w.particles.position[1] = Vec3::new(2.0 * R * (1.0 + eps), 0.0, 1e-3);
-    w.particles.orientation[1] = Quat::from_scaled_axis(Vec3::z() * theta);
-    w.refresh();
-    let info = w.step();
-    info.newly_broken.len() == 1
+    held_pair_breaks(eps, theta, params)
 }
 
 #[test]
@@ -176,25 +166,10 @@ fn a_sphere_s_wall_rebound_is_bit_identical() {
 
 #[test]
 fn mixed_is_byte_identical_on_one_and_two_threads() {
+    // The scene of tests/dem_determinism.rs in mixed precision.
     let run = || {
-        let mut s = block(14, 12, 12, 4);
-        for p in s.positions.iter_mut() {
-            p[2] += 5e-6;
-        }
-        let mut w = DemWorld::from_sample(&s, &mixed(DemParams::default())).unwrap();
-        for v in w.particles.velocity.iter_mut() {
-            *v = Vec3::new(0.0, 0.0, -160.0);
-        }
-        kick(&mut w, 0.5, 0.0, 9);
-        w.run(300);
-        let mut bits = Vec::new();
-        for i in 0..w.particles.len() {
-            let p = &w.particles;
-            for v in [p.position[i], p.velocity[i], p.omega[i]] {
-                bits.extend(v.iter().map(|x| x.to_bits()));
-            }
-        }
-        (bits, w.bonds.broken.clone())
+        let w = falling_block(&mixed(DemParams::default()));
+        (state_bits(&w), w.bonds.broken.clone())
     };
     let a = with_threads(1, run);
     let b = with_threads(2, run);

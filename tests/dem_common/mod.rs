@@ -7,7 +7,7 @@ use attrition::dem::params::DemParams;
 use attrition::dem::solid::lattice::{lattice_sample, LatticeParams};
 use attrition::dem::solid::pack::{pack_sample, PackParams};
 use attrition::dem::solid::sample::Sample;
-use attrition::math::Vec3;
+use attrition::math::{Quat, Vec3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -95,4 +95,57 @@ pub fn spheres(positions: &[[f64; 3]], radii: &[f64]) -> Sample {
         outer: vec![false; positions.len()],
         broken: Vec::new(),
     }
+}
+
+/// Radius of the two spheres of [`held_pair_breaks`] \[m\].
+pub const PAIR_R: f64 = 2.5e-4;
+
+/// Two held (driven, at rest) spheres of radius [`PAIR_R`] bonded at rest length `2R`, sphere
+/// 1 moved to strain `eps` and turned by `theta` about z (so `Θ_j = theta`, `Θ_i = 0`), one
+/// step of `1e-9` s under `params`: whether the beam broke (checked against the world's own
+/// record, and the held sphere checked unmoved, so the configuration is exact).
+pub fn held_pair_breaks(eps: f64, theta: f64, mut params: DemParams) -> bool {
+    let r = PAIR_R;
+    let mut s = spheres(&[[0.0, 0.0, 1e-3], [2.0 * r, 0.0, 1e-3]], &[r, r]);
+    s.beams = vec![[0, 1]];
+    params.time.dt = Some(1e-9);
+    let mut w = DemWorld::from_sample(&s, &params).unwrap();
+    w.particles.driven = vec![true, true];
+    w.particles.position[1] = Vec3::new(2.0 * r * (1.0 + eps), 0.0, 1e-3);
+    w.particles.orientation[1] = Quat::from_scaled_axis(Vec3::z() * theta);
+    w.refresh();
+    let info = w.step();
+    assert_eq!(w.particles.position[1].x, 2.0 * r * (1.0 + eps));
+    let broke = info.newly_broken.len() == 1;
+    assert_eq!(broke, w.bonds.broken[0]);
+    broke
+}
+
+/// The determinism scene: the 14 × 12 × 12 block of seed 4, 5 µm above the wall, falling at
+/// 160 m/s with a random kick (0.5 m/s, seed 9), after 300 steps under `params`.
+pub fn falling_block(params: &DemParams) -> DemWorld {
+    let mut s = block(14, 12, 12, 4);
+    for p in s.positions.iter_mut() {
+        p[2] += 5e-6;
+    }
+    let mut w = DemWorld::from_sample(&s, params).unwrap();
+    for v in w.particles.velocity.iter_mut() {
+        *v = Vec3::new(0.0, 0.0, -160.0);
+    }
+    kick(&mut w, 0.5, 0.0, 9);
+    w.run(300);
+    w
+}
+
+/// The bits of every particle's position, velocity, spin and orientation.
+pub fn state_bits(w: &DemWorld) -> Vec<u64> {
+    let p = &w.particles;
+    let mut bits = Vec::new();
+    for i in 0..p.len() {
+        for v in [p.position[i], p.velocity[i], p.omega[i]] {
+            bits.extend(v.iter().map(|x| x.to_bits()));
+        }
+        bits.extend(p.orientation[i].coords.iter().map(|x| x.to_bits()));
+    }
+    bits
 }
