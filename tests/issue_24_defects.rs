@@ -7,7 +7,7 @@
 //!   size, other DEM parameters) would put a foreign `v_f` beside the sweep's `v_c`;
 //! * weak: negative numbers reach the flag's own check (not clap's "unexpected argument"), a
 //!   damaged task file says to delete it, `figures --only ""` names no figure (not "all"),
-//!   `figures --out FILE` says it is a file.
+//!   `figures --out FILE` says it is a file, `--v0 60,30` is the sweep of `--v0 30,60`.
 
 mod util;
 
@@ -256,4 +256,49 @@ fn weak_figures_refuses_an_empty_only_and_a_file_as_out() {
         None,
     );
     assert_eq!(std::fs::read(d.join("file.png")).unwrap(), b"x");
+}
+
+#[test]
+fn weak_the_order_of_a_speed_list_does_not_change_the_sweep() {
+    // A task's seed derives from its index: the list runs in ascending order, so `--v0
+    // 250,120` is the sweep of `--v0 120,250`, byte for byte.
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    let sweep = |list: &str, out: &str| {
+        ok(run_in(
+            d,
+            &[
+                "dem",
+                "sweep",
+                "--particles",
+                "20",
+                "--v0",
+                list,
+                "--sequences",
+                "2",
+                "--impacts",
+                "2",
+                "--out",
+                out,
+            ],
+        ));
+        std::fs::read(d.join(out).join("sequences.csv")).unwrap()
+    };
+    let a = sweep("250,120", "a");
+    assert_eq!(a, sweep("120,250", "b"));
+    // Not vacuous: the impacts break the body, so the orientations (the seeds) matter.
+    let text = String::from_utf8(a).unwrap();
+    let col = text
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == "m_r")
+        .unwrap();
+    assert!(
+        text.lines()
+            .skip(1)
+            .any(|l| l.split(',').nth(col).unwrap().parse::<f64>().unwrap() < 0.99),
+        "no impact broke the body: {text}"
+    );
 }

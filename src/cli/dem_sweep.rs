@@ -50,7 +50,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 pub struct SweepArgs {
     #[command(flatten)]
     pub source: SampleSource,
-    /// Impact speeds as a list A,B,… [m/s], each > 0; instead of --v0-min/--v0-max/--velocities.
+    /// Impact speeds as a list A,B,… [m/s], each > 0, run in ascending order whatever the order
+    /// given (a sequence's seed derives from its task index); instead of
+    /// --v0-min/--v0-max/--velocities.
     #[arg(long, value_name = "A,B,…", conflicts_with_all = ["v0_min", "v0_max", "velocities"])]
     pub v0: Option<String>,
     /// Smallest speed of a log-spaced range [m/s], > 0.

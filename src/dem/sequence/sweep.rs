@@ -13,7 +13,9 @@ use crate::sweep::{check_distinct_speeds, log_speeds};
 /// The speeds of a sweep: a list, or a log-spaced range.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SweepSpeeds {
-    /// These speeds \[m/s\], in this order (each once).
+    /// These speeds \[m/s\] (each once), run in ascending order whatever the order given:
+    /// a task's seed derives from its index, so `--v0 60,30` and `--v0 30,60` are the same
+    /// sweep.
     List(Vec<f64>),
     /// `count` log-spaced speeds from `min` to `max` \[m/s\] (both ends included; one speed
     /// when `count = 1` and `min = max`).
@@ -127,7 +129,7 @@ impl SweepParams {
                     ));
                 }
                 check_distinct_speeds("--v0", v)?;
-                Ok(v.clone())
+                Ok(sorted)
             }
             &SweepSpeeds::LogRange { min, max, count } => {
                 check_v0("--v0-min", min)?;
@@ -207,6 +209,19 @@ mod tests {
         for w in v.windows(2) {
             assert!((w[1] / w[0] - r).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn a_list_runs_in_ascending_order() {
+        let p = |v: Vec<f64>| SweepParams {
+            speeds: SweepSpeeds::List(v),
+            ..SweepParams::default()
+        };
+        assert_eq!(p(vec![60.0, 30.0]).validate().unwrap(), vec![30.0, 60.0]);
+        assert_eq!(
+            p(vec![60.0, 30.0]).validate(),
+            p(vec![30.0, 60.0]).validate()
+        );
     }
 
     #[test]
