@@ -45,9 +45,10 @@ pub struct SequenceArgs {
     #[command(flatten)]
     pub source: SampleSource,
     /// Impact speed of every impact [m/s], > 0. The paper's abrasion phase is 0.12–0.22 v_f;
-    /// with the default solid at 2,000 particles (v_f ≈ 175 m/s), 17–29 m/s leave 60–20 % of
-    /// the body after 400 impacts, and from about 60 m/s the body is debris within 100
-    /// (validation/dem/sequences/RESULTS.md).
+    /// with the default model at 2,000 particles (v_f ≈ 174 m/s), 17–29 m/s leave 99.6–95.8 %
+    /// of the body after 400 impacts (the residue levels off), 37–62 m/s leave 85–11 %, and
+    /// from about 80 m/s the body is debris (validation/dem/sequences/RESULTS.md §2,
+    /// n2000_offset_healed).
     #[arg(long, allow_hyphen_values = true)]
     pub v0: f64,
     /// Seed of the orientations (impact k is drawn from a seed derived from it and k).
