@@ -440,7 +440,8 @@ pub fn run_study(
         mean_steps: rows.iter().map(|r| r.steps as f64).sum::<f64>() / rows.len() as f64,
         wall_seconds,
         cpu_seconds: cpu,
-        impact_seconds_total: costs.iter().flatten().sum(),
+        // `+ 0.0`: an empty f64 sum is −0.0, which would print as "-0.0 s".
+        impact_seconds_total: costs.iter().flatten().sum::<f64>() + 0.0,
         tasks_untimed: costs.iter().filter(|c| c.is_none()).count(),
         impacts_run: ran_now,
         impacts_per_hour: (ran_now > 0 && wall_seconds > 0.0)
