@@ -31,9 +31,11 @@ pub struct OnsetArgs {
     /// The name of the model variant (recorded; e.g. the parameter file's stem).
     #[arg(long, default_value = "default")]
     pub variant: String,
-    /// The reading of v_a taken as the paper's (validation/dem/onset/RESULTS.md argues the
-    /// choice): first_beam, first_particle, loss_0.1pct, loss_0.3pct, loss_1pct.
-    #[arg(long, default_value = "first_beam")]
+    /// The reading of v_a taken as the paper's: first_beam, first_particle, loss_0.1pct,
+    /// loss_0.3pct, loss_1pct. The default, a mean loss of 0.3 % per impact, is the visible
+    /// loss on the paper's linear m_1st axis, where one lost particle (8e-5 of a
+    /// 12,000-particle body) does not show (validation/dem/onset/RESULTS.md §3, §7).
+    #[arg(long, default_value = "loss_0.3pct")]
     pub paper_reading: String,
     /// A sequence sweep directory (`dem sweep`) of the same variant: its mean m_r after 50,
     /// 100, 150, 200 impacts per speed is added to the summary.

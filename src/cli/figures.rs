@@ -287,15 +287,29 @@ const JOBS: &[Job] = &[
     },
     Job {
         figures: &["dem_phases_n12000.png", "dem_fragments_n12000.png"],
+        data: "validation/dem/onset/offset/phases/n12000",
+        study: "SIZES=\"300 1000 2000 12000\" validation/dem/onset/run.sh offset",
+        draw: |r, f| {
+            phases(
+                r,
+                f,
+                "validation/dem/onset/offset/phases/n12000",
+                "dem_phases_n12000.png",
+                Some("dem_fragments_n12000.png"),
+            )
+        },
+    },
+    Job {
+        figures: &["dem_phases_n12000_breaks.png", "dem_fragments_n12000_breaks.png"],
         data: "validation/dem/phases/defaults/n12000/run",
-        study: "validation/dem/phases/run_defaults.sh n12000",
+        study: "validation/dem/phases/run_defaults.sh n12000 (the model before issue 22)",
         draw: |r, f| {
             phases(
                 r,
                 f,
                 "validation/dem/phases/defaults/n12000/run",
-                "dem_phases_n12000.png",
-                Some("dem_fragments_n12000.png"),
+                "dem_phases_n12000_breaks.png",
+                Some("dem_fragments_n12000_breaks.png"),
             )
         },
     },

@@ -14,7 +14,9 @@
 # Resumable: every phase and sweep run resumes from its task files; rerun the same command.
 # Environment: BIN (default target/release/attrition), THREADS (2), SIZES, SKIP_SEQ=1,
 # PHASES_FLAGS (extra `dem phases` flags, e.g. "--max-steps 2000000": a study stopped by the
-# step cap resumes with a larger one).
+# step cap resumes with a larger one), PAPER_READING (the reading of v_a taken as the paper's,
+# default loss_0.3pct: RESULTS.md §3, §7). The sequence screen, when it has run, enters the
+# onset summary.
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
 v=${1:?usage: run.sh VARIANT}
@@ -43,6 +45,9 @@ if [ -z "${SKIP_SEQ:-}" ]; then
     --out "$out/sequences" > "$out/sequences.log" 2>&1
 fi
 runs=$(for n in $sizes; do printf '%s,' "$out/phases/n$n"; done)
+seq_flags=()
+[ -f "$out/sequences/sequences.csv" ] && seq_flags=(--sequences "$out/sequences")
 if "$bin" dem onset --help > /dev/null 2>&1; then
-  "$bin" dem onset --runs "${runs%,}" --variant "$v" --out "$out"
+  "$bin" dem onset --runs "${runs%,}" --variant "$v" --paper-reading "${PAPER_READING:-loss_0.3pct}" \
+    "${seq_flags[@]}" --out "$out"
 fi
