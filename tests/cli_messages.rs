@@ -476,3 +476,27 @@ fn absurd_sizes_are_refused_up_front() {
         );
     }
 }
+
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    // `attrition figures --list | head -0`: the reader is gone before the first line. The
+    // program must end as a Unix tool does (SIGPIPE), not panic in `println!` with a
+    // backtrace on stderr.
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(util::bin())
+        .args(["figures", "--list"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        // SIGPIPE (13) ended it.
+        assert_eq!(o.status.signal(), Some(13), "{:?}: {err}", o.status);
+    }
+}
