@@ -302,3 +302,20 @@ fn weak_the_order_of_a_speed_list_does_not_change_the_sweep() {
         "no impact broke the body: {text}"
     );
 }
+
+#[test]
+fn weak_a_sequence_length_that_would_never_finish_is_refused_up_front() {
+    // `--impacts 9223372036854775807` used to start a sweep that could not end, its progress
+    // total overflowing; the length is bounded (the paper's is 400).
+    let t = tempfile::tempdir().unwrap();
+    for cmd in [
+        &["dem", "sweep", "--v0", "30"][..],
+        &["dem", "sequence", "--v0", "30"],
+    ] {
+        for n in ["9223372036854775807", "1000001"] {
+            let mut args = cmd.to_vec();
+            args.extend(["--particles", "20", "--impacts", n, "--out", "o"]);
+            assert_refused(t.path(), &args, &["--impacts", n, "1 to 1,000,000"], None);
+        }
+    }
+}

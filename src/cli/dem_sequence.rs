@@ -54,8 +54,8 @@ pub struct SequenceArgs {
     /// Seed of the orientations (impact k is drawn from a seed derived from it and k).
     #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub seed: u64,
-    /// Largest number of impacts N_max, >= 1; the sequence ends earlier when the residue is a
-    /// single particle (destroyed).
+    /// Largest number of impacts N_max, 1 to 1,000,000; the sequence ends earlier when the
+    /// residue is a single particle (destroyed).
     #[arg(long, default_value_t = SequenceParams::default().impacts as i64, allow_hyphen_values = true)]
     pub impacts: i64,
     /// Safety cap on the steps of one impact (reaching it is an error).

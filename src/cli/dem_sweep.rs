@@ -73,7 +73,7 @@ pub struct SweepArgs {
         allow_hyphen_values = true
     )]
     pub sequences: i64,
-    /// Largest number of impacts per sequence N_max, >= 1.
+    /// Largest number of impacts per sequence N_max, 1 to 1,000,000.
     #[arg(long, default_value_t = SweepParams::default().impacts as i64, allow_hyphen_values = true)]
     pub impacts: i64,
     /// Master seed: sequence s at speed k is drawn from a seed derived from it and the task index.
@@ -201,7 +201,7 @@ impl SweepArgs {
             InputError::new(
                 "--impacts",
                 self.impacts,
-                "must be >= 1 impact per sequence (N_max; the paper's is 400)",
+                attrition::dem::sequence::IMPACTS_ALLOWED,
             )
         })?;
         Ok(SweepParams {
@@ -278,7 +278,10 @@ pub fn run_params(
     let todo = (0..tasks.len())
         .filter(|&i| shard.owns(i) && !sweep::task_path(out, &tasks[i].key()).exists())
         .count();
-    let progress = Progress::new(impact_bar((todo * sp.impacts) as u64, "sequences"));
+    let progress = Progress::new(impact_bar(
+        (todo as u64).saturating_mul(sp.impacts as u64),
+        "sequences",
+    ));
     let c0 = cpu_seconds();
     let info = sweep::run(
         out,

@@ -35,11 +35,21 @@ use crate::error::InputError;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
+/// Largest number of impacts per sequence: 2,500 times the paper's 400 (a sequence that long
+/// on a 12,000-particle body would take weeks of one core; a larger value is a typing error
+/// that would never finish).
+pub const MAX_IMPACTS: usize = 1_000_000;
+
+/// What `--impacts` allows.
+pub const IMPACTS_ALLOWED: &str =
+    "must be 1 to 1,000,000 impacts per sequence (N_max; the paper's is 400)";
+
 /// Settings of a sequence (the impact itself is [`ImpactParams`], its `v0` the speed).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SequenceParams {
-    /// Largest number of impacts `N_max`. Default 400 (the paper's). Range: ≥ 1.
+    /// Largest number of impacts `N_max`. Default 400 (the paper's). Range: 1 to
+    /// [`MAX_IMPACTS`].
     pub impacts: usize,
 }
 
@@ -52,12 +62,8 @@ impl Default for SequenceParams {
 impl SequenceParams {
     /// Checks every field; the error names the flag.
     pub fn validate(&self) -> Result<(), InputError> {
-        if self.impacts == 0 {
-            return Err(InputError::new(
-                "--impacts",
-                0,
-                "must be >= 1 impact per sequence (N_max; the paper's is 400)",
-            ));
+        if !(1..=MAX_IMPACTS).contains(&self.impacts) {
+            return Err(InputError::new("--impacts", self.impacts, IMPACTS_ALLOWED));
         }
         Ok(())
     }
