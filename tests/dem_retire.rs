@@ -98,17 +98,23 @@ fn retirement_keeps_the_fragments_and_closes_the_balance() {
     assert!(retired_any, "no impact retired anything");
 }
 
-#[test]
-fn the_flight_horizon_of_two_free_spheres() {
-    // Two spheres of a 2 x 1 x 1 lattice, their beam broken, high above the wall.
+/// Two spheres of a 2 x 1 x 1 lattice, their beam broken, 1 m above the wall on the x axis,
+/// `gap(r)` apart surface to surface; and their radii.
+fn two_free_spheres(gap: impl Fn(&[f64]) -> f64) -> (DemWorld, Vec<f64>) {
     let two = lattice_sample(&LatticeParams::new(2, 1, 1, 1));
     let mut w = DemWorld::from_sample(&two, &DemParams::default()).unwrap();
     w.bonds.break_bond(BondId(0), 0);
     let r = w.particles.radius.clone();
+    w.particles.position[0] = Vec3::new(0.0, 0.0, 1.0);
+    w.particles.position[1] = Vec3::new(r[0] + r[1] + gap(&r), 0.0, 1.0);
+    (w, r)
+}
+
+#[test]
+fn the_flight_horizon_of_two_free_spheres() {
+    let (mut w, r) = two_free_spheres(|r| 10.0 * r[0]);
     let gap = 10.0 * r[0];
     let speed = 2.0;
-    w.particles.position[0] = Vec3::new(0.0, 0.0, 1.0);
-    w.particles.position[1] = Vec3::new(r[0] + r[1] + gap, 0.0, 1.0);
     w.particles.velocity[0] = Vec3::new(speed, 0.0, -0.5);
     w.particles.velocity[1] = Vec3::new(-speed, 0.0, -0.5);
     w.refresh();
@@ -146,12 +152,7 @@ fn the_flight_horizon_of_two_free_spheres() {
 
 #[test]
 fn a_fast_spinning_sphere_is_carried_along_a_long_flight_exactly() {
-    let two = lattice_sample(&LatticeParams::new(2, 1, 1, 1));
-    let mut w = DemWorld::from_sample(&two, &DemParams::default()).unwrap();
-    w.bonds.break_bond(BondId(0), 0);
-    let r = w.particles.radius.clone();
-    w.particles.position[0] = Vec3::new(0.0, 0.0, 1.0);
-    w.particles.position[1] = Vec3::new(3.0 * (r[0] + r[1]), 0.0, 1.0);
+    let (mut w, r) = two_free_spheres(|r| 2.0 * (r[0] + r[1]));
     w.particles.velocity[0] = Vec3::new(-2.0, 0.0, 0.5);
     w.particles.velocity[1] = Vec3::new(2.0, 0.0, 0.5);
     let spin = Vec3::new(3.0e5, -4.0e5, 1.2e5) * (1.0e6 / 5.14782e5);

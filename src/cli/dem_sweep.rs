@@ -32,7 +32,9 @@ use super::dem_sequence::{impact_bar, plot_sequences, Resolved};
 use anyhow::{Context, Result};
 use attrition::dem::impact::specimen::Specimen;
 use attrition::dem::impact::ImpactParams;
-use attrition::dem::sequence::sweep::{SweepParams, SweepSpeeds};
+use attrition::dem::sequence::sweep::{
+    SweepParams, SweepSpeeds, SEQUENCES_ALLOWED, VELOCITIES_ALLOWED,
+};
 use attrition::dem::sequence::{
     dt_range, run_sequence_from, SequenceEnd, SequenceResult, SequenceRow, SequenceState,
 };
@@ -56,13 +58,13 @@ pub struct SweepArgs {
     #[arg(long, value_name = "A,B,…", conflicts_with_all = ["v0_min", "v0_max", "velocities"])]
     pub v0: Option<String>,
     /// Smallest speed of a log-spaced range [m/s], > 0.
-    #[arg(long, default_value_t = SweepParams::default_range().0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = SweepParams::DEFAULT_RANGE.0, allow_hyphen_values = true)]
     pub v0_min: f64,
     /// Largest speed of the range [m/s], > --v0-min.
-    #[arg(long, default_value_t = SweepParams::default_range().1, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = SweepParams::DEFAULT_RANGE.1, allow_hyphen_values = true)]
     pub v0_max: f64,
     /// Number of log-spaced speeds, >= 2 (or 1 with --v0-min = --v0-max).
-    #[arg(long, default_value_t = SweepParams::default_range().2 as i64, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = SweepParams::DEFAULT_RANGE.2 as i64, allow_hyphen_values = true)]
     pub velocities: i64,
     /// Sequences per speed K (independent orientation streams of the sample), >= 1 (the old
     /// name --samples still works).
@@ -182,21 +184,12 @@ impl SweepArgs {
                 min: self.v0_min,
                 max: self.v0_max,
                 count: usize::try_from(self.velocities).map_err(|_| {
-                    InputError::new(
-                        "--velocities",
-                        self.velocities,
-                        "must be 2 to 10,000 log-spaced speeds (or use --v0 A,B,…)",
-                    )
+                    InputError::new("--velocities", self.velocities, VELOCITIES_ALLOWED)
                 })?,
             },
         };
-        let sequences = usize::try_from(self.sequences).map_err(|_| {
-            InputError::new(
-                "--sequences",
-                self.sequences,
-                "must be 1 to 100,000 sequences per speed",
-            )
-        })?;
+        let sequences = usize::try_from(self.sequences)
+            .map_err(|_| InputError::new("--sequences", self.sequences, SEQUENCES_ALLOWED))?;
         let impacts = usize::try_from(self.impacts).map_err(|_| {
             InputError::new(
                 "--impacts",

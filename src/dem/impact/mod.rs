@@ -166,6 +166,15 @@ impl Default for ImpactParams {
 }
 
 impl ImpactParams {
+    /// The defaults with the step cap `max_steps` (what a study records as its `[impact]`;
+    /// every task sets its own `v0`).
+    pub fn with_step_cap(max_steps: u64) -> Self {
+        Self {
+            max_steps,
+            ..Self::default()
+        }
+    }
+
     /// Checks every field; the error names the field.
     pub fn validate(&self) -> Result<(), InputError> {
         check_v0("v0", self.v0)?;
@@ -483,14 +492,14 @@ fn impact_on_pool(
     let reason = loop {
         if w.step >= ip.max_steps {
             let m = fragment_motions(&w, &frag);
-            let (c, _) = stop_check_flags(&w, &frag, &m, last.0, last.1, None);
+            let (c, done) = stop_check_flags(&w, &frag, &m, last.0, last.1, None);
             return Err(ImpactError::StepCap {
                 v0: ip.v0,
                 steps: w.step,
                 wall_contacts: c.wall_contacts,
                 approaching: c.not_receding,
                 fragments: c.fragments,
-                detail: crate::dem::impact::stop::step_cap_detail(&w, &frag, &m, margin),
+                detail: crate::dem::impact::stop::step_cap_detail(&w, &frag, &m, &done, margin),
             });
         }
         let info = w.step();

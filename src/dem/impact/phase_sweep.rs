@@ -119,10 +119,7 @@ impl PhasesStudy {
     /// The impact parameters of the study: the defaults with its step cap, validated (the
     /// error names the field).
     pub fn impact(&self) -> Result<ImpactParams, InputError> {
-        let ip = ImpactParams {
-            max_steps: self.max_steps,
-            ..ImpactParams::default()
-        };
+        let ip = ImpactParams::with_step_cap(self.max_steps);
         ip.validate()?;
         Ok(ip)
     }

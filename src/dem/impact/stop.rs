@@ -124,11 +124,17 @@ pub fn stop_check_flags(
 }
 
 /// What keeps an impact from ending, for the step-cap error ([`crate::dem::impact::ImpactError::StepCap`]):
-/// up to three fragments not yet receding (particles, centre-of-mass height and velocity,
-/// bounding radius, the lowest sphere's gap to the wall), then the fast-forward's view (how
-/// many clusters, the flight horizon it found; `margin` \[m\] as in the run). Starts with
-/// `"; "`, empty when nothing is pending.
-pub fn step_cap_detail(w: &DemWorld, f: &Fragments, v: &[FragmentMotion], margin: f64) -> String {
+/// up to three fragments not yet done (`done`, from [`stop_check_flags`]: particles,
+/// centre-of-mass height and velocity, bounding radius, the lowest sphere's gap to the wall),
+/// then the fast-forward's view (how many clusters, the flight horizon it found; `margin` \[m\]
+/// as in the run). Starts with `"; "`.
+pub fn step_cap_detail(
+    w: &DemWorld,
+    f: &Fragments,
+    v: &[FragmentMotion],
+    done: &[bool],
+    margin: f64,
+) -> String {
     use crate::dem::impact::flight::{contact_clusters, flight_horizon, MAX_CLUSTERS};
     use std::fmt::Write;
     let p = &w.particles;
@@ -137,9 +143,7 @@ pub fn step_cap_detail(w: &DemWorld, f: &Fragments, v: &[FragmentMotion], margin
         let k = f.label[i] as usize;
         lowest[k] = lowest[k].min(p.position[i].z - p.radius[i]);
     }
-    let pending: Vec<usize> = (0..v.len())
-        .filter(|&k| v[k].particles > 1 && !(v[k].velocity.z > 0.0 && v[k].clear()))
-        .collect();
+    let pending: Vec<usize> = (0..v.len()).filter(|&k| !done[k]).collect();
     let mut s = String::new();
     for &k in pending.iter().take(3) {
         let m = &v[k];

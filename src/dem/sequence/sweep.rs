@@ -73,16 +73,20 @@ pub struct SweepParams {
 
 /// Largest number of sequences per speed.
 pub const MAX_SEQUENCES: usize = 100_000;
+/// What `--sequences` allows.
+pub const SEQUENCES_ALLOWED: &str = "must be 1 to 100,000 sequences per speed";
 /// Largest number of speeds of a log-spaced range.
 pub const MAX_SPEEDS: usize = 10_000;
+/// What `--velocities` allows.
+pub const VELOCITIES_ALLOWED: &str = "must be 2 to 10,000 log-spaced speeds (or use --v0 A,B,…)";
 
 impl Default for SweepParams {
     fn default() -> Self {
         Self {
             speeds: SweepSpeeds::LogRange {
-                min: 20.0,
-                max: 100.0,
-                count: 5,
+                min: Self::DEFAULT_RANGE.0,
+                max: Self::DEFAULT_RANGE.1,
+                count: Self::DEFAULT_RANGE.2,
             },
             sequences: 4,
             impacts: SequenceParams::default().impacts,
@@ -93,13 +97,8 @@ impl Default for SweepParams {
 }
 
 impl SweepParams {
-    /// The default range's ends and count (for the flags' defaults).
-    pub fn default_range() -> (f64, f64, usize) {
-        match Self::default().speeds {
-            SweepSpeeds::LogRange { min, max, count } => (min, max, count),
-            SweepSpeeds::List(_) => unreachable!("the default is a range"),
-        }
-    }
+    /// The default speeds: `(min, max, count)` of a log-spaced range \[m/s\].
+    pub const DEFAULT_RANGE: (f64, f64, usize) = (20.0, 100.0, 5);
 
     /// The speeds \[m/s\], validated: every speed a valid impact speed, a list without
     /// repeats, a range with `max > min` and 2 to [`MAX_SPEEDS`] speeds, and no two speeds
@@ -144,11 +143,7 @@ impl SweepParams {
                     ));
                 }
                 if !(2..=MAX_SPEEDS).contains(&count) {
-                    return Err(InputError::new(
-                        "--velocities",
-                        count,
-                        "must be 2 to 10,000 log-spaced speeds (or use --v0 A,B,…)",
-                    ));
+                    return Err(InputError::new("--velocities", count, VELOCITIES_ALLOWED));
                 }
                 let v = log_speeds(min, max, count);
                 check_distinct_speeds("--v0-min/--v0-max/--velocities", &v)?;
@@ -169,10 +164,7 @@ impl SweepParams {
     /// The impact parameters of the sweep: the defaults with its step cap (the `[impact]`
     /// record of its `params.toml`; `v0` is the default's, every task sets its own).
     pub fn impact(&self) -> ImpactParams {
-        ImpactParams {
-            max_steps: self.max_steps,
-            ..ImpactParams::default()
-        }
+        ImpactParams::with_step_cap(self.max_steps)
     }
 
     /// Checks every field ([`Self::speed_list`], the sequences, [`Self::sequence`], and
@@ -184,7 +176,7 @@ impl SweepParams {
             return Err(InputError::new(
                 "--sequences",
                 self.sequences,
-                "must be 1 to 100,000 sequences per speed",
+                SEQUENCES_ALLOWED,
             ));
         }
         self.sequence()?;

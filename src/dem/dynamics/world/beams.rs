@@ -214,6 +214,15 @@ pub(super) struct BeamChunks {
     pub(super) masked_broken: usize,
 }
 
+/// The scalar law's loads `o` of one beam into its record (rounded to `R`); returns its ratio.
+/// The fallback of both precisions' chunk writers for live lanes without the series.
+#[inline(always)]
+fn scalar_record<R: LoadRecord>(o: BeamLoad, rec: &mut R) -> f64 {
+    let (f, ti, tj) = (o.force_j, o.torque_i, o.torque_j);
+    *rec = R::of([f.x, f.y, f.z, ti.x, ti.y, ti.z, tj.x, tj.y, tj.z]);
+    o.ratio
+}
+
 /// Writes one chunk's results: load records and ratios; live lanes without the series
 /// (`ok` false) by the scalar law. Returns the largest ratio.
 #[inline(always)]
@@ -232,10 +241,7 @@ pub(super) fn finish<R: LoadRecord>(
             *rec = R::of([f[0], f[1], f[2], ti[0], ti[1], ti[2], tj[0], tj[1], tj[2]]);
             out.ratio[k]
         } else {
-            let o = scalar(m.beam[k] as usize);
-            let (f, ti, tj) = (o.force_j, o.torque_i, o.torque_j);
-            *rec = R::of([f.x, f.y, f.z, ti.x, ti.y, ti.z, tj.x, tj.y, tj.z]);
-            o.ratio
+            scalar_record(scalar(m.beam[k] as usize), rec)
         };
         ratio[k] = r;
         r_max = r_max.max(r);
@@ -302,10 +308,7 @@ pub(super) fn finish_mixed(
             ];
             lanes_ratio[k]
         } else {
-            let o = scalar(m.beam[k] as usize);
-            let (f, ti, tj) = (o.force_j, o.torque_i, o.torque_j);
-            *rec = LoadRecord::of([f.x, f.y, f.z, ti.x, ti.y, ti.z, tj.x, tj.y, tj.z]);
-            o.ratio
+            scalar_record(scalar(m.beam[k] as usize), rec)
         };
         ratio[k] = r;
         r_max = r_max.max(r);
