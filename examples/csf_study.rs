@@ -80,8 +80,8 @@ fn mu_star_study(dir: &Path) {
                 boa.extend(r.samples.iter().map(|x| BoaRow {
                     scheme: label(scheme, order),
                     mu: x.mu,
-                    b_over_a: x.b_over_a,
-                    flat_fraction: x.flat_fraction,
+                    b_over_a: x.shape.b_over_a,
+                    flat_fraction: x.shape.s_over_s0,
                 }));
             }
         }

@@ -278,10 +278,12 @@ mod tests {
         let rise = (mu - 0.2 * p).max(0.0);
         ShapeRow {
             mu,
-            c_over_a: Some(0.71 + 0.3 * rise * rise / p),
-            b_over_a: 0.857 + 0.2 * rise,
-            r: 0.78 + 0.2 * (1.0 - (-mu * 3.0 / p).exp()),
-            s_over_s0: (1.0 - mu / (0.3 + 0.3 * p)).max(0.0),
+            shape: crate::shape::Descriptors::new_solid(
+                0.71 + 0.3 * rise * rise / p,
+                0.857 + 0.2 * rise,
+                0.78 + 0.2 * (1.0 - (-mu * 3.0 / p).exp()),
+                (1.0 - mu / (0.3 + 0.3 * p)).max(0.0),
+            ),
             s_pairs: None,
         }
     }
@@ -315,10 +317,12 @@ mod tests {
                         let f = |q| family_value(&members, q, mu, p_true).unwrap();
                         ShapeRow {
                             mu,
-                            c_over_a: Some(f(Quantity::COverA) + normal(&mut rng, 0.01)),
-                            b_over_a: f(Quantity::BOverA) + normal(&mut rng, 0.01),
-                            r: f(Quantity::R) + normal(&mut rng, 0.01),
-                            s_over_s0: f(Quantity::SOverS0) + normal(&mut rng, 0.01),
+                            shape: crate::shape::Descriptors::new_solid(
+                                f(Quantity::COverA) + normal(&mut rng, 0.01),
+                                f(Quantity::BOverA) + normal(&mut rng, 0.01),
+                                f(Quantity::R) + normal(&mut rng, 0.01),
+                                f(Quantity::SOverS0) + normal(&mut rng, 0.01),
+                            ),
                             s_pairs: None,
                         }
                     })

@@ -16,30 +16,16 @@
 use crate::dem::sequence::SequenceRow;
 use crate::flow::csf::CsfRow;
 use crate::flow::gcf::GcfRow;
-use serde::{Deserialize, Serialize};
+use crate::shape::Descriptors;
 
 /// One recorded state in the descriptors of DESIGN.md §1, shared by all models.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShapeRow {
     /// Relative abraded mass `μ = 1 − m_r`, with the residual mass fraction `m_r` = `A/A0`
     /// (2D), `V/V0` (3D), `M_residue/M_0` (DEM).
     pub mu: f64,
-    /// Axis ratio `c/a` of the body-frame extents sorted `a ≥ b ≥ c` (DEM: of the union of
-    /// spheres). `None` in 2D, which has no third axis.
-    pub c_over_a: Option<f64>,
-    /// Axis ratio `b/a` of the body-frame extents sorted `a ≥ b ≥ c` (2D: smaller over larger
-    /// of the two extents).
-    pub b_over_a: f64,
-    /// Circularity `R = 4πA/P²` of the convex hull of the body projected along the axis of its
-    /// smallest extent (2D: of the curve itself).
-    #[serde(rename = "R")]
-    pub r: f64,
-    /// Intact surface ratio `S/S0`. Mesh/polytope: area of the facets that carry the six
-    /// initial face normals over the initial total area. DEM: particles of the initial outer
-    /// layer still in the residue over their initial number. 2D: length of the initial sides
-    /// still within `δ` of their original line over `P0` (the flat fraction).
-    #[serde(rename = "S_over_S0")]
-    pub s_over_s0: f64,
+    /// The descriptors, as the model's row carries them.
+    pub shape: Descriptors,
     /// The intact surface per face pair `[S_a, S_b, S_c]` over `S0` (the `a` faces are the two
     /// smallest ends, the `c` faces the two largest), where the model resolves them (3D);
     /// `None` in 2D.
@@ -48,7 +34,7 @@ pub struct ShapeRow {
 
 /// A recorded series: which model and variant produced it, and its rows in recording order
 /// (`μ` non-decreasing).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ShapeSeries {
     /// The model: `csf`, `gcf` or `dem` (the `model` column of `compare.csv`).
     pub model: String,
@@ -63,10 +49,7 @@ impl From<&CsfRow> for ShapeRow {
     fn from(s: &CsfRow) -> Self {
         Self {
             mu: s.mu,
-            c_over_a: None,
-            b_over_a: s.b_over_a,
-            r: s.r,
-            s_over_s0: s.flat_fraction,
+            shape: s.shape,
             s_pairs: None,
         }
     }
@@ -76,10 +59,7 @@ impl From<&GcfRow> for ShapeRow {
     fn from(s: &GcfRow) -> Self {
         Self {
             mu: s.mu,
-            c_over_a: Some(s.c_over_a),
-            b_over_a: s.b_over_a,
-            r: s.r,
-            s_over_s0: s.s_over_s0,
+            shape: s.shape,
             s_pairs: Some([s.s_a, s.s_b, s.s_c]),
         }
     }
@@ -89,10 +69,7 @@ impl From<&SequenceRow> for ShapeRow {
     fn from(s: &SequenceRow) -> Self {
         Self {
             mu: s.mu,
-            c_over_a: Some(s.c_over_a),
-            b_over_a: s.b_over_a,
-            r: s.r,
-            s_over_s0: s.s_over_s0,
+            shape: s.shape,
             s_pairs: None,
         }
     }
@@ -156,13 +133,11 @@ mod tests {
         assert_eq!(s.rows.len(), run.samples.len());
         for (row, c) in s.rows.iter().zip(&run.samples) {
             assert_eq!(row.mu, c.mu);
-            assert_eq!(row.b_over_a, c.b_over_a);
-            assert_eq!(row.r, c.r);
-            assert_eq!(row.s_over_s0, c.flat_fraction);
-            assert_eq!(row.c_over_a, None);
+            assert_eq!(row.shape, c.shape);
+            assert_eq!(row.shape.c_over_a, None);
             assert_eq!(row.s_pairs, None);
         }
-        assert_eq!(s.column(|r| r.c_over_a), vec![]);
+        assert_eq!(s.column(|r| r.shape.c_over_a), vec![]);
         assert_eq!(s.column(|r| Some(r.mu)).len(), s.rows.len());
     }
 
@@ -181,12 +156,10 @@ mod tests {
         assert_eq!(s.rows.len(), run.samples.len());
         for (row, g) in s.rows.iter().zip(&run.samples) {
             assert_eq!(row.mu, g.mu);
-            assert_eq!(row.c_over_a, Some(g.c_over_a));
-            assert_eq!(row.b_over_a, g.b_over_a);
-            assert_eq!(row.r, g.r);
-            assert_eq!(row.s_over_s0, g.s_over_s0);
+            assert_eq!(row.shape, g.shape);
+            assert!(row.shape.c_over_a.is_some());
             assert_eq!(row.s_pairs, Some([g.s_a, g.s_b, g.s_c]));
         }
-        assert_eq!(s.column(|r| r.c_over_a).len(), s.rows.len());
+        assert_eq!(s.column(|r| r.shape.c_over_a).len(), s.rows.len());
     }
 }

@@ -59,6 +59,43 @@ fn analyze_and_compare_write_their_contracts() {
     ] {
         assert!(d.join("an").join(f).exists(), "{f}");
     }
+    // --replot redraws the three figures from the records alone (sequences.csv and
+    // scaling.json), byte for byte the figures the analysis drew.
+    let pngs = [
+        "scaling_mass.png",
+        "scaling_asymptote.png",
+        "scaling_shape.png",
+    ];
+    let drawn: Vec<Vec<u8>> = pngs
+        .iter()
+        .map(|f| std::fs::read(d.join("an").join(f)).unwrap())
+        .collect();
+    for f in pngs {
+        std::fs::remove_file(d.join("an").join(f)).unwrap();
+    }
+    let o = run_in(d, &["analyze", "sw", "--out", "an", "--replot"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (f, before) in pngs.iter().zip(&drawn) {
+        assert!(
+            std::fs::read(d.join("an").join(f)).unwrap() == *before,
+            "{f} redrawn differs"
+        );
+    }
+    // A record written before v_c_amplitude existed cannot redraw the power law: refused
+    // with what to do (the small sweep locates a v_c: 120 m/s).
+    assert!(!s["v_c"].is_null(), "{s}");
+    {
+        let mut old = s.clone();
+        old.as_object_mut().unwrap().remove("v_c_amplitude");
+        std::fs::create_dir_all(d.join("old")).unwrap();
+        std::fs::write(d.join("old/scaling.json"), old.to_string()).unwrap();
+        assert_refused(
+            d,
+            &["analyze", "sw", "--out", "old", "--replot"],
+            &["no v_c_amplitude", "run `attrition analyze`"],
+            None,
+        );
+    }
     // The mean mass curve of every speed starts at 1 (impact 0: the intact body) and never
     // rises (mass only leaves the residue), with a standard error >= 0 and every sequence
     // counted: the three per speed.
@@ -124,6 +161,13 @@ fn analyze_and_compare_write_their_contracts() {
     let g = s["mu_star"]["gcf"]["intact"]["value"].as_f64().unwrap();
     assert!((g - 0.504).abs() < 0.01, "{g}");
     assert!(d.join("cmp/compare.png").exists() && d.join("cmp/params.toml").exists());
+    // The figure drawn again from the comparison's records alone is the one it drew.
+    attrition::compare::Comparison::draw_recorded(&d.join("cmp"), d, &d.join("again.png")).unwrap();
+    assert!(
+        std::fs::read(d.join("again.png")).unwrap()
+            == std::fs::read(d.join("cmp/compare.png")).unwrap(),
+        "compare.png redrawn from its records differs"
+    );
 }
 
 /// A sweep that cannot determine the laws' errors is refused, not reported with a vanishing

@@ -62,7 +62,7 @@ fn non_convex_curves_stay_embedded() {
                 );
             }
             // And it becomes round.
-            assert!(r.samples.last().unwrap().r > 0.995);
+            assert!(r.samples.last().unwrap().shape.r > 0.995);
         }
     }
 }

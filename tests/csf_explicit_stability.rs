@@ -36,7 +36,7 @@ fn just_below_the_bound_is_stable_and_accurate() {
         r.summary.steps
     );
     assert!(e < 1.5 * 16.0 / (M * M) as f64, "{e}");
-    assert!(r.samples.last().unwrap().r > 0.999);
+    assert!(r.samples.last().unwrap().shape.r > 0.999);
 }
 
 #[test]

@@ -42,7 +42,7 @@ fn isoperimetric_ratio_never_increases_for_convex_curves() {
                     w[1]
                 );
             }
-            let last = r.samples.last().unwrap().r;
+            let last = r.samples.last().unwrap().shape.r;
             assert!(last > 0.999, "{scheme:?}: R = {last} at μ = 0.95");
         }
     }

@@ -77,10 +77,10 @@ fn power_one_is_the_plain_scheme_and_other_schemes_refuse_a_power() {
     .unwrap();
     let (a, b) = (r1.samples.last().unwrap(), rp.samples.last().unwrap());
     assert!(
-        (a.b_over_a - b.b_over_a).abs() < 1e-6,
+        (a.shape.b_over_a - b.shape.b_over_a).abs() < 1e-6,
         "{} {}",
-        a.b_over_a,
-        b.b_over_a
+        a.shape.b_over_a,
+        b.shape.b_over_a
     );
     assert!((a.mu - b.mu).abs() < 1e-6);
     assert_eq!(r1.summary.area_rate_exact, Some(-2.0 * PI));

@@ -13,7 +13,7 @@ use attrition::flow::csf::{run, CsfParams, CsfRow, InitialShape, RunOptions, Sch
 fn interp(s: &[CsfRow], mu: f64) -> f64 {
     let k = s.iter().position(|r| r.mu >= mu).unwrap();
     let (a, b) = (&s[k - 1], &s[k]);
-    a.b_over_a + (b.b_over_a - a.b_over_a) * (mu - a.mu) / (b.mu - a.mu)
+    a.shape.b_over_a + (b.shape.b_over_a - a.shape.b_over_a) * (mu - a.mu) / (b.mu - a.mu)
 }
 
 #[test]

@@ -134,20 +134,20 @@ fn mass_and_intact_surface_never_increase_and_mu_is_one_minus_m_r() {
     let r = run_sequence(&spec, &ip, &SequenceParams { impacts: 12 }, 0, 7, |_, _| {}).unwrap();
     let rows = &r.rows;
     assert_eq!(rows[0].impact, 0);
-    assert_eq!((rows[0].m_r, rows[0].s_over_s0), (1.0, 1.0));
+    assert_eq!((rows[0].m_r, rows[0].shape.s_over_s0), (1.0, 1.0));
     assert!(
         rows.last().unwrap().m_r < 0.95,
         "60 m/s abrades: {:?}",
         rows.last()
     );
     for w in rows.windows(2) {
-        assert!(w[1].m_r <= w[0].m_r && w[1].s_over_s0 <= w[0].s_over_s0);
+        assert!(w[1].m_r <= w[0].m_r && w[1].shape.s_over_s0 <= w[0].shape.s_over_s0);
         assert!(w[1].particles <= w[0].particles);
         assert_eq!(w[1].impact, w[0].impact + 1);
     }
     for row in rows {
         assert_eq!(row.mu, 1.0 - row.m_r);
-        assert!(row.c_over_a <= row.b_over_a && row.b_over_a <= 1.0);
+        assert!(row.c_over_a() <= row.b_over_a() && row.b_over_a() <= 1.0);
     }
     // The other readings of S/S0 (issue 23): 1 on the intact body; never increasing (beams
     // never heal, particles never come back); a damaged particle is gone before it detaches,
@@ -164,11 +164,11 @@ fn mass_and_intact_surface_never_increase_and_mu_is_one_minus_m_r() {
         assert!(b.0 <= a.0 && b.1 <= a.1, "{a:?} -> {b:?}");
     }
     for row in rows {
-        assert!(row.s_over_s0_undamaged.unwrap() <= row.s_over_s0);
+        assert!(row.s_over_s0_undamaged.unwrap() <= row.shape.s_over_s0);
     }
     let last = read(rows.last().unwrap());
     assert!(
-        last.0 < rows.last().unwrap().s_over_s0,
+        last.0 < rows.last().unwrap().shape.s_over_s0,
         "60 m/s damages beams it does not detach"
     );
     assert_eq!(r.costs.len(), rows.len() - 1);
@@ -176,10 +176,8 @@ fn mass_and_intact_surface_never_increase_and_mu_is_one_minus_m_r() {
     let s = attrition::series::ShapeSeries::from_sequence("v0=60", rows);
     assert_eq!((s.model.as_str(), s.rows.len()), ("dem", rows.len()));
     for (a, b) in s.rows.iter().zip(rows) {
-        assert_eq!(
-            (a.mu, a.c_over_a, a.b_over_a, a.r, a.s_over_s0),
-            (b.mu, Some(b.c_over_a), b.b_over_a, b.r, b.s_over_s0)
-        );
+        assert_eq!((a.mu, a.shape), (b.mu, b.shape));
+        assert!(a.shape.c_over_a.is_some());
     }
 }
 
@@ -217,17 +215,20 @@ fn a_gentle_sequence_keeps_the_initial_cuboid() {
     let d = sample.mean_diameter();
     let a0 = sample.box_sides[0];
     for row in &r.rows {
-        assert_eq!((row.m_r, row.s_over_s0, row.broken_beams), (1.0, 1.0, 0));
-        assert_eq!(row.c_over_a, r.rows[0].c_over_a);
+        assert_eq!(
+            (row.m_r, row.shape.s_over_s0, row.broken_beams),
+            (1.0, 1.0, 0)
+        );
+        assert_eq!(row.c_over_a(), r.rows[0].c_over_a());
         assert!(
-            (row.c_over_a - 1.0 / 1.4).abs() < 2.0 * d / a0,
+            (row.c_over_a() - 1.0 / 1.4).abs() < 2.0 * d / a0,
             "{}",
-            row.c_over_a
+            row.c_over_a()
         );
         assert!(
-            (row.b_over_a - 1.2 / 1.4).abs() < 2.0 * d / a0,
+            (row.b_over_a() - 1.2 / 1.4).abs() < 2.0 * d / a0,
             "{}",
-            row.b_over_a
+            row.b_over_a()
         );
     }
 }

@@ -74,8 +74,13 @@ fn sphere_shrinks_as_r_cubed_and_stays_round() {
         );
         // Round: equal extents and a circular projection, to the facet size (~ N^-1/2 angle,
         // whose second-order effect on extents is ~ 1/N ≈ 2e-3).
-        assert!(s.c_over_a > 0.99, "t = {}: c/a = {}", s.t, s.c_over_a);
-        assert!(s.r > 0.99, "t = {}: R = {}", s.t, s.r);
+        assert!(
+            s.shape.solid_c_over_a() > 0.99,
+            "t = {}: c/a = {}",
+            s.t,
+            s.shape.solid_c_over_a()
+        );
+        assert!(s.shape.r > 0.99, "t = {}: R = {}", s.t, s.shape.r);
     }
     // The support numbers stay equal to each other: the speed of every facet is ≈ 1/r².
     let f = r.final_flow.unwrap();
@@ -132,11 +137,11 @@ fn flat_faces_pin_the_box_and_intact_surface_never_grows() {
     for w in r.samples.windows(2) {
         // A flat face only loses area (its neighbours move in, it does not move).
         assert!(
-            w[1].s_over_s0 <= w[0].s_over_s0 + 1e-13,
+            w[1].shape.s_over_s0 <= w[0].shape.s_over_s0 + 1e-13,
             "S/S0 grew at mu {}: {} -> {}",
             w[1].mu,
-            w[0].s_over_s0,
-            w[1].s_over_s0
+            w[0].shape.s_over_s0,
+            w[1].shape.s_over_s0
         );
         for (x, y) in [
             (w[0].s_a, w[1].s_a),
@@ -149,7 +154,7 @@ fn flat_faces_pin_the_box_and_intact_surface_never_grows() {
     // All three pairs vanish, smallest faces first.
     let e = r.extinction.map(|e| e.unwrap().mu);
     assert!(e[0] < e[1] && e[1] < e[2], "{e:?}");
-    assert_eq!(r.samples.last().unwrap().s_over_s0, 0.0);
+    assert_eq!(r.samples.last().unwrap().shape.s_over_s0, 0.0);
 }
 
 #[test]

@@ -75,7 +75,12 @@ fn schemes_agree_where_both_are_valid() {
             a.area,
             b.area
         );
-        assert!((a.r - b.r).abs() < 0.01, "mu {mu}: R {} vs {}", a.r, b.r);
+        assert!(
+            (a.shape.r - b.shape.r).abs() < 0.01,
+            "mu {mu}: R {} vs {}",
+            a.shape.r,
+            b.shape.r
+        );
         // S/S0 is not compared: the schemes disagree on it by construction (0.39 vs 0.82 at
         // μ = 0.01, validation/gcf/RESULTS.md §4). The mesh counts a triangle as intact only
         // if all three vertices are still on a face plane, so every mesh cell touching the
@@ -83,10 +88,10 @@ fn schemes_agree_where_both_are_valid() {
         // edge); the polytope's flat faces shrink continuously. The mesh value is
         // resolution-limited and below the polytope's.
         assert!(
-            a.s_over_s0 < b.s_over_s0,
+            a.shape.s_over_s0 < b.shape.s_over_s0,
             "mu {mu}: S/S0 {} vs {}",
-            a.s_over_s0,
-            b.s_over_s0
+            a.shape.s_over_s0,
+            b.shape.s_over_s0
         );
         // The polytope keeps the box exactly; the mesh does not: vertices next to the moved
         // corners get a negative angle defect (a discrete saddle) and move outward, bulging

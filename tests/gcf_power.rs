@@ -30,9 +30,9 @@ fn sphere_law_error(power: f64, n: usize) -> f64 {
         worst = worst.max((radius(s.volume).powf(q) - exact).abs() / r0q);
         // Round all along: equal extents.
         assert!(
-            s.c_over_a > 0.98,
+            s.shape.solid_c_over_a() > 0.98,
             "P = {power}, N = {n}: c/a = {}",
-            s.c_over_a
+            s.shape.solid_c_over_a()
         );
     }
     // The run reached μ = 0.8: r^(2P+1) fell to 0.2^((2P+1)/3) of its start.
@@ -91,8 +91,8 @@ fn the_general_power_arithmetic_tends_to_the_gauss_curvature_flow() {
             assert!((a - b).abs() < 2e-5, "P = {power}: face pair at {a} vs {b}");
         }
         let (l1, lp) = (r1.samples.last().unwrap(), rp.samples.last().unwrap());
-        assert!((l1.b_over_a - lp.b_over_a).abs() < 1e-4);
-        assert!((l1.c_over_a - lp.c_over_a).abs() < 1e-4);
+        assert!((l1.shape.b_over_a - lp.shape.b_over_a).abs() < 1e-4);
+        assert!((l1.shape.solid_c_over_a() - lp.shape.solid_c_over_a()).abs() < 1e-4);
     }
 }
 

@@ -31,7 +31,7 @@ fn explicit_euler_is_stable_below_the_bound_and_fails_above() {
     // for the whole run.
     let r = run_flow(f.clone(), &explicit(0.5 * bound)).unwrap();
     let last = r.samples.last().unwrap();
-    assert!(last.mu >= 0.3 && last.r > 0.99, "{last:?}");
+    assert!(last.mu >= 0.3 && last.shape.r > 0.99, "{last:?}");
     // Twice the bound: the stiffest mode grows by |1 − Δt λ| ≈ 3 per step and a facet
     // leaves the polytope within a few steps (measured: 6).
     let dt = 2.0 * bound;

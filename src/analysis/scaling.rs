@@ -584,7 +584,7 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
             .map(|g| (g.v0, mean_curve(&seqs(g), n_max, get, false)))
             .collect()
     };
-    let shape_families = [shape(|r| r.c_over_a), shape(|r| r.b_over_a)];
+    let shape_families = [shape(|r| r.c_over_a()), shape(|r| r.b_over_a())];
     let gamma = best_collapse(&shape_families, 0.0, 8.0);
     let gamma_at_alpha = match (alpha, gamma) {
         (Some(a), Some(g)) => dispersion_at(&shape_families, a.exponent).map(|d| GammaAtAlpha {
@@ -619,8 +619,8 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
         .map(|g| {
             (
                 g.v0,
-                late_of(&[g], |r| r.c_over_a),
-                late_of(&[g], |r| r.b_over_a),
+                late_of(&[g], |r| r.c_over_a()),
+                late_of(&[g], |r| r.b_over_a()),
             )
         })
         .collect();
@@ -636,8 +636,8 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
         gamma,
         gamma_pca,
         gamma_at_alpha,
-        saturated_c_over_a: late(|r| r.c_over_a),
-        saturated_b_over_a: late(|r| r.b_over_a),
+        saturated_c_over_a: late(|r| r.c_over_a()),
+        saturated_b_over_a: late(|r| r.b_over_a()),
     }
 }
 
@@ -806,10 +806,9 @@ mod tests {
                             impact: n,
                             m_r,
                             mu: 1.0 - m_r,
-                            c_over_a,
-                            b_over_a,
-                            r: 0.8,
-                            s_over_s0: m_r,
+                            shape: crate::shape::Descriptors::new_solid(
+                                c_over_a, b_over_a, 0.8, m_r,
+                            ),
                             n_fragments: 1,
                             broken_beams: 1,
                             a: 1.0,

@@ -11,11 +11,13 @@
 //!   levelling off: `late_loss` per speed, the bracket, the threshold),
 //!   `m_r_asymptotic` per speed (`v0`, `value`, `err`, `n_c`, `reached`), `alpha_lifetime`
 //!   (`N_c ∝ v0^−α`), `gamma_pca`, the collapse dispersions, the abrasion-phase speeds, the
-//!   paper's values beside them;
+//!   paper's values beside them; `v_c_amplitude`, the `A` of the power law, so that
+//!   `--replot` redraws the figures from this record alone;
 //! * `mass_curves.csv` — `v0,impact,m_r_mean,m_r_err,sequences`;
 //! * `scaling_mass.png` (`m_r` against `N`, raw and collapsed), `scaling_asymptote.png`
 //!   (`m_r^a` against `v0` with the power law), `scaling_shape.png` (`c/a`, `b/a` against `N`,
-//!   raw and collapsed).
+//!   raw and collapsed). `--replot` redraws them from `sequences.csv` and the `scaling.json`
+//!   in `--out`, without analysing again (`attrition figures` does the same).
 
 use anyhow::{bail, Context, Result};
 use attrition::analysis::phase_diagram::{mean_with_error, ratio_with_error, Estimate};
@@ -52,6 +54,11 @@ pub struct AnalyzeArgs {
     /// Output directory (default: SWEEP_DIR).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Redraw the three figures from the records alone, without analysing again: the
+    /// sweep's sequences.csv and the scaling.json an earlier `analyze` wrote in the output
+    /// directory (the same PNGs, byte for byte).
+    #[arg(long, conflicts_with_all = ["phases", "partial"])]
+    pub replot: bool,
 }
 
 /// What `analyze` reads and where it writes (what it computes is [`AnalyzeParams`]): the
@@ -121,6 +128,9 @@ struct ScalingJson {
     /// The bracket v_c was searched in \[m/s\]: above the fastest speed that kept a residue,
     /// at or below the first faster one that destroyed it.
     v_c_bracket: Option<[f64; 2]>,
+    /// The amplitude `A` of the fit `m_r^a = A (v_c − v0)^β` (its point estimate), so the
+    /// figure's power law can be redrawn from this record.
+    v_c_amplitude: Option<f64>,
     v_f: Option<Estimate>,
     vc_over_vf: Option<Estimate>,
     /// `v_c` by the plateau of the residue (`analysis::scaling::plateau_reading`): between
@@ -297,6 +307,17 @@ fn check_phases_match(phases: &Path, sweep: &Path) -> Result<()> {
 
 /// Runs `attrition analyze`.
 pub fn run(a: &AnalyzeArgs) -> Result<()> {
+    if a.replot {
+        let out = a.out.clone().unwrap_or_else(|| a.sweep.clone());
+        let png = ScalingPngs::in_dir(&out);
+        draw_recorded(&a.sweep, &out.join("scaling.json"), &png)?;
+        println!(
+            "redrew {} from {}",
+            out.display(),
+            out.join("scaling.json").display()
+        );
+        return Ok(());
+    }
     let r = AnalyzeRun {
         sweep: a.sweep.clone(),
         phases: a.phases.clone(),
@@ -377,7 +398,7 @@ pub fn run_params(a: &AnalyzeRun, p: &AnalyzeParams) -> Result<()> {
         &out.join("mass_curves.csv"),
         &mass_rows(&groups, laws.n_max),
     )?;
-    plots(&out, &groups, &laws)?;
+    Drawn::of(&laws).plots(&groups, &ScalingPngs::in_dir(&out))?;
     if !a.quiet {
         print(&json, &out);
     }
@@ -429,6 +450,7 @@ fn summarise(
         v_c,
         v_c_at_bound: laws.critical.map(|c| c.at_bound),
         v_c_bracket: laws.critical.map(|c| c.bracket),
+        v_c_amplitude: laws.critical.map(|c| c.a),
         v_f,
         vc_over_vf: v_c.zip(v_f).map(|(c, f)| ratio_with_error(c, f)),
         v_c_plateau: laws.plateau.as_ref().and_then(|p| p.v_c),
@@ -579,131 +601,244 @@ fn print(j: &ScalingJson, out: &Path) {
     );
 }
 
-fn plots(out: &Path, groups: &[SpeedGroup], laws: &Laws) -> Result<()> {
-    let n_max = laws.n_max;
-    let v_ref = (groups.iter().map(|g| g.v0.ln()).sum::<f64>() / groups.len() as f64).exp();
-    let seqs = |g: &SpeedGroup| -> Vec<Vec<SequenceRow>> { g.sequences.clone() };
-    let curve = |g: &SpeedGroup, get: fn(&SequenceRow) -> f64, carry: bool| {
-        let s = seqs(g);
-        let refs: Vec<&[SequenceRow]> = s.iter().map(|x| x.as_slice()).collect();
-        mean_curve(&refs, n_max, get, carry)
-    };
-    let series = |gs: &[&SpeedGroup],
-                  get: fn(&SequenceRow) -> f64,
-                  carry: bool,
-                  expo: Option<f64>,
-                  norm: bool| {
-        gs.iter()
-            .enumerate()
-            .map(|(k, g)| {
-                let m_a = laws
-                    .asymptotes
-                    .iter()
-                    .find(|p| p.0 == g.v0)
-                    .map_or(0.0, |p| p.1.m_a);
-                let pts = curve(g, get, carry)
-                    .into_iter()
-                    .filter(|p| expo.is_none() || p.0 >= 1.0)
-                    .map(|(n, y)| {
-                        let x = expo.map_or(n, |e| n * (g.v0 / v_ref).powf(e));
-                        let y = if norm {
-                            (y - m_a) / (1.0 - m_a).max(1e-12)
-                        } else {
-                            y
-                        };
-                        (x, y)
-                    })
-                    .collect();
-                Series::line(format!("v0 = {:.1} m/s", g.v0), pts, k).with_mark(Mark::Line)
-            })
-            .collect::<Vec<_>>()
-    };
-    let all: Vec<&SpeedGroup> = groups.iter().collect();
-    let alpha = laws.alpha.map(|c| c.exponent);
-    let mut panels = vec![Panel {
-        title: "mean residual mass against impacts".into(),
-        x_label: "impact number N".into(),
-        y_label: "<m_r>".into(),
-        series: series(&all, |r| r.m_r, true, None, false),
-        y_range: Some((0.0, 1.05)),
-        ..Panel::default()
-    }];
-    if let Some(e) = alpha {
-        panels.push(Panel {
-            title: format!("collapsed: alpha = {e:.2}"),
-            x_label: format!("N (v0/{v_ref:.1} m/s)^alpha"),
-            y_label: "(<m_r> - m_r^a)/(1 - m_r^a)".into(),
-            series: series(&all, |r| r.m_r, true, Some(e), true),
-            log_x: true,
-            y_range: Some((-0.05, 1.05)),
-            ..Panel::default()
-        });
-    }
-    Figure::new(panels, 2).write_png(&out.join("scaling_mass.png"))?;
-    plot_asymptote(out, laws)?;
-    let ab: Vec<&SpeedGroup> = groups
-        .iter()
-        .filter(|g| laws.abrasion.contains(&g.v0))
-        .collect();
-    let gamma = laws.gamma.map(|c| c.exponent);
-    let mut panels = Vec::new();
-    for (name, get) in [
-        (
-            "c/a",
-            (|r: &SequenceRow| r.c_over_a) as fn(&SequenceRow) -> f64,
-        ),
-        ("b/a", |r| r.b_over_a),
-    ] {
-        panels.push(Panel {
-            title: format!("{name} against impacts (abrasion phase)"),
-            x_label: "impact number N".into(),
-            y_label: name.into(),
-            series: series(&ab, get, false, None, false),
-            y_range: Some((0.6, 1.0)),
-            ..Panel::default()
-        });
-        panels.push(Panel {
-            title: gamma.map_or(format!("{name}: gamma not determined"), |e| {
-                format!("{name} collapsed: gamma = {e:.2}")
-            }),
-            x_label: format!("N (v0/{v_ref:.1} m/s)^gamma"),
-            y_label: name.into(),
-            series: series(&ab, get, false, Some(gamma.unwrap_or(0.0)), false),
-            log_x: true,
-            y_range: Some((0.6, 1.0)),
-            ..Panel::default()
-        });
-    }
-    Figure::new(panels, 2).write_png(&out.join("scaling_shape.png"))?;
-    Ok(())
+/// The three figures of `analyze` and where they go.
+pub struct ScalingPngs {
+    /// `m_r` against `N`, raw and collapsed.
+    pub mass: PathBuf,
+    /// `c/a`, `b/a` against `N`, raw and collapsed.
+    pub shape: PathBuf,
+    /// `m_r^a` against `v0` with the power law.
+    pub asymptote: PathBuf,
 }
 
-fn plot_asymptote(out: &Path, laws: &Laws) -> Result<()> {
-    let pts: Vec<(f64, f64)> = laws.asymptotes.iter().map(|(v, a)| (*v, a.m_a)).collect();
-    let mut series = vec![Series::points("m_r^a (fit)", pts.clone(), 0)];
-    let mut vlines = Vec::new();
-    if let Some(c) = laws.critical {
-        let lo = pts.first().map_or(0.0, |p| p.0);
-        let line: Vec<(f64, f64)> = (0..=100)
-            .map(|k| lo + (c.v_c - lo) * k as f64 / 100.0)
-            .map(|v| (v, c.a * (c.v_c - v).max(0.0).powf(c.beta)))
-            .collect();
-        series.push(Series::line(
-            format!("A (v_c - v0)^beta, beta = {:.2}", c.beta),
-            line,
-            1,
-        ));
-        vlines.push((c.v_c, format!("v_c = {:.1}", c.v_c)));
+impl ScalingPngs {
+    /// `scaling_mass.png`, `scaling_shape.png`, `scaling_asymptote.png` in `dir`.
+    pub fn in_dir(dir: &Path) -> Self {
+        Self {
+            mass: dir.join("scaling_mass.png"),
+            shape: dir.join("scaling_shape.png"),
+            asymptote: dir.join("scaling_asymptote.png"),
+        }
     }
-    let panel = Panel {
-        title: "asymptotic residual mass".into(),
-        x_label: "impact speed v0 [m/s]".into(),
-        y_label: "m_r^a".into(),
-        series,
-        vlines,
-        y_range: Some((0.0, 1.05)),
-        ..Panel::default()
-    };
-    Figure::new(vec![panel], 1).write_png(&out.join("scaling_asymptote.png"))?;
-    Ok(())
+}
+
+/// What the figures draw beside the rows: the laws' point estimates, from the analysis just
+/// made ([`Drawn::of`]) or from its record `scaling.json` ([`Drawn::read`]), the same
+/// numbers either way (JSON keeps every bit of an f64).
+struct Drawn {
+    n_max: usize,
+    /// `(v0, m_r^a)` per speed.
+    asymptotes: Vec<(f64, f64)>,
+    alpha: Option<f64>,
+    gamma: Option<f64>,
+    abrasion: Vec<f64>,
+    /// `(v_c, β, A)`.
+    critical: Option<(f64, f64, f64)>,
+}
+
+/// The part of `scaling.json` the figures read.
+#[derive(Deserialize)]
+struct Recorded {
+    n_max: usize,
+    m_r_asymptotic: Vec<RecordedSpeed>,
+    alpha: Option<Estimate>,
+    gamma: Option<Estimate>,
+    abrasion_speeds: Vec<f64>,
+    v_c: Option<Estimate>,
+    beta: Option<Estimate>,
+    #[serde(default)]
+    v_c_amplitude: Option<f64>,
+}
+
+#[derive(Deserialize)]
+struct RecordedSpeed {
+    v0: f64,
+    value: f64,
+}
+
+impl Drawn {
+    fn of(laws: &Laws) -> Self {
+        Self {
+            n_max: laws.n_max,
+            asymptotes: laws.asymptotes.iter().map(|(v, a)| (*v, a.m_a)).collect(),
+            alpha: laws.alpha.map(|c| c.exponent),
+            gamma: laws.gamma.map(|c| c.exponent),
+            abrasion: laws.abrasion.clone(),
+            critical: laws.critical.map(|c| (c.v_c, c.beta, c.a)),
+        }
+    }
+
+    fn read(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        let r: Recorded = serde_json::from_str(&text).with_context(|| {
+            format!(
+                "{} is not a scaling.json of `attrition analyze`",
+                path.display()
+            )
+        })?;
+        let critical = match (r.v_c, r.beta, r.v_c_amplitude) {
+            (Some(c), Some(b), Some(a)) => Some((c.value, b.value, a)),
+            (Some(_), _, None) => bail!(
+                "{} has v_c but no v_c_amplitude (written before 2026-12-24): run `attrition \
+                 analyze` on its sweep again to record it",
+                path.display()
+            ),
+            _ => None,
+        };
+        Ok(Self {
+            n_max: r.n_max,
+            asymptotes: r.m_r_asymptotic.iter().map(|s| (s.v0, s.value)).collect(),
+            alpha: r.alpha.map(|e| e.value),
+            gamma: r.gamma.map(|e| e.value),
+            abrasion: r.abrasion_speeds,
+            critical,
+        })
+    }
+
+    fn plots(&self, groups: &[SpeedGroup], png: &ScalingPngs) -> Result<()> {
+        let laws = self;
+        let n_max = laws.n_max;
+        let v_ref = (groups.iter().map(|g| g.v0.ln()).sum::<f64>() / groups.len() as f64).exp();
+        let seqs = |g: &SpeedGroup| -> Vec<Vec<SequenceRow>> { g.sequences.clone() };
+        let curve = |g: &SpeedGroup, get: fn(&SequenceRow) -> f64, carry: bool| {
+            let s = seqs(g);
+            let refs: Vec<&[SequenceRow]> = s.iter().map(|x| x.as_slice()).collect();
+            mean_curve(&refs, n_max, get, carry)
+        };
+        let series = |gs: &[&SpeedGroup],
+                      get: fn(&SequenceRow) -> f64,
+                      carry: bool,
+                      expo: Option<f64>,
+                      norm: bool| {
+            gs.iter()
+                .enumerate()
+                .map(|(k, g)| {
+                    let m_a = laws
+                        .asymptotes
+                        .iter()
+                        .find(|p| p.0 == g.v0)
+                        .map_or(0.0, |p| p.1);
+                    let pts = curve(g, get, carry)
+                        .into_iter()
+                        .filter(|p| expo.is_none() || p.0 >= 1.0)
+                        .map(|(n, y)| {
+                            let x = expo.map_or(n, |e| n * (g.v0 / v_ref).powf(e));
+                            let y = if norm {
+                                (y - m_a) / (1.0 - m_a).max(1e-12)
+                            } else {
+                                y
+                            };
+                            (x, y)
+                        })
+                        .collect();
+                    Series::line(format!("v0 = {:.1} m/s", g.v0), pts, k).with_mark(Mark::Line)
+                })
+                .collect::<Vec<_>>()
+        };
+        let all: Vec<&SpeedGroup> = groups.iter().collect();
+        let alpha = laws.alpha;
+        let mut panels = vec![Panel {
+            title: "mean residual mass against impacts".into(),
+            x_label: "impact number N".into(),
+            y_label: "<m_r>".into(),
+            series: series(&all, |r| r.m_r, true, None, false),
+            y_range: Some((0.0, 1.05)),
+            ..Panel::default()
+        }];
+        if let Some(e) = alpha {
+            panels.push(Panel {
+                title: format!("collapsed: alpha = {e:.2}"),
+                x_label: format!("N (v0/{v_ref:.1} m/s)^alpha"),
+                y_label: "(<m_r> - m_r^a)/(1 - m_r^a)".into(),
+                series: series(&all, |r| r.m_r, true, Some(e), true),
+                log_x: true,
+                y_range: Some((-0.05, 1.05)),
+                ..Panel::default()
+            });
+        }
+        Figure::new(panels, 2).write_png(&png.mass)?;
+        laws.plot_asymptote(&png.asymptote)?;
+        let ab: Vec<&SpeedGroup> = groups
+            .iter()
+            .filter(|g| laws.abrasion.contains(&g.v0))
+            .collect();
+        let gamma = laws.gamma;
+        let mut panels = Vec::new();
+        for (name, get) in [
+            (
+                "c/a",
+                (|r: &SequenceRow| r.c_over_a()) as fn(&SequenceRow) -> f64,
+            ),
+            ("b/a", |r| r.b_over_a()),
+        ] {
+            panels.push(Panel {
+                title: format!("{name} against impacts (abrasion phase)"),
+                x_label: "impact number N".into(),
+                y_label: name.into(),
+                series: series(&ab, get, false, None, false),
+                y_range: Some((0.6, 1.0)),
+                ..Panel::default()
+            });
+            panels.push(Panel {
+                title: gamma.map_or(format!("{name}: gamma not determined"), |e| {
+                    format!("{name} collapsed: gamma = {e:.2}")
+                }),
+                x_label: format!("N (v0/{v_ref:.1} m/s)^gamma"),
+                y_label: name.into(),
+                series: series(&ab, get, false, Some(gamma.unwrap_or(0.0)), false),
+                log_x: true,
+                y_range: Some((0.6, 1.0)),
+                ..Panel::default()
+            });
+        }
+        Figure::new(panels, 2).write_png(&png.shape)?;
+        Ok(())
+    }
+
+    fn plot_asymptote(&self, path: &Path) -> Result<()> {
+        let laws = self;
+        let pts: Vec<(f64, f64)> = laws.asymptotes.clone();
+        let mut series = vec![Series::points("m_r^a (fit)", pts.clone(), 0)];
+        let mut vlines = Vec::new();
+        if let Some((v_c, beta, a)) = laws.critical {
+            let lo = pts.first().map_or(0.0, |p| p.0);
+            let line: Vec<(f64, f64)> = (0..=100)
+                .map(|k| lo + (v_c - lo) * k as f64 / 100.0)
+                .map(|v| (v, a * (v_c - v).max(0.0).powf(beta)))
+                .collect();
+            series.push(Series::line(
+                format!("A (v_c - v0)^beta, beta = {beta:.2}"),
+                line,
+                1,
+            ));
+            vlines.push((v_c, format!("v_c = {v_c:.1}")));
+        }
+        let panel = Panel {
+            title: "asymptotic residual mass".into(),
+            x_label: "impact speed v0 [m/s]".into(),
+            y_label: "m_r^a".into(),
+            series,
+            vlines,
+            y_range: Some((0.0, 1.05)),
+            ..Panel::default()
+        };
+        Figure::new(vec![panel], 1).write_png(path)?;
+        Ok(())
+    }
+}
+
+/// Draws the figures of the analysed sweep `sweep` from its records (its `sequences.csv` and
+/// the `scaling.json` that `attrition analyze` wrote), without analysing it again.
+pub fn draw_recorded(sweep: &Path, scaling: &Path, png: &ScalingPngs) -> Result<()> {
+    let csv = sweep.join("sequences.csv");
+    if !csv.exists() {
+        bail!(attrition::error::InputError::new(
+            "SWEEP_DIR",
+            sweep.display(),
+            "has no sequences.csv: --replot draws a finished, analysed sweep"
+        ));
+    }
+    let rows: Vec<SequenceRow> = read_csv(&csv)?;
+    Drawn::read(scaling)?.plots(&group(&rows), png)
 }

@@ -343,14 +343,14 @@ fn figure(run: &csf::CsfRun, scheme: &str) -> Figure {
     let mut boa = panel(
         format!("b/a ({scheme}, M = {m})"),
         "b/a",
-        pick(|r| r.b_over_a),
+        pick(|r| r.shape.b_over_a),
         1,
     );
     boa.vlines = vlines;
     let mut flat = panel(
         format!("flat fraction, δ = {}", run.summary.delta),
         "flat fraction",
-        pick(|r| r.flat_fraction),
+        pick(|r| r.shape.s_over_s0),
         4,
     );
     flat.y_range = Some((0.0, 1.02));
@@ -359,7 +359,7 @@ fn figure(run: &csf::CsfRun, scheme: &str) -> Figure {
             panel(
                 format!("circularity R = 4πA/P² ({scheme})"),
                 "R",
-                pick(|r| r.r),
+                pick(|r| r.shape.r),
                 0,
             ),
             boa,

@@ -203,7 +203,7 @@ pub fn run(a: &SequenceArgs) -> Result<()> {
                     row.impact,
                     sp.impacts,
                     row.m_r,
-                    row.s_over_s0,
+                    row.shape.s_over_s0,
                     t0.elapsed().as_secs_f64()
                 );
             }
@@ -257,10 +257,10 @@ pub fn run(a: &SequenceArgs) -> Result<()> {
         a.v0,
         result.end,
         f.m_r,
-        f.c_over_a,
-        f.b_over_a,
-        f.r,
-        f.s_over_s0,
+        f.c_over_a(),
+        f.b_over_a(),
+        f.shape.r,
+        f.shape.s_over_s0,
         summary
             .mu_star_intact
             .map_or("not reached".into(), |m| format!("{m:.3}")),
@@ -315,10 +315,10 @@ pub fn plot_sequences(rows: &[SequenceRow], title: &str, path: &Path) -> Result<
     // 1.4 : 1.2 : 1 box has c/a = 0.71, b/a = 0.86, R = 0.78).
     let quantities: [(&str, Get, (f64, f64)); 5] = [
         ("m_r", |r| r.m_r, (0.0, 1.02)),
-        ("c/a", |r| r.c_over_a, (0.6, 1.0)),
-        ("b/a", |r| r.b_over_a, (0.6, 1.0)),
-        ("R", |r| r.r, (0.6, 1.0)),
-        ("S/S0", |r| r.s_over_s0, (0.0, 1.02)),
+        ("c/a", |r| r.c_over_a(), (0.6, 1.0)),
+        ("b/a", |r| r.b_over_a(), (0.6, 1.0)),
+        ("R", |r| r.shape.r, (0.6, 1.0)),
+        ("S/S0", |r| r.shape.s_over_s0, (0.0, 1.02)),
     ];
     let curves = |x: fn(&SequenceRow) -> f64, y: Get| -> Vec<Series> {
         let mut out = Vec::new();

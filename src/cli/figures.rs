@@ -4,9 +4,10 @@
 //! One [`Job`] per figure (or per group of figures drawn from one study): the data it reads,
 //! the study that wrote them, and the drawing function — the library's
 //! [`attrition::figures`] for the studies, the CLI's own drawing code for the phase diagrams
-//! (`dem phases --replot`), the scaling laws (`analyze`), the sequences and the comparator
-//! (`compare` on committed flow runs). Commands that write a whole directory run into a
-//! temporary one; only their PNG is kept. Each figure is written atomically.
+//! (`dem phases --replot`), the scaling laws (`analyze --replot`: from the recorded
+//! `scaling.json` and `sequences.csv`), the sequences and the comparator (from the recorded
+//! `compare.csv` and `compare_summary.json`); nothing is analysed or compared again. Each
+//! figure is written atomically.
 
 use anyhow::{bail, Context, Result};
 use attrition::figures::{dem_material, dem_onset, dem_va, dem_work_precision};
@@ -75,56 +76,28 @@ fn phases(
         .collect())
 }
 
-/// Runs `what` into a temporary directory under `fig` and moves its PNGs `(from, to)` into
-/// `fig`.
-fn keep_pngs(
-    fig: &Path,
-    what: impl FnOnce(&Path) -> Result<()>,
-    pngs: &[(&str, &str)],
-) -> Result<Vec<PathBuf>> {
-    let tmp = tempfile::tempdir_in(fig)?;
-    what(tmp.path())?;
-    pngs.iter()
-        .map(|(from, to)| {
-            let dst = fig.join(to);
-            std::fs::rename(tmp.path().join(from), &dst)
-                .with_context(|| format!("cannot move {from} to {}", dst.display()))?;
-            Ok(dst)
-        })
-        .collect()
-}
-
 /// The 400-impact study of the default model (issue 22: `compressed_bending = "offset"`,
 /// `residue = "healed"`) and the phase diagram of its sample.
 const SWEEP_N2000: &str = "validation/dem/sequences/n2000_offset_healed/run";
 const PHASES_N2000: &str = "validation/dem/onset/offset/phases/n2000";
+/// The comparison of that study with the flows.
+const COMPARE_N2000: &str = "validation/compare/n2000_offset_healed";
 /// The same study on the model before issue 22 (compressed beams break by bending, damaged
 /// residue): Sternberg's exponential at every speed, kept beside the default for contrast.
 const SWEEP_N2000_BREAKS: &str = "validation/dem/sequences/n2000/run";
 const PHASES_N2000_BREAKS: &str = "validation/dem/phases/defaults/n2000_pack1/run";
 
+/// The scaling figures of the default's 400-impact study, drawn from its records (its
+/// `sequences.csv` and the `scaling.json` that `attrition analyze` wrote there).
 fn analyze_n2000(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
-    keep_pngs(
-        fig,
-        |tmp| {
-            super::analyze::run_params(
-                &super::analyze::AnalyzeRun {
-                    out: Some(tmp.to_path_buf()),
-                    quiet: true,
-                    ..super::analyze::AnalyzeRun::of(
-                        root.join(SWEEP_N2000),
-                        Some(root.join(PHASES_N2000).join("phases_summary.json")),
-                    )
-                },
-                &attrition::analysis::scaling::AnalyzeParams::default(),
-            )
-        },
-        &[
-            ("scaling_mass.png", "dem_scaling_mass_n2000.png"),
-            ("scaling_shape.png", "dem_scaling_shape_n2000.png"),
-            ("scaling_asymptote.png", "dem_scaling_asymptote_n2000.png"),
-        ],
-    )
+    let png = super::analyze::ScalingPngs {
+        mass: fig.join("dem_scaling_mass_n2000.png"),
+        shape: fig.join("dem_scaling_shape_n2000.png"),
+        asymptote: fig.join("dem_scaling_asymptote_n2000.png"),
+    };
+    let sweep = root.join(SWEEP_N2000);
+    super::analyze::draw_recorded(&sweep, &sweep.join("scaling.json"), &png)?;
+    Ok(vec![png.mass, png.shape, png.asymptote])
 }
 
 fn sequences(
@@ -142,25 +115,13 @@ fn sequences(
     Ok(vec![png])
 }
 
+/// The comparison of the default's 400-impact study with the committed flow runs (their
+/// default scenes), drawn from its record (`validation/compare/n2000_offset_healed`,
+/// written by `validation/compare/run.sh`).
 fn compare_n2000(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
-    // The flows of the committed comparison (their default scenes), the DEM of the default.
-    let cmp = root.join("validation/compare/n2000");
-    keep_pngs(
-        fig,
-        |tmp| {
-            super::compare::run_params(
-                &attrition::compare::CompareParams {
-                    csf: Some(cmp.join("csf")),
-                    gcf: Some(cmp.join("gcf")),
-                    dem: root.join(SWEEP_N2000),
-                    ..Default::default()
-                },
-                tmp,
-                true,
-            )
-        },
-        &[("compare.png", "compare_n2000.png")],
-    )
+    let png = fig.join("compare_n2000.png");
+    attrition::compare::Comparison::draw_recorded(&root.join(COMPARE_N2000), root, &png)?;
+    Ok(vec![png])
 }
 
 /// The sample figure of the 12,000-particle packing (`dem check --figures` on it; the sample
@@ -403,13 +364,13 @@ const JOBS: &[Job] = &[
             "dem_scaling_shape_n2000.png",
             "dem_scaling_asymptote_n2000.png",
         ],
-        data: "validation/dem/sequences/n2000_offset_healed/run, onset/offset/phases/n2000/phases_summary.json",
+        data: "validation/dem/sequences/n2000_offset_healed/run/{sequences.csv,scaling.json}",
         study: "validation/dem/sequences/run.sh n2000_offset_healed (then attrition analyze)",
         draw: analyze_n2000,
     },
     Job {
         figures: &["compare_n2000.png"],
-        data: "validation/dem/sequences/n2000_offset_healed/run, validation/compare/n2000/{csf,gcf}",
+        data: "validation/compare/n2000_offset_healed/{compare.csv,compare_summary.json}, its gcf run",
         study: "validation/compare/run.sh",
         draw: compare_n2000,
     },

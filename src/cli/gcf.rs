@@ -496,8 +496,8 @@ pub fn plot(path: &Path, s: &[GcfRow], summary: &GcfSummary) -> Result<()> {
         x_label: "μ".into(),
         y_label: "ratio".into(),
         series: vec![
-            Series::line("c/a", col(|x| x.c_over_a), 0),
-            Series::line("b/a", col(|x| x.b_over_a), 1),
+            Series::line("c/a", col(|x| x.shape.solid_c_over_a()), 0),
+            Series::line("b/a", col(|x| x.shape.b_over_a), 1),
         ],
         x_range,
         vlines: ratio_lines,
@@ -507,7 +507,7 @@ pub fn plot(path: &Path, s: &[GcfRow], summary: &GcfSummary) -> Result<()> {
         title: "projected circularity".into(),
         x_label: "μ".into(),
         y_label: "R".into(),
-        series: vec![Series::line("R", col(|x| x.r), 2)],
+        series: vec![Series::line("R", col(|x| x.shape.r), 2)],
         x_range,
         vlines: vlines.clone(),
         ..Default::default()
@@ -517,7 +517,7 @@ pub fn plot(path: &Path, s: &[GcfRow], summary: &GcfSummary) -> Result<()> {
         x_label: "μ".into(),
         y_label: "S/S0".into(),
         series: vec![
-            Series::line("S/S0", col(|x| x.s_over_s0), 3),
+            Series::line("S/S0", col(|x| x.shape.s_over_s0), 3),
             Series::line("S_a/S0", col(|x| x.s_a), 4).with_mark(Mark::Dashed),
             Series::line("S_b/S0", col(|x| x.s_b), 5).with_mark(Mark::Dashed),
             Series::line("S_c/S0", col(|x| x.s_c), 6).with_mark(Mark::Dashed),

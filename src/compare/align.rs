@@ -19,53 +19,16 @@
 use crate::analysis::bilinear::{resolved_break, BilinearFit, NoBreak};
 use crate::analysis::phase_diagram::{mean_with_error, Estimate};
 use crate::series::{ShapeRow, ShapeSeries};
+use crate::shape::Descriptor;
 use serde::{Deserialize, Serialize};
 
-/// A descriptor the comparison reads (the `quantity` column of `compare.csv`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Quantity {
-    /// `c/a` (3D models only).
-    #[serde(rename = "c_over_a")]
-    COverA,
-    /// `b/a`.
-    #[serde(rename = "b_over_a")]
-    BOverA,
-    /// Circularity `R`.
-    #[serde(rename = "R")]
-    R,
-    /// Intact surface ratio `S/S0`.
-    #[serde(rename = "S_over_S0")]
-    SOverS0,
-}
+/// A descriptor the comparison reads (the `quantity` column of `compare.csv`): every
+/// [`Descriptor`] of the one record.
+pub type Quantity = Descriptor;
 
-impl Quantity {
-    /// Every quantity, in the order of `compare.csv`.
-    pub const ALL: [Quantity; 4] = [
-        Quantity::COverA,
-        Quantity::BOverA,
-        Quantity::R,
-        Quantity::SOverS0,
-    ];
-
-    /// The column name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Quantity::COverA => "c_over_a",
-            Quantity::BOverA => "b_over_a",
-            Quantity::R => "R",
-            Quantity::SOverS0 => "S_over_S0",
-        }
-    }
-
-    /// Its value in a row, if the model defines it.
-    pub fn of(self, r: &ShapeRow) -> Option<f64> {
-        match self {
-            Quantity::COverA => r.c_over_a,
-            Quantity::BOverA => Some(r.b_over_a),
-            Quantity::R => Some(r.r),
-            Quantity::SOverS0 => Some(r.s_over_s0),
-        }
-    }
+/// Its value in a row, if the model defines it.
+fn value_of(q: Quantity, r: &ShapeRow) -> Option<f64> {
+    q.of(&r.shape)
 }
 
 /// The value of `q` of `s` at `mu`, linearly interpolated between the rows that bracket it;
@@ -81,9 +44,9 @@ pub fn value_at(s: &ShapeSeries, q: Quantity, mu: f64) -> Option<f64> {
     let k = rows.partition_point(|r| r.mu <= mu);
     let lo = &rows[k - 1];
     let Some(hi) = rows.get(k) else {
-        return q.of(lo);
+        return value_of(q, lo);
     };
-    let (a, b) = (q.of(lo)?, q.of(hi)?);
+    let (a, b) = (value_of(q, lo)?, value_of(q, hi)?);
     Some(a + (b - a) * (mu - lo.mu) / (hi.mu - lo.mu))
 }
 
@@ -119,10 +82,10 @@ pub struct Point {
 pub fn level_crossing(s: &ShapeSeries, level: f64) -> Option<(f64, f64)> {
     let r = &s.rows;
     (1..r.len())
-        .find(|&i| r[i - 1].s_over_s0 > level && r[i].s_over_s0 <= level)
+        .find(|&i| r[i - 1].shape.s_over_s0 > level && r[i].shape.s_over_s0 <= level)
         .map(|i| {
             let (a, b) = (&r[i - 1], &r[i]);
-            let f = (a.s_over_s0 - level) / (a.s_over_s0 - b.s_over_s0);
+            let f = (a.shape.s_over_s0 - level) / (a.shape.s_over_s0 - b.shape.s_over_s0);
             (a.mu + f * (b.mu - a.mu), b.mu - a.mu)
         })
 }
@@ -237,7 +200,10 @@ pub fn ensemble(
 
 /// `μ*` (A): `μ` of the first row with `S/S0 = 0`.
 pub fn mu_star_intact(s: &ShapeSeries) -> Option<f64> {
-    s.rows.iter().find(|r| r.s_over_s0 <= 0.0).map(|r| r.mu)
+    s.rows
+        .iter()
+        .find(|r| r.shape.s_over_s0 <= 0.0)
+        .map(|r| r.mu)
 }
 
 /// `μ*` (B): the resolved bilinear break of the `(μ, b/a)` points with `μ ≤ hi` (the fit sees
@@ -398,10 +364,7 @@ mod tests {
                 .iter()
                 .map(|&(mu, b, s)| ShapeRow {
                     mu,
-                    c_over_a: Some(0.7),
-                    b_over_a: b,
-                    r: 0.8,
-                    s_over_s0: s,
+                    shape: crate::shape::Descriptors::new_solid(0.7, b, 0.8, s),
                     s_pairs: None,
                 })
                 .collect(),

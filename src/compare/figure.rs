@@ -151,26 +151,41 @@ pub fn plot(
                 vlines.push((f[1], format!("gcf b faces {:.2}", f[1])));
             }
         }
-        let (title, y_range, legend) = match q {
-            Quantity::SOverS0 => (
-                "S/S0: μ* (A) where it vanishes, GCF faces (colours above)",
+        // The four descriptors of DESIGN.md §1 have their own titles and ranges; any other
+        // gets a plain panel.
+        let (title, y_range, legend) = if q == Quantity::SOverS0 {
+            (
+                "S/S0: μ* (A) where it vanishes, GCF faces (colours above)".to_string(),
                 (0.0, 1.02),
                 LegendAt::UpperRight,
-            ),
-            Quantity::COverA => ("c/a: abrasion phase", (0.35, 1.02), LegendAt::LowerRight),
-            Quantity::BOverA => (
-                "b/a: abrasion phase, μ* (B) = bilinear break",
+            )
+        } else if q == Quantity::COverA {
+            (
+                "c/a: abrasion phase".into(),
+                (0.35, 1.02),
+                LegendAt::LowerRight,
+            )
+        } else if q == Quantity::BOverA {
+            (
+                "b/a: abrasion phase, μ* (B) = bilinear break".into(),
                 (0.5, 1.02),
                 LegendAt::LowerRight,
-            ),
-            Quantity::R => (
-                "R: abrasion phase (μ* (B) marked)",
+            )
+        } else if q == Quantity::R {
+            (
+                "R: abrasion phase (μ* (B) marked)".into(),
                 (0.5, 1.02),
                 LegendAt::LowerRight,
-            ),
+            )
+        } else {
+            (
+                format!("{}: abrasion phase", q.name()),
+                (0.0, 1.02),
+                LegendAt::LowerRight,
+            )
         };
         Panel {
-            title: title.into(),
+            title,
             x_label: "relative abraded mass μ = 1 − m_r".into(),
             y_label: q.name().into(),
             series,

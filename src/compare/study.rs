@@ -28,7 +28,7 @@ use crate::error::InputError;
 use crate::fit::{FitResult, Member};
 use crate::flow::csf::CsfRow;
 use crate::flow::gcf::GcfRow;
-use crate::io::{read_csv, write_csv, write_json, write_toml, OutputError};
+use crate::io::{read_csv, read_json, read_text, write_csv, write_json, write_toml, OutputError};
 use crate::series::ShapeSeries;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -299,7 +299,7 @@ impl CompareParams {
 }
 
 /// The resolved parameters (`params.toml` of the comparison).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Resolved {
     /// The CSF run directory read.
     pub csf: String,
@@ -326,7 +326,8 @@ pub struct Resolved {
 }
 
 /// `μ*` of one model or variant by both definitions; `None` with the reason when it has none.
-#[derive(Debug, Clone, Serialize, Default)]
+#[derive(Debug, Clone, Serialize, Deserialize, Default)]
+#[serde(default)]
 pub struct BothWays {
     /// `μ*` (A): `S/S0 = 0`.
     pub intact: Option<MuStar>,
@@ -358,7 +359,7 @@ pub struct BothWays {
 }
 
 /// `compare_summary.json`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Summary {
     /// `csf`, `gcf`, `dem` (the pooled abrasion sequences).
     pub mu_star: BTreeMap<String, BothWays>,
@@ -384,7 +385,7 @@ pub struct Summary {
 /// (`None`: a file written before the column existed).
 type Reading = (&'static str, fn(&SequenceRow) -> Option<f64>);
 const READINGS: [Reading; 3] = [
-    ("detached", |r| Some(r.s_over_s0)),
+    ("detached", |r| Some(r.shape.s_over_s0)),
     ("undamaged", |r| r.s_over_s0_undamaged),
     ("first_layer", |r| r.s_over_s0_first_layer),
 ];
@@ -405,7 +406,7 @@ fn by_definition(raw: &[Vec<SequenceRow>], p: &CompareParams, b: &mut BothWays) 
             .map(|rows| {
                 let mut s = ShapeSeries::from_sequence(name, rows);
                 for (row, r) in s.rows.iter_mut().zip(rows) {
-                    row.s_over_s0 = col(r)?;
+                    row.shape.s_over_s0 = col(r)?;
                 }
                 Some(s)
             })
@@ -473,7 +474,7 @@ fn flow_mu_star(s: &ShapeSeries, g: &[f64], p: &CompareParams) -> BothWays {
         }
         b.intact_levels.insert(key, m);
     }
-    match first_rise(&s.column(|r| Some(r.b_over_a)), p.onset_threshold) {
+    match first_rise(&s.column(|r| Some(r.shape.b_over_a)), p.onset_threshold) {
         Some((m, step)) => {
             b.onset = Some(MuStar {
                 value: m,
@@ -731,6 +732,23 @@ impl Comparison {
             &self.summary,
             self.gcf_faces,
         )
+    }
+
+    /// Draws `compare.png` of the comparison recorded in `dir` (its `compare.csv`,
+    /// `compare_summary.json`, and the GCF face extinctions of the GCF run its `params.toml`
+    /// names, relative to `base`, the directory the comparison ran in) into `png`, without
+    /// comparing again: the same figure as [`Comparison::draw`] made when it ran.
+    pub fn draw_recorded(dir: &Path, base: &Path, png: &Path) -> Result<(), OutputError> {
+        let points: Vec<Point> = read_csv(&dir.join("compare.csv"))?;
+        let summary: Summary = read_json(&dir.join("compare_summary.json"))?;
+        let params = dir.join("params.toml");
+        let resolved: Resolved =
+            toml::from_str(&read_text(&params)?).map_err(|e| OutputError::Read {
+                path: params.clone(),
+                message: e.to_string(),
+            })?;
+        let faces = gcf_faces(&base.join(&resolved.gcf));
+        figure::plot(png, &points, &summary, faces)
     }
 
     /// The summary as text: `μ*` of every model by every reading, the DEM per speed, the

@@ -1,5 +1,6 @@
 //! Shape descriptors — one definition for every model (DESIGN.md §1).
 //!
+//! * [`descriptors`]: the one descriptor record every model's row carries ([`Descriptors`]);
 //! * [`extents`]: body-frame extents sorted `a ≥ b ≥ c` (polygons, polyhedra, clouds of spheres);
 //! * [`hull`]: the 2D convex hull (exact orientation predicates);
 //! * [`polygon`]: area, perimeter, circularity `R = 4πA/P²`, simplicity checks;
@@ -11,12 +12,14 @@
 //! The body frame is fixed: the initial cuboid has edges `a0 ≥ b0 ≥ c0` along the body axes
 //! `x, y, z`. Face pairs are named by the axis they are normal to.
 
+pub mod descriptors;
 pub mod extents;
 pub mod hull;
 pub mod intact;
 pub mod polygon;
 pub mod projection;
 
+pub use descriptors::{Descriptor, Descriptors};
 pub use extents::{Extents2, Extents3};
 pub use hull::convex_hull_2d;
 pub use intact::{FacePair, IntactSurface};

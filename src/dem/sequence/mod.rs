@@ -32,6 +32,8 @@ use crate::dem::params::ResidueBeams;
 use crate::dem::sequence::residue::{describe, IntactReadings, Reference, ResidueShape};
 use crate::dem::solid::sample::Sample;
 use crate::error::InputError;
+use crate::shape::descriptors::SOLID;
+use crate::shape::Descriptors;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -71,7 +73,7 @@ impl SequenceParams {
 
 /// One row of `sequence.csv` / `sequences.csv`: the residue after impact `impact` (DESIGN §6
 /// columns first, then more).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 pub struct SequenceRow {
     /// Impact speed \[m/s\].
     pub v0: f64,
@@ -83,16 +85,12 @@ pub struct SequenceRow {
     pub m_r: f64,
     /// `1 − m_r`.
     pub mu: f64,
-    /// `c/a` (body-axis bounding box of the union of spheres).
-    pub c_over_a: f64,
-    /// `b/a` (body-axis bounding box).
-    pub b_over_a: f64,
-    /// Circularity of the hull of the centres projected along the shortest axis.
-    #[serde(rename = "R")]
-    pub r: f64,
-    /// Initial outer-layer particles still in the residue over their initial number.
-    #[serde(rename = "S_over_S0")]
-    pub s_over_s0: f64,
+    /// The descriptors ([`SOLID`] columns): `c/a` and `b/a` of the body-axis bounding box of
+    /// the union of spheres, the circularity of the hull of the centres projected along the
+    /// shortest axis, and the initial outer-layer particles still in the residue over their
+    /// initial number (`S/S0`).
+    #[serde(flatten, deserialize_with = "crate::shape::descriptors::solid")]
+    pub shape: Descriptors,
     /// Fragments this impact made of the residue it hit (1 = it stayed whole; 1 at impact 0).
     pub n_fragments: u32,
     /// Beams broken in this impact.
@@ -127,7 +125,45 @@ pub struct SequenceRow {
     pub s_over_s0_first_layer: Option<f64>,
 }
 
+impl Serialize for SequenceRow {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut row = s.serialize_struct("SequenceRow", 19 + SOLID.len())?;
+        row.serialize_field("v0", &self.v0)?;
+        row.serialize_field("sample", &self.sample)?;
+        row.serialize_field("impact", &self.impact)?;
+        row.serialize_field("m_r", &self.m_r)?;
+        row.serialize_field("mu", &self.mu)?;
+        self.shape.serialize_columns(&mut row, SOLID)?;
+        row.serialize_field("n_fragments", &self.n_fragments)?;
+        row.serialize_field("broken_beams", &self.broken_beams)?;
+        row.serialize_field("a", &self.a)?;
+        row.serialize_field("b", &self.b)?;
+        row.serialize_field("c", &self.c)?;
+        row.serialize_field("c_over_a_pca", &self.c_over_a_pca)?;
+        row.serialize_field("b_over_a_pca", &self.b_over_a_pca)?;
+        row.serialize_field("particles", &self.particles)?;
+        row.serialize_field("beams_intact", &self.beams_intact)?;
+        row.serialize_field("m_1st", &self.m_1st)?;
+        row.serialize_field("steps", &self.steps)?;
+        row.serialize_field("S_over_S0_undamaged", &self.s_over_s0_undamaged)?;
+        row.serialize_field("S_over_S0_first_layer", &self.s_over_s0_first_layer)?;
+        row.end()
+    }
+}
+
 impl SequenceRow {
+    /// `c/a` of the residue: every row carries it (a sequence measures it, and a file's row
+    /// without it is refused when read).
+    pub fn c_over_a(&self) -> f64 {
+        self.shape.solid_c_over_a()
+    }
+
+    /// `b/a` of the residue.
+    pub fn b_over_a(&self) -> f64 {
+        self.shape.b_over_a
+    }
+
     fn new(v0: f64, sample: u32, impact: u32, residue: &Sample, shape: &ResidueShape) -> Self {
         Self {
             v0,
@@ -135,10 +171,7 @@ impl SequenceRow {
             impact,
             m_r: shape.m_r,
             mu: shape.mu,
-            c_over_a: shape.c_over_a,
-            b_over_a: shape.b_over_a,
-            r: shape.r,
-            s_over_s0: shape.s_over_s0,
+            shape: shape.shape,
             n_fragments: 1,
             broken_beams: 0,
             a: shape.a,

@@ -22,9 +22,8 @@
 //!   counts while it is in the residue).
 
 use crate::dem::solid::sample::Sample;
-use crate::math::{Vec2, Vec3};
-use crate::shape::projection::{hull_circularity, project_along_axis};
-use crate::shape::Extents3;
+use crate::math::Vec3;
+use crate::shape::{Descriptors, Extents3};
 use serde::{Deserialize, Serialize};
 
 /// The initial body a residue is measured against: its mass and outer-layer count.
@@ -47,7 +46,7 @@ impl Reference {
 }
 
 /// The descriptors of one residue (DESIGN §1, DEM).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ResidueShape {
     /// Residual mass fraction `M_residue / M_0`.
     pub m_r: f64,
@@ -59,16 +58,10 @@ pub struct ResidueShape {
     pub b: f64,
     /// See `a` \[m\].
     pub c: f64,
-    /// `c/a` of the body-axis bounding box.
-    pub c_over_a: f64,
-    /// `b/a` of the body-axis bounding box.
-    pub b_over_a: f64,
-    /// Circularity of the hull of the centres projected along the axis of smallest extent.
-    #[serde(rename = "R")]
-    pub r: f64,
-    /// Intact surface ratio `S/S0`.
-    #[serde(rename = "S_over_S0")]
-    pub s_over_s0: f64,
+    /// The descriptors: `c/a`, `b/a` of the body-axis bounding box, the circularity of the
+    /// hull of the centres projected along the axis of smallest extent, the outer layer's
+    /// `S/S0` (the `detached` reading).
+    pub shape: Descriptors,
     /// `c/a` of the extents along the principal axes of the centres (the other reading).
     pub c_over_a_pca: f64,
     /// `b/a` of the extents along the principal axes of the centres.
@@ -86,7 +79,6 @@ pub fn describe(residue: &Sample, reference: &Reference) -> ResidueShape {
     } else {
         0.0
     };
-    let projected: Vec<Vec2> = project_along_axis(&centres, ext.smallest_axis());
     let pca = principal_extents(&centres, &residue.radii);
     ResidueShape {
         m_r,
@@ -94,10 +86,7 @@ pub fn describe(residue: &Sample, reference: &Reference) -> ResidueShape {
         a: ext.a,
         b: ext.b,
         c: ext.c,
-        c_over_a: ext.c_over_a(),
-        b_over_a: ext.b_over_a(),
-        r: hull_circularity(&projected),
-        s_over_s0,
+        shape: Descriptors::of_solid(&centres, &ext, s_over_s0),
         c_over_a_pca: pca.c_over_a(),
         b_over_a_pca: pca.b_over_a(),
     }
@@ -216,15 +205,27 @@ mod tests {
         let d = describe(&s, &Reference::of(&s));
         assert_eq!(d.m_r, 1.0);
         assert_eq!(d.mu, 0.0);
-        assert_eq!(d.s_over_s0, 1.0);
+        assert_eq!(d.shape.s_over_s0, 1.0);
         // Jittered lattice: extents within a radius of the box.
-        assert!((d.c_over_a - 10.0 / 14.0).abs() < 0.03, "{}", d.c_over_a);
-        assert!((d.b_over_a - 12.0 / 14.0).abs() < 0.03, "{}", d.b_over_a);
-        assert!((d.c_over_a_pca - d.c_over_a).abs() < 0.03);
-        assert!((d.b_over_a_pca - d.b_over_a).abs() < 0.03);
+        assert!(
+            (d.shape.solid_c_over_a() - 10.0 / 14.0).abs() < 0.03,
+            "{}",
+            d.shape.solid_c_over_a()
+        );
+        assert!(
+            (d.shape.b_over_a - 12.0 / 14.0).abs() < 0.03,
+            "{}",
+            d.shape.b_over_a
+        );
+        assert!((d.c_over_a_pca - d.shape.solid_c_over_a()).abs() < 0.03);
+        assert!((d.b_over_a_pca - d.shape.b_over_a).abs() < 0.03);
         // Hull of the centres of a 14 x 12 face: a rectangle of sides 13 : 11 spacings.
         let r_rect = 4.0 * std::f64::consts::PI * 13.0 * 11.0 / (2.0 * 24.0f64).powi(2);
-        assert!((d.r - r_rect).abs() < 0.02, "{} vs {r_rect}", d.r);
+        assert!(
+            (d.shape.r - r_rect).abs() < 0.02,
+            "{} vs {r_rect}",
+            d.shape.r
+        );
     }
 
     #[test]
@@ -236,7 +237,7 @@ mod tests {
         let res = s.residue(&keep, &broken);
         let d = describe(&res, &r0);
         let outer_kept = keep.iter().filter(|&&i| s.outer[i as usize]).count();
-        assert!((d.s_over_s0 - outer_kept as f64 / r0.outer as f64).abs() < 1e-15);
+        assert!((d.shape.s_over_s0 - outer_kept as f64 / r0.outer as f64).abs() < 1e-15);
         assert!((d.m_r - res.total_mass() / s.total_mass()).abs() < 1e-15);
         assert_eq!(d.mu, 1.0 - d.m_r);
     }
@@ -266,6 +267,6 @@ mod tests {
         let (u, f) = ir.of_residue(&res, &all);
         assert!((u - (ir.outer0 - damaged) as f64 / ir.outer0 as f64).abs() < 1e-15);
         assert_eq!(f, 1.0);
-        assert_eq!(describe(&res, &Reference::of(&s)).s_over_s0, 1.0);
+        assert_eq!(describe(&res, &Reference::of(&s)).shape.s_over_s0, 1.0);
     }
 }

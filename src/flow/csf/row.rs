@@ -3,12 +3,15 @@
 //! body-frame (x, y) extents, and the flat fraction of the initial sides within `δ`.
 
 use crate::math::Vec2;
+use crate::shape::descriptors::PLANE;
 use crate::shape::intact::{flat_fraction, Side};
-use crate::shape::{circularity, polygon_area, polygon_perimeter, Extents2};
-use serde::{Deserialize, Serialize};
+use crate::shape::{polygon_area, polygon_perimeter, Descriptors, Extents2};
+use serde::ser::SerializeStruct;
+use serde::{Deserialize, Serialize, Serializer};
 
-/// One row of `csf.csv`: columns `t,mu,area,perimeter,R,b_over_a,flat_fraction`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// One row of `csf.csv`: columns `t,mu,area,perimeter,R,b_over_a,flat_fraction` (the
+/// descriptors in the [`PLANE`] columns).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 pub struct CsfRow {
     /// Time (flow units, `[length]²`).
     pub t: f64,
@@ -18,13 +21,23 @@ pub struct CsfRow {
     pub area: f64,
     /// Perimeter `P`.
     pub perimeter: f64,
-    /// Circularity `4πA/P²`.
-    #[serde(rename = "R")]
-    pub r: f64,
-    /// Ratio of the smaller to the larger body-frame extent.
-    pub b_over_a: f64,
-    /// Length of the initial sides still within `δ` of their line, over the initial perimeter.
-    pub flat_fraction: f64,
+    /// The descriptors: `R = 4πA/P²` of the curve, `b/a` of the body-frame (x, y) extents
+    /// (smaller over larger) and, as `S/S0`, the length of the initial sides still within `δ`
+    /// of their line over the initial perimeter (the column `flat_fraction`); no `c/a`.
+    #[serde(flatten)]
+    pub shape: Descriptors,
+}
+
+impl Serialize for CsfRow {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut row = s.serialize_struct("CsfRow", 4 + PLANE.len())?;
+        row.serialize_field("t", &self.t)?;
+        row.serialize_field("mu", &self.mu)?;
+        row.serialize_field("area", &self.area)?;
+        row.serialize_field("perimeter", &self.perimeter)?;
+        self.shape.serialize_columns(&mut row, PLANE)?;
+        row.end()
+    }
 }
 
 /// What a row is measured against: the initial sides, their perimeter, `A0` and `δ`.
@@ -67,9 +80,12 @@ impl Reference {
             mu: 1.0 - area / self.a0,
             area,
             perimeter,
-            r: circularity(area, perimeter),
-            b_over_a: Extents2::of_points(curve).b_over_a(),
-            flat_fraction: flat_fraction(curve, &self.sides, self.delta, self.p0),
+            shape: Descriptors::of_curve(
+                area,
+                perimeter,
+                Extents2::of_points(curve).b_over_a(),
+                flat_fraction(curve, &self.sides, self.delta, self.p0),
+            ),
         }
     }
 }

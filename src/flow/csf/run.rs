@@ -431,7 +431,7 @@ fn area_rate(m: &March<'_>) -> Result<f64, String> {
 /// The bilinear fit of `b/a(μ)` over `[0, μ_end]` if a break is resolved, or why not.
 fn bilinear_of(samples: &[CsfRow]) -> Result<BilinearFit, NoBreak> {
     let mus: Vec<f64> = samples.iter().map(|s| s.mu).collect();
-    let boa: Vec<f64> = samples.iter().map(|s| s.b_over_a).collect();
+    let boa: Vec<f64> = samples.iter().map(|s| s.shape.b_over_a).collect();
     let mu_end = samples.last().map(|s| s.mu).unwrap_or(0.0);
     resolved_break(&mus, &boa, 0.0, mu_end)
 }
@@ -496,10 +496,13 @@ fn summarize(m: &March<'_>, h0: f64, wall_time_s: f64) -> CsfSummary {
         bilinear,
         mu_flat_zero: samples
             .iter()
-            .find(|s| s.flat_fraction <= 0.0)
+            .find(|s| s.shape.s_over_s0 <= 0.0)
             .map(|s| s.mu),
-        r_initial: samples[0].r,
-        r_final: samples.last().map(|s| s.r).unwrap_or(samples[0].r),
+        r_initial: samples[0].shape.r,
+        r_final: samples
+            .last()
+            .map(|s| s.shape.r)
+            .unwrap_or(samples[0].shape.r),
         wall_time_s,
         not_reported,
     }

@@ -39,6 +39,8 @@ pub use stepper::{Integrator, PolytopeFlow};
 pub use summary::{summarize, GcfSummary};
 
 use crate::error::{require_open_interval, require_positive, InputError};
+use crate::shape::descriptors::SOLID;
+use crate::shape::Descriptors;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -251,8 +253,9 @@ impl GcfParams {
     }
 }
 
-/// One recorded state (the CSV row of `gcf.csv`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// One recorded state (the CSV row of `gcf.csv`: `t,mu,volume,area,a,b,c`, the descriptors in
+/// the [`SOLID`] columns, then `S_a,S_b,S_c`).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 pub struct GcfRow {
     /// Time.
     pub t: f64,
@@ -268,16 +271,10 @@ pub struct GcfRow {
     pub b: f64,
     /// Smallest extent.
     pub c: f64,
-    /// `c/a`.
-    pub c_over_a: f64,
-    /// `b/a`.
-    pub b_over_a: f64,
-    /// Projected circularity `4πA/P²` along the axis of smallest extent.
-    #[serde(rename = "R")]
-    pub r: f64,
-    /// Intact surface over the initial surface area.
-    #[serde(rename = "S_over_S0")]
-    pub s_over_s0: f64,
+    /// The descriptors: `c/a`, `b/a`, the projected circularity `4πA/P²` along the axis of
+    /// smallest extent, and the intact surface over the initial surface area.
+    #[serde(flatten, deserialize_with = "crate::shape::descriptors::solid")]
+    pub shape: Descriptors,
     /// Intact area of the `a` faces over `S0`.
     #[serde(rename = "S_a")]
     pub s_a: f64,
@@ -287,6 +284,25 @@ pub struct GcfRow {
     /// Intact area of the `c` faces over `S0`.
     #[serde(rename = "S_c")]
     pub s_c: f64,
+}
+
+impl Serialize for GcfRow {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut row = s.serialize_struct("GcfRow", 10 + SOLID.len())?;
+        row.serialize_field("t", &self.t)?;
+        row.serialize_field("mu", &self.mu)?;
+        row.serialize_field("volume", &self.volume)?;
+        row.serialize_field("area", &self.area)?;
+        row.serialize_field("a", &self.a)?;
+        row.serialize_field("b", &self.b)?;
+        row.serialize_field("c", &self.c)?;
+        self.shape.serialize_columns(&mut row, SOLID)?;
+        row.serialize_field("S_a", &self.s_a)?;
+        row.serialize_field("S_b", &self.s_b)?;
+        row.serialize_field("S_c", &self.s_c)?;
+        row.end()
+    }
 }
 
 /// What can go wrong in a run.

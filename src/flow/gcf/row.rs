@@ -4,7 +4,7 @@
 
 use super::GcfRow;
 use crate::math::Vec3;
-use crate::shape::{projected_circularity, Extents3, FacePair, IntactSurface};
+use crate::shape::{Descriptors, Extents3, FacePair, IntactSurface};
 
 /// Initial sorted axes of the cuboid (body axes of `a0, b0, c0`).
 pub fn initial_axes(sides: [f64; 3]) -> [usize; 3] {
@@ -57,10 +57,7 @@ pub fn measure_row(body: Body<'_>, v0: f64, s0: f64, axes0: [usize; 3]) -> GcfRo
         a: e.a,
         b: e.b,
         c: e.c,
-        c_over_a: e.c_over_a(),
-        b_over_a: e.b_over_a(),
-        r: projected_circularity(vertices),
-        s_over_s0: s.ratio(),
+        shape: Descriptors::of_solid(vertices, &e, s.ratio()),
         s_a: sa,
         s_b: sb,
         s_c: sc,

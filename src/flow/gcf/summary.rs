@@ -373,7 +373,7 @@ pub fn summarize(p: &GcfParams, run: &GcfRun) -> GcfSummary {
     };
     let mus: Vec<f64> = s.iter().map(|x| x.mu).collect();
     let mu_last = mus[mus.len() - 1];
-    let ba: Vec<f64> = s.iter().map(|x| x.b_over_a).collect();
+    let ba: Vec<f64> = s.iter().map(|x| x.shape.b_over_a).collect();
     let mu_star_bilinear = match bilinear_break_or_why(&mus, &ba, 0.0, mu_last) {
         Ok(m) => Some(m),
         Err(why) => {
@@ -381,7 +381,7 @@ pub fn summarize(p: &GcfParams, run: &GcfRun) -> GcfSummary {
             None
         }
     };
-    let intact: Vec<f64> = s.iter().map(|x| x.s_over_s0).collect();
+    let intact: Vec<f64> = s.iter().map(|x| x.shape.s_over_s0).collect();
     let intact_crossings = INTACT_LEVELS
         .iter()
         .map(|&level| Crossing {
@@ -462,10 +462,12 @@ mod tests {
                     a: 1.4,
                     b: 1.2,
                     c: 1.0,
-                    c_over_a: 1.0 / 1.4,
-                    b_over_a: 1.2 / 1.4,
-                    r: 0.8,
-                    s_over_s0: 0.9 + s_a,
+                    shape: crate::shape::Descriptors::new_solid(
+                        1.0 / 1.4,
+                        1.2 / 1.4,
+                        0.8,
+                        0.9 + s_a,
+                    ),
                     s_a,
                     s_b: 0.3,
                     s_c: 0.6,
