@@ -5,15 +5,19 @@
 
 use attrition::flow::gcf::hull::Hull3;
 use attrition::flow::gcf::polytope::{dual_points, Geometry};
+use attrition::flow::gcf::PolytopeParams;
 use attrition::flow::gcf::{run, GcfParams, Integrator};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
     let p = GcfParams {
-        cap_density: 1.0,
-        normals: 2000,
         mu_max: 0.2,
+        polytope: PolytopeParams {
+            cap_density: 1.0,
+            normals: 2000,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let flow = *run(&p).unwrap().final_flow.unwrap();

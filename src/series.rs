@@ -144,9 +144,12 @@ mod tests {
     #[test]
     fn gcf_conversion_keeps_mu_and_descriptors() {
         let p = GcfParams {
-            normals: 100,
-            cap_density: 1.0,
             mu_max: 0.1,
+            polytope: crate::flow::gcf::PolytopeParams {
+                normals: 100,
+                cap_density: 1.0,
+                ..Default::default()
+            },
             ..Default::default()
         };
         let run = gcf::run(&p).unwrap();

@@ -3,14 +3,18 @@
 //! the bounding box exactly constant while the faces that pin it have area (Hamilton's flat
 //! sides), `S/S0` non-increasing, and independence of the initial rounding radius.
 
+use attrition::flow::gcf::PolytopeParams;
 use attrition::flow::gcf::{run, run_flow, FaceShare, GcfParams, NormalSet, PolytopeFlow};
 use std::f64::consts::PI;
 
 /// Uniform normal sets (no cap refinement): the plain scheme of DESIGN.md §3.
 fn params(normals: usize) -> GcfParams {
     GcfParams {
-        normals,
-        cap_density: 1.0,
+        polytope: PolytopeParams {
+            normals,
+            cap_density: 1.0,
+            ..Default::default()
+        },
         ..Default::default()
     }
 }
@@ -37,8 +41,8 @@ fn volume_decreases_at_four_pi() {
     // the default steps it is ≲ the Δμ cap (0.002).
     let mut p = params(300);
     let d1 = volume_defect(&p);
-    p.dmu_max /= 2.0;
-    p.tol /= 4.0;
+    p.polytope.dmu_max /= 2.0;
+    p.polytope.tol /= 4.0;
     let d2 = volume_defect(&p);
     eprintln!("max volume defect: {d1:e} at the default steps, {d2:e} at half");
     assert!(d1 < 0.002, "{d1}");
@@ -160,10 +164,14 @@ fn flat_faces_pin_the_box_and_intact_surface_never_grows() {
 #[test]
 fn results_do_not_depend_on_the_rounding_radius() {
     let ext = |rounding: f64| {
+        let base = params(400);
         let p = GcfParams {
-            rounding,
             mu_max: 0.7,
-            ..params(400)
+            polytope: PolytopeParams {
+                rounding,
+                ..base.polytope.clone()
+            },
+            ..base
         };
         run(&p).unwrap().extinction.map(|e| e.unwrap().mu)
     };
@@ -190,8 +198,11 @@ fn face_pairs_follow_the_extents_not_the_axis_labels() {
     let ext = |cuboid: [f64; 3]| {
         let p = GcfParams {
             cuboid,
-            normals: 125,
             mu_max: 0.6,
+            polytope: PolytopeParams {
+                normals: 125,
+                ..Default::default()
+            },
             ..Default::default()
         };
         run(&p).unwrap().extinction.map(|e| e.unwrap().mu)

@@ -4,6 +4,7 @@
 //! the vertices (an independent construction).
 
 use attrition::flow::gcf::polytope::{hull_volume, rounded_cuboid_support, Geometry};
+use attrition::flow::gcf::PolytopeParams;
 use attrition::flow::gcf::{initial_flow, run, FaceShare, GcfParams, NormalSet};
 use std::f64::consts::PI;
 
@@ -96,9 +97,12 @@ fn identities_hold_along_a_run() {
     // Mid-run states: rerun to several μ and check the identities there.
     for mu_max in [0.2, 0.6] {
         let p = GcfParams {
-            cap_density: 1.0,
-            normals: 400,
             mu_max,
+            polytope: PolytopeParams {
+                cap_density: 1.0,
+                normals: 400,
+                ..Default::default()
+            },
             ..Default::default()
         };
         let r = run(&p).unwrap();

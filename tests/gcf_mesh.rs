@@ -3,15 +3,19 @@
 //! agrees with the polytope scheme on the shape (area, projected circularity).
 
 use attrition::flow::gcf::mesh::run_mesh_partial;
+use attrition::flow::gcf::MeshParams;
+use attrition::flow::gcf::PolytopeParams;
 use attrition::flow::gcf::{run, GcfError, GcfParams, Scheme};
 use std::f64::consts::PI;
 
 fn mesh(m: usize, cfl: f64, mu_max: f64) -> GcfParams {
     GcfParams {
         scheme: Scheme::Mesh,
-        mesh_subdivisions: m,
-        mesh_cfl: cfl,
         mu_max,
+        mesh: MeshParams {
+            subdivisions: m,
+            cfl,
+        },
         ..Default::default()
     }
 }
@@ -56,9 +60,12 @@ fn schemes_agree_where_both_are_valid() {
     let (m, failure) = run_mesh_partial(&mesh(12, 0.02, 0.1)).unwrap();
     assert!(failure.is_none(), "{failure:?}");
     let p = run(&GcfParams {
-        cap_density: 1.0,
-        normals: 1000,
         mu_max: 0.1,
+        polytope: PolytopeParams {
+            cap_density: 1.0,
+            normals: 1000,
+            ..Default::default()
+        },
         ..Default::default()
     })
     .unwrap();

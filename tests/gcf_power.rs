@@ -2,6 +2,7 @@
 //! sphere `r^(2P+1) = r0^(2P+1) − (2P+1) t` at several `P`, converging in the number of
 //! normals, and `P = 1` as the limit of the general-`P` arithmetic.
 
+use attrition::flow::gcf::PolytopeParams;
 use attrition::flow::gcf::{run, run_flow, FaceShare, GcfParams, NormalSet, PolytopeFlow};
 use std::f64::consts::PI;
 
@@ -14,10 +15,13 @@ fn sphere_law_error(power: f64, n: usize) -> f64 {
     let h = vec![1.0; normals.len()];
     let flow = PolytopeFlow::new(normals, h).unwrap();
     let p = GcfParams {
-        power,
         mu_max: 0.8,
-        dmu_max: 2.5e-4,
-        tol: 1e-5,
+        polytope: PolytopeParams {
+            power,
+            dmu_max: 2.5e-4,
+            tol: 1e-5,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let r = run_flow(flow, &p).unwrap();
@@ -74,15 +78,21 @@ fn the_general_power_arithmetic_tends_to_the_gauss_curvature_flow() {
     // with it to O(1e-9) wherever the run does not branch on a step decision, and the face
     // extinctions — the scheme's most sensitive output — to the event resolution.
     let base = GcfParams {
-        normals: 150,
-        cap_density: 1.0,
         mu_max: 0.7,
+        polytope: PolytopeParams {
+            normals: 150,
+            cap_density: 1.0,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let r1 = run(&base).unwrap();
     for power in [1.0 - 1e-9, 1.0 + 1e-9] {
         let rp = run(&GcfParams {
-            power,
+            polytope: PolytopeParams {
+                power,
+                ..base.polytope.clone()
+            },
             ..base.clone()
         })
         .unwrap();
@@ -102,9 +112,12 @@ fn the_power_orders_the_face_extinctions() {
     // edges, so the faces, which wait until the rounded region has eaten them, last longer in μ.
     let mu_c = |power: f64| {
         let r = run(&GcfParams {
-            power,
-            normals: 150,
-            cap_density: 1.0,
+            polytope: PolytopeParams {
+                power,
+                normals: 150,
+                cap_density: 1.0,
+                ..Default::default()
+            },
             ..Default::default()
         })
         .unwrap();
@@ -119,7 +132,10 @@ fn the_power_orders_the_face_extinctions() {
 fn power_is_validated_and_the_mesh_refuses_it() {
     for bad in [0.0, 0.05, 6.0, f64::NAN, -1.0] {
         let e = GcfParams {
-            power: bad,
+            polytope: PolytopeParams {
+                power: bad,
+                ..Default::default()
+            },
             ..Default::default()
         }
         .validate()
@@ -128,8 +144,11 @@ fn power_is_validated_and_the_mesh_refuses_it() {
         assert!(e.contains("power") && e.contains("[0.1, 5]"), "{e}");
     }
     let e = GcfParams {
-        power: 2.0,
         scheme: attrition::flow::gcf::Scheme::Mesh,
+        polytope: PolytopeParams {
+            power: 2.0,
+            ..Default::default()
+        },
         ..Default::default()
     }
     .validate()

@@ -14,6 +14,7 @@
 
 use attrition::flow::gcf::run::EVENT_DMU;
 use attrition::flow::gcf::summary::pair_column;
+use attrition::flow::gcf::PolytopeParams;
 use attrition::flow::gcf::{run, summarize, GcfParams};
 use attrition::shape::FacePair;
 
@@ -54,9 +55,12 @@ fn extinction(p: &GcfParams) -> ([f64; 3], f64) {
 #[test]
 fn cap_refined_face_extinction_is_pinned_and_near_the_limit() {
     let p = GcfParams {
-        normals: 125,
-        cap_density: 64.0,
-        cap_deg: 15.0,
+        polytope: PolytopeParams {
+            normals: 125,
+            cap_density: 64.0,
+            cap_deg: 15.0,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let (e, bil) = extinction(&p);
@@ -85,8 +89,11 @@ fn cap_refined_face_extinction_is_pinned_and_near_the_limit() {
 #[test]
 fn uniform_normals_at_n500_are_pinned() {
     let p = GcfParams {
-        cap_density: 1.0,
-        normals: 500,
+        polytope: PolytopeParams {
+            cap_density: 1.0,
+            normals: 500,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let (e, _) = extinction(&p);
@@ -107,8 +114,11 @@ fn bilinear_break_is_null_before_any_face_vanishes_and_reports_its_window() {
     // b/a stays exactly 6/7 until the a faces vanish at μ ≈ 0.313: a run to μ = 0.1 has no
     // break to report (it used to report a meaningless value).
     let p = GcfParams {
-        normals: 125,
         mu_max: 0.1,
+        polytope: PolytopeParams {
+            normals: 125,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let s = summarize(&p, &run(&p).unwrap());

@@ -5,6 +5,8 @@
 
 use attrition::flow::gcf::row::Body;
 use attrition::flow::gcf::stepper::StepStats;
+use attrition::flow::gcf::MeshParams;
+use attrition::flow::gcf::PolytopeParams;
 use attrition::flow::gcf::{
     drive, initial_flow, run, GcfError, GcfParams, GcfScheme, MeshScheme, PolytopeScheme, Scheme,
 };
@@ -15,9 +17,12 @@ use std::f64::consts::PI;
 #[test]
 fn both_schemes_are_driven_through_the_trait_as_run_drives_them() {
     let p = GcfParams {
-        normals: 100,
-        cap_density: 1.0,
         mu_max: 0.4,
+        polytope: PolytopeParams {
+            normals: 100,
+            cap_density: 1.0,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let axes0 = [0, 1, 2];
@@ -33,8 +38,11 @@ fn both_schemes_are_driven_through_the_trait_as_run_drives_them() {
 
     let m = GcfParams {
         scheme: Scheme::Mesh,
-        mesh_subdivisions: 6,
         mu_max: 0.05,
+        mesh: MeshParams {
+            subdivisions: 6,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let mut mesh = MeshScheme::new(&m);

@@ -4,6 +4,7 @@
 //! trial steps that would lose a facet and recovers.
 
 use attrition::flow::gcf::stepper::{Integrator, Rejection};
+use attrition::flow::gcf::PolytopeParams;
 use attrition::flow::gcf::{
     initial_flow, run, run_flow, FaceShare, GcfError, GcfParams, NormalSet, PolytopeFlow,
 };
@@ -17,8 +18,11 @@ fn sphere(n: usize) -> PolytopeFlow {
 fn explicit(dt: f64) -> GcfParams {
     GcfParams {
         fixed_dt: Some(dt),
-        explicit: true,
         mu_max: 0.3,
+        polytope: PolytopeParams {
+            explicit: true,
+            ..Default::default()
+        },
         ..Default::default()
     }
 }
@@ -78,8 +82,11 @@ fn implicit_step_that_would_lose_a_facet_is_rejected_as_facet_lost() {
     }
     // The adaptive run counts its rejections by reason, and they add up.
     let p = GcfParams {
-        normals: 125,
         mu_max: 0.35,
+        polytope: PolytopeParams {
+            normals: 125,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let r = run(&p).unwrap();
@@ -99,15 +106,18 @@ fn implicit_step_that_would_lose_a_facet_is_rejected_as_facet_lost() {
 #[test]
 fn implicit_trial_steps_are_rejected_when_a_facet_would_vanish() {
     let p = GcfParams {
-        cap_density: 1.0,
-        normals: 300,
+        polytope: PolytopeParams {
+            cap_density: 1.0,
+            normals: 300,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let mut f = initial_flow(&p).unwrap();
     let t_life = f.volume() / (4.0 * std::f64::consts::PI);
     // From the barely rounded cuboid a step of 5 % of the lifetime cannot be taken: either a
     // facet is lost or the factorisation is indefinite, or the error estimate is far above 1.
-    match f.trial(0.05 * t_life, Integrator::Implicit, p.tol) {
+    match f.trial(0.05 * t_life, Integrator::Implicit, p.polytope.tol) {
         Err(Rejection::FacetLost { .. })
         | Err(Rejection::NotPositiveDefinite)
         | Err(Rejection::NonPositive { .. })
@@ -116,7 +126,9 @@ fn implicit_trial_steps_are_rejected_when_a_facet_would_vanish() {
         Err(e) => panic!("unexpected rejection {e:?}"),
     }
     // Explicit Euler with the same step loses facets outright.
-    assert!(f.trial(0.05 * t_life, Integrator::Explicit, p.tol).is_err());
+    assert!(f
+        .trial(0.05 * t_life, Integrator::Explicit, p.polytope.tol)
+        .is_err());
     // The adaptive run rejects trial steps (facet loss, flat-face events) and still completes.
     let r = run(&p).unwrap();
     assert!(

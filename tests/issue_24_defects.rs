@@ -319,3 +319,85 @@ fn weak_a_sequence_length_that_would_never_finish_is_refused_up_front() {
         }
     }
 }
+
+/// The rows of `sequences.csv` are checked as read (`an_csv_nan`, `an_csv_truncated_rows`): a
+/// damaged file is refused by its row and column, not by a column of the output it would
+/// have made (`m_r_asymptotic[0].fit_rms of row 0 is NaN`), and a file cut short is not
+/// analysed as if its sequences had ended.
+#[test]
+fn weak_a_damaged_sequences_csv_is_refused_by_its_row_and_column() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    let o = run_in(
+        d,
+        &[
+            "dem",
+            "sweep",
+            "--particles",
+            "20",
+            "--v0",
+            "30,60",
+            "--sequences",
+            "2",
+            "--impacts",
+            "3",
+            "--seed",
+            "1",
+            "--out",
+            "sw",
+        ],
+    );
+    let _ = ok(o);
+    let text = std::fs::read_to_string(d.join("sw/sequences.csv")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 1 + 4 * 4, "{text}");
+    let damaged = |name: &str, body: Vec<String>| {
+        let dir = d.join(name);
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::copy(d.join("sw/params.toml"), dir.join("params.toml")).unwrap();
+        std::fs::write(dir.join("sequences.csv"), body.join("\n") + "\n").unwrap();
+        name.to_string()
+    };
+    // m_r of row 3 (the second impact of the first sequence) is NaN.
+    let mut nan: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+    let mut f: Vec<&str> = lines[3].split(',').collect();
+    f[3] = "NaN";
+    nan[3] = f.join(",");
+    let n = damaged("nan", nan);
+    assert_refused(
+        d,
+        &["analyze", &n, "--out", "o1"],
+        &[
+            "sequences.csv",
+            "row 3",
+            "m_r = NaN",
+            "must be finite",
+            "rerun the `dem sweep`",
+        ],
+        Some(&d.join("o1")),
+    );
+    // Cut after the second impact of the last sequence.
+    let cut: Vec<String> = lines[..lines.len() - 1]
+        .iter()
+        .map(|l| l.to_string())
+        .collect();
+    let c = damaged("cut", cut);
+    assert_refused(
+        d,
+        &["analyze", &c, "--out", "o2"],
+        &["ends at impact 2", "made 3 impacts", "cut short"],
+        Some(&d.join("o2")),
+    );
+    // A row lost in the middle of a sequence.
+    let mut gap: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+    gap.remove(2);
+    let g = damaged("gap", gap);
+    assert_refused(
+        d,
+        &["analyze", &g, "--out", "o3"],
+        &["row 2", "impact 2", "follows impact 0", "without a gap"],
+        Some(&d.join("o3")),
+    );
+    // The untouched file is analysed.
+    let _ = ok(run_in(d, &["analyze", "sw", "--out", "o4"]));
+}

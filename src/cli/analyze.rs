@@ -201,7 +201,16 @@ fn read_rows(a: &AnalyzeRun) -> Result<Vec<SequenceRow>> {
                 a.sweep.display()
             );
         }
-        return Ok(read_csv(&csv)?);
+        let rows: Vec<SequenceRow> = read_csv(&csv)?;
+        let impacts = attrition::dem::sequence::recorded_impacts(&a.sweep.join("params.toml"));
+        attrition::dem::sequence::check_rows(&rows, impacts).map_err(|why| {
+            anyhow::anyhow!(
+                "invalid {}: {why} (the file is damaged: rerun the `dem sweep` that wrote it, \
+                 with the same flags and --out, to merge its finished tasks into it again)",
+                csv.display()
+            )
+        })?;
+        return Ok(rows);
     }
     let dir = a.sweep.join("tasks");
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)

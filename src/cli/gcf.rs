@@ -131,13 +131,13 @@ pub struct GcfArgs {
          the default caps this is the coarse base set outside them (the default gives 3717 \
          normals in all). Refused with --scheme mesh, which has no normal set (its \
          resolution is --mesh-subdivisions).",
-        defaults().normals,
+        defaults().polytope.normals,
     ))]
     pub normals: Option<usize>,
     // Polytope: `GcfParams::face_share`.
     #[arg(long, value_enum, help = with_default(
         "Polytope: Gauss-image share of the six face normals. Refused with --scheme mesh.",
-        FaceShareArg::from(defaults().face_share),
+        FaceShareArg::from(defaults().polytope.face_share),
     ))]
     pub face_share: Option<FaceShareArg>,
     // Polytope: `GcfParams::cap_density`.
@@ -145,14 +145,14 @@ pub struct GcfArgs {
         "Polytope: normal density within --cap-deg of the six axis normals (where the \
          flat-face boundaries move), relative to the rest; 1 = uniform, in [1, 64]. Refused \
          with --scheme mesh.",
-        defaults().cap_density,
+        defaults().polytope.cap_density,
     ))]
     pub cap_density: Option<f64>,
     // Polytope: `GcfParams::cap_deg`.
     #[arg(long, allow_hyphen_values = true, help = with_default(
         "Polytope: angular radius of the refined caps [degrees], in (0, 45]. Refused with \
          --scheme mesh.",
-        defaults().cap_deg,
+        defaults().polytope.cap_deg,
     ))]
     pub cap_deg: Option<f64>,
     // Polytope: `GcfParams::rounding`.
@@ -160,7 +160,7 @@ pub struct GcfArgs {
         "Polytope: edge-rounding radius of the initial body, as a fraction of its smallest \
          extent (dimensionless), in (0, 0.1). Refused with --scheme mesh (the mesh starts \
          from the sharp cuboid).",
-        defaults().rounding,
+        defaults().polytope.rounding,
     ))]
     pub rounding: Option<f64>,
     // `GcfParams::mu_max` for the polytope, `MESH_MU_MAX` for the mesh.
@@ -176,20 +176,20 @@ pub struct GcfArgs {
         "Polytope: local error tolerance of the adaptive step, relative to V^(1/3) \
          (dimensionless), > 0; 2.5e-5 … 4e-4 change the face-extinction μ by < 2e-4. Refused \
          with --scheme mesh (its step is set by --mesh-cfl).",
-        defaults().tol,
+        defaults().polytope.tol,
     ))]
     pub tol: Option<f64>,
     // `GcfParams::power`.
     #[arg(long, allow_hyphen_values = true, help = with_default(
         "Run V = K^P, the normal speed a power P of the Gauss curvature (dimensionless), in          [0.1, 5]; 1 is the Gauss curvature flow. Polytope scheme only (facet speeds          (omega_i/A_i)^P); refused with --scheme mesh. A sphere obeys r^(2P+1) =          r0^(2P+1) - (2P+1) t.",
-        defaults().power,
+        defaults().polytope.power,
     ))]
     pub power: Option<f64>,
     // Mesh: `GcfParams::mesh_subdivisions`.
     #[arg(long, help = with_default(
         "Mesh: subdivisions of the smallest side (at least 2; 12 → 1222 vertices). Refused \
          with --scheme polytope (its resolution is --normals).",
-        defaults().mesh_subdivisions,
+        defaults().mesh.subdivisions,
     ))]
     pub mesh_subdivisions: Option<usize>,
     // Mesh: `GcfParams::mesh_cfl`.
@@ -197,7 +197,7 @@ pub struct GcfArgs {
         "Mesh: step Δt = cfl · min_v ℓ_v/|K_v| (largest vertex move per step, in units of \
          its shortest incident edge), in (0, 10); above ~0.05 the default mesh tangles \
          early. Refused with --scheme polytope (its step is set by --tol).",
-        defaults().mesh_cfl,
+        defaults().mesh.cfl,
     ))]
     pub mesh_cfl: Option<f64>,
 }
@@ -362,25 +362,30 @@ pub fn params(a: &GcfArgs) -> Result<GcfParams> {
     let d = defaults();
     let scheme = Scheme::from(a.scheme);
     let p = GcfParams {
-        polytope,
         cuboid: match &a.cuboid {
             Some(c) => parse_cuboid(c)?,
             None => d.cuboid,
         },
         scheme,
-        normals: a.normals.unwrap_or(d.normals),
-        face_share: a.face_share.map_or(d.face_share, FaceShare::from),
-        cap_density: a.cap_density.unwrap_or(d.cap_density),
-        cap_deg: a.cap_deg.unwrap_or(d.cap_deg),
-        rounding: a.rounding.unwrap_or(d.rounding),
         mu_max: a.mu_max.unwrap_or(match scheme {
             Scheme::Polytope => d.mu_max,
             Scheme::Mesh => MESH_MU_MAX,
         }),
-        tol: a.tol.unwrap_or(d.tol),
-        power: a.power.unwrap_or(d.power),
-        mesh_subdivisions: a.mesh_subdivisions.unwrap_or(d.mesh_subdivisions),
-        mesh_cfl: a.mesh_cfl.unwrap_or(d.mesh_cfl),
+        polytope: attrition::flow::gcf::PolytopeParams {
+            vertices: polytope,
+            normals: a.normals.unwrap_or(d.polytope.normals),
+            face_share: a.face_share.map_or(d.polytope.face_share, FaceShare::from),
+            cap_density: a.cap_density.unwrap_or(d.polytope.cap_density),
+            cap_deg: a.cap_deg.unwrap_or(d.polytope.cap_deg),
+            rounding: a.rounding.unwrap_or(d.polytope.rounding),
+            tol: a.tol.unwrap_or(d.polytope.tol),
+            power: a.power.unwrap_or(d.polytope.power),
+            ..Default::default()
+        },
+        mesh: attrition::flow::gcf::MeshParams {
+            subdivisions: a.mesh_subdivisions.unwrap_or(d.mesh.subdivisions),
+            cfl: a.mesh_cfl.unwrap_or(d.mesh.cfl),
+        },
         ..d
     };
     p.validate().map_err(super::flag_error::<GcfArgs>)?;

@@ -293,8 +293,20 @@ impl CompareParams {
     }
 
     /// The rows of the DEM sweep (`sequences.csv` of `dem`).
+    /// The rows of the DEM sweep, checked as `analyze` checks them
+    /// ([`crate::dem::sequence::check_rows`]).
     pub fn read_sweep(&self) -> Result<Vec<SequenceRow>, OutputError> {
-        read_csv(&self.dem.join("sequences.csv"))
+        let path = self.dem.join("sequences.csv");
+        let rows: Vec<SequenceRow> = read_csv(&path)?;
+        let impacts = crate::dem::sequence::recorded_impacts(&self.dem.join("params.toml"));
+        crate::dem::sequence::check_rows(&rows, impacts).map_err(|why| OutputError::Read {
+            path,
+            message: format!(
+                "{why} (the file is damaged: rerun the `dem sweep` that wrote it, with the same \
+                 flags and --out, to merge its finished tasks into it again)"
+            ),
+        })?;
+        Ok(rows)
     }
 }
 
@@ -852,8 +864,11 @@ fn fit_members(p: &CompareParams) -> Result<Vec<Member>, CompareError> {
         .iter()
         .map(|&power| {
             let params = crate::flow::gcf::GcfParams {
-                power,
-                normals: p.fit_normals,
+                polytope: crate::flow::gcf::PolytopeParams {
+                    power,
+                    normals: p.fit_normals,
+                    ..Default::default()
+                },
                 ..Default::default()
             };
             let r = crate::flow::gcf::run(&params)

@@ -10,6 +10,8 @@
 //! `gcf_study -- figures` draws the same.
 
 use attrition::flow::gcf::mesh::run_mesh_partial;
+use attrition::flow::gcf::MeshParams;
+use attrition::flow::gcf::PolytopeParams;
 use attrition::flow::gcf::{
     initial_flow, run_flow, FaceShare, GcfError, GcfParams, NormalSet, PolytopeFlow, Scheme,
 };
@@ -36,7 +38,10 @@ fn stability() {
     let sphere = PolytopeFlow::new(normals, vec![1.0; n]).unwrap();
     let bound = sphere.explicit_bound();
     let cub = initial_flow(&GcfParams {
-        normals: 300,
+        polytope: PolytopeParams {
+            normals: 300,
+            ..Default::default()
+        },
         ..Default::default()
     })
     .unwrap();
@@ -49,8 +54,11 @@ fn stability() {
     for f in [0.1, 0.25, 0.5, 0.75, 0.9, 1.0, 1.1, 1.25, 1.5, 2.0, 3.0] {
         let p = GcfParams {
             fixed_dt: Some(f * bound),
-            explicit: true,
             mu_max: 0.95,
+            polytope: PolytopeParams {
+                explicit: true,
+                ..Default::default()
+            },
             ..Default::default()
         };
         let (mu, failed, steps, reason) = match run_flow(sphere.clone(), &p) {
@@ -72,8 +80,10 @@ fn stability() {
         for cfl in [0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0] {
             let p = GcfParams {
                 scheme: Scheme::Mesh,
-                mesh_subdivisions: m,
-                mesh_cfl: cfl,
+                mesh: MeshParams {
+                    subdivisions: m,
+                    cfl,
+                },
                 ..Default::default()
             };
             let (r, fail) = run_mesh_partial(&p).unwrap();

@@ -164,6 +164,27 @@ impl SequenceRow {
         self.shape.b_over_a
     }
 
+    /// The first of its numbers that is not finite (NaN or infinite), by column name.
+    pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+        let own = [
+            ("v0", Some(self.v0)),
+            ("m_r", Some(self.m_r)),
+            ("mu", Some(self.mu)),
+            ("a", Some(self.a)),
+            ("b", Some(self.b)),
+            ("c", Some(self.c)),
+            ("c_over_a_pca", Some(self.c_over_a_pca)),
+            ("b_over_a_pca", Some(self.b_over_a_pca)),
+            ("m_1st", Some(self.m_1st)),
+            ("S_over_S0_undamaged", self.s_over_s0_undamaged),
+            ("S_over_S0_first_layer", self.s_over_s0_first_layer),
+        ];
+        let shape = SOLID.iter().map(|&(d, name)| (name, d.of(&self.shape)));
+        own.into_iter()
+            .chain(shape)
+            .find_map(|(name, v)| v.filter(|x| !x.is_finite()).map(|x| (name, x)))
+    }
+
     fn new(v0: f64, sample: u32, impact: u32, residue: &Sample, shape: &ResidueShape) -> Self {
         Self {
             v0,
@@ -195,6 +216,79 @@ impl SequenceRow {
         self.s_over_s0_first_layer = Some(f);
         self
     }
+}
+
+/// Checks the rows of a sweep's `sequences.csv` as read (a damaged or hand-edited file is
+/// refused before it is analysed): every number finite; every sequence (`v0`, `sample`) in
+/// one block of consecutive impacts from 0; with `impacts` (the sweep's `params.toml`), every
+/// sequence either made all of them or ended destroyed (one particle left). The message names
+/// the row (1-based, after the header), the sequence and the column.
+pub fn check_rows(rows: &[SequenceRow], impacts: Option<u32>) -> Result<(), String> {
+    let end_ok = |r: &SequenceRow| impacts.is_none_or(|n| r.impact == n || r.particles <= 1);
+    let mut seen = std::collections::BTreeSet::new();
+    for (k, r) in rows.iter().enumerate() {
+        let row = k + 1;
+        let who = format!(
+            "row {row} (v0 = {}, sample {}, impact {})",
+            r.v0, r.sample, r.impact
+        );
+        if let Some((col, v)) = r.first_non_finite() {
+            return Err(format!("{who} has {col} = {v}: every value must be finite"));
+        }
+        let prev = k.checked_sub(1).map(|j| &rows[j]);
+        let continues = prev.is_some_and(|p| p.v0 == r.v0 && p.sample == r.sample);
+        if continues {
+            let p = prev.unwrap();
+            if r.impact != p.impact + 1 {
+                return Err(format!(
+                    "{who} follows impact {} of its sequence: impacts must run 0, 1, 2, … \
+                     without a gap",
+                    p.impact
+                ));
+            }
+        } else {
+            if let Some(p) = prev.filter(|p| !end_ok(p)) {
+                return Err(format!(
+                    "the sequence v0 = {}, sample {} ends at impact {} with {} particles \
+                     left, but the sweep made {} impacts per sequence: the file is cut short",
+                    p.v0,
+                    p.sample,
+                    p.impact,
+                    p.particles,
+                    impacts.unwrap_or_default()
+                ));
+            }
+            if r.impact != 0 {
+                return Err(format!("{who} starts a sequence: it must be impact 0"));
+            }
+            if !seen.insert((r.v0.to_bits(), r.sample)) {
+                return Err(format!(
+                    "{who} starts the sequence v0 = {}, sample {} a second time",
+                    r.v0, r.sample
+                ));
+            }
+        }
+    }
+    match rows.last() {
+        Some(p) if !end_ok(p) => Err(format!(
+            "the last sequence (v0 = {}, sample {}) ends at impact {} with {} particles left, \
+             but the sweep made {} impacts per sequence: the file is cut short",
+            p.v0,
+            p.sample,
+            p.impact,
+            p.particles,
+            impacts.unwrap_or_default()
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// The impacts per sequence a sweep's `params.toml` records (`[sequence] impacts`), if it
+/// can be read.
+pub fn recorded_impacts(params_toml: &std::path::Path) -> Option<u32> {
+    let text = std::fs::read_to_string(params_toml).ok()?;
+    let t: toml::Value = toml::from_str(&text).ok()?;
+    u32::try_from(t.get("sequence")?.get("impacts")?.as_integer()?).ok()
 }
 
 /// What an impact of a sequence cost (kept apart from the rows: it depends on the machine).

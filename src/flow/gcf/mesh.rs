@@ -236,7 +236,7 @@ impl MeshScheme {
     /// The triangulated cuboid of `p` (`mesh_subdivisions`) with the step of `mesh_cfl` (or
     /// `fixed_dt`).
     pub fn new(p: &GcfParams) -> Self {
-        let mesh = TriMesh::cuboid(p.cuboid, p.mesh_subdivisions);
+        let mesh = TriMesh::cuboid(p.cuboid, p.mesh.subdivisions);
         let lmax = p.cuboid.iter().copied().fold(0.0, f64::max);
         let (v0, s0) = (mesh.volume(), mesh.area());
         let min_area = 1e-6 * s0 / mesh.tris.len() as f64;
@@ -246,7 +246,7 @@ impl MeshScheme {
             t: 0.0,
             stats: StepStats::default(),
             cuboid: p.cuboid,
-            cfl: p.mesh_cfl,
+            cfl: p.mesh.cfl,
             fixed_dt: p.fixed_dt,
             v0,
             plane_tol: 1e-9 * lmax,

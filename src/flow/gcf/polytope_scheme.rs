@@ -65,9 +65,9 @@ impl PolytopeScheme {
     /// The controller for `flow` with the stepping parameters of `p` (`tol`, `dmu_max`,
     /// `fixed_dt`, `explicit`).
     pub fn new(mut flow: PolytopeFlow, p: &GcfParams) -> Self {
-        flow.power = p.power;
+        flow.power = p.polytope.power;
         let v0 = flow.volume();
-        let t_life = if p.power == 1.0 {
+        let t_life = if p.polytope.power == 1.0 {
             v0 / (4.0 * PI)
         } else {
             // V = K^P: the time per unit of μ of the initial state, V0/|dV/dt|.
@@ -75,18 +75,18 @@ impl PolytopeScheme {
         };
         Self {
             flow,
-            integrator: if p.explicit {
+            integrator: if p.polytope.explicit {
                 Integrator::Explicit
             } else {
                 Integrator::Implicit
             },
-            tol: p.tol,
+            tol: p.polytope.tol,
             fixed: p.fixed_dt.is_some(),
             v0,
             t_life,
-            dt_max: p.dmu_max * t_life,
+            dt_max: p.polytope.dmu_max * t_life,
             dt_event: EVENT_DMU * t_life,
-            dmu_max: p.dmu_max,
+            dmu_max: p.polytope.dmu_max,
             dt: p.fixed_dt.unwrap_or(1e-9 * t_life),
             trials: 0,
         }

@@ -30,23 +30,28 @@ pub fn run(p: &GcfParams) -> Result<GcfRun, GcfError> {
 
 /// The initial polytope of `p`: normals and the rounded-cuboid support numbers.
 pub fn initial_flow(p: &GcfParams) -> Result<PolytopeFlow, GcfError> {
-    let normals = NormalSet::refined(p.normals, p.cap_density, p.cap_deg, p.face_share)
-        .map_err(|e| GcfError::Init(format!("normal set: {e}")))?;
+    let normals = NormalSet::refined(
+        p.polytope.normals,
+        p.polytope.cap_density,
+        p.polytope.cap_deg,
+        p.polytope.face_share,
+    )
+    .map_err(|e| GcfError::Init(format!("normal set: {e}")))?;
     let sides = p.initial_sides();
-    let r = p.rounding * sides.iter().copied().fold(f64::INFINITY, f64::min);
-    let h = match &p.polytope {
+    let r = p.polytope.rounding * sides.iter().copied().fold(f64::INFINITY, f64::min);
+    let h = match &p.polytope.vertices {
         Some(v) => rounded_polytope_support(&normals.n, v, r),
         None => rounded_cuboid_support(&normals.n, p.cuboid, r),
     };
     PolytopeFlow::new(normals, h).map_err(|e| match e {
         InitError::Inactive { count } => GcfError::Init(format!(
             "{count} normals are not facets of the rounded {} (rounding {} too small)",
-            if p.polytope.is_some() {
+            if p.polytope.vertices.is_some() {
                 "polytope"
             } else {
                 "cuboid"
             },
-            p.rounding
+            p.polytope.rounding
         )),
         InitError::Hull(s) => GcfError::Init(s),
     })

@@ -29,7 +29,7 @@
 use super::row::{initial_axes, pair_of_axis_normal};
 use super::scheme::GcfRun;
 use super::stepper::RejectionCounts;
-use super::{GcfParams, GcfRow, Scheme};
+use super::{GcfParams, GcfRow};
 use crate::analysis::bilinear::{self, NoBreak};
 use crate::analysis::extinction::{crossing, fit_power_law, window};
 use crate::analysis::fit_bilinear;
@@ -389,15 +389,16 @@ pub fn summarize(p: &GcfParams, run: &GcfRun) -> GcfSummary {
             mu: crossing(&mus, &intact, level),
         })
         .collect();
-    let polytope = p.scheme == Scheme::Polytope;
-    let gauss_bonnet = p.power == 1.0;
+    let polytope = p.polytope_knobs();
+    let gauss_bonnet = p.power() == 1.0;
     if !gauss_bonnet {
         for key in ["volume_rate_exact", "lifetime_exact"] {
             not_reported.insert(
                 key.into(),
                 format!(
-                    "V = K^P with P = {}: dV/dt = -integral of K^P dA is not a constant                      (Gauss-Bonnet gives -4 pi for P = 1 only)",
-                    p.power
+                    "V = K^P with P = {}: dV/dt = -integral of K^P dA is not a constant \
+                     (Gauss-Bonnet gives -4 pi for P = 1 only)",
+                    p.power()
                 ),
             );
         }
@@ -405,10 +406,10 @@ pub fn summarize(p: &GcfParams, run: &GcfRun) -> GcfSummary {
     GcfSummary {
         scheme: p.scheme.name().into(),
         citation: run.citation.into(),
-        face_share: polytope.then(|| format!("{:?}", p.face_share).to_lowercase()),
+        face_share: polytope.map(|t| format!("{:?}", t.face_share).to_lowercase()),
         resolution: run.resolution,
-        normals_requested: polytope.then_some(p.normals),
-        power: p.power,
+        normals_requested: polytope.map(|t| t.normals),
+        power: p.power(),
         volume_rate: rate,
         volume_rate_exact: gauss_bonnet.then_some(-4.0 * PI),
         lifetime: if rate < 0.0 { v0 / -rate } else { 0.0 },
@@ -429,11 +430,11 @@ pub fn summarize(p: &GcfParams, run: &GcfRun) -> GcfSummary {
         intact_crossings,
         mu_final: mu_last,
         steps: run.stats.accepted,
-        rejected: polytope.then_some(run.stats.rejected),
-        rejected_by: polytope.then_some(run.stats.rejected_by),
-        hull_rebuilds: polytope.then_some(run.stats.rebuilds),
-        hull_flips: polytope.then_some(run.stats.flips),
-        symbolic_factorisations: polytope.then_some(run.stats.symbolic),
+        rejected: polytope.map(|_| run.stats.rejected),
+        rejected_by: polytope.map(|_| run.stats.rejected_by),
+        hull_rebuilds: polytope.map(|_| run.stats.rebuilds),
+        hull_flips: polytope.map(|_| run.stats.flips),
+        symbolic_factorisations: polytope.map(|_| run.stats.symbolic),
         not_reported,
     }
 }
