@@ -225,6 +225,17 @@ impl SequenceRow {
 /// the row (1-based, after the header), the sequence and the column.
 pub fn check_rows(rows: &[SequenceRow], impacts: Option<u32>) -> Result<(), String> {
     let end_ok = |r: &SequenceRow| impacts.is_none_or(|n| r.impact == n || r.particles <= 1);
+    let cut_short = |p: &SequenceRow| {
+        format!(
+            "the sequence v0 = {}, sample {} ends at impact {} with {} particles left, but the \
+             sweep made {} impacts per sequence: the file is cut short",
+            p.v0,
+            p.sample,
+            p.impact,
+            p.particles,
+            impacts.unwrap_or_default()
+        )
+    };
     let mut seen = std::collections::BTreeSet::new();
     for (k, r) in rows.iter().enumerate() {
         let row = k + 1;
@@ -248,15 +259,7 @@ pub fn check_rows(rows: &[SequenceRow], impacts: Option<u32>) -> Result<(), Stri
             }
         } else {
             if let Some(p) = prev.filter(|p| !end_ok(p)) {
-                return Err(format!(
-                    "the sequence v0 = {}, sample {} ends at impact {} with {} particles \
-                     left, but the sweep made {} impacts per sequence: the file is cut short",
-                    p.v0,
-                    p.sample,
-                    p.impact,
-                    p.particles,
-                    impacts.unwrap_or_default()
-                ));
+                return Err(cut_short(p));
             }
             if r.impact != 0 {
                 return Err(format!("{who} starts a sequence: it must be impact 0"));
@@ -270,15 +273,7 @@ pub fn check_rows(rows: &[SequenceRow], impacts: Option<u32>) -> Result<(), Stri
         }
     }
     match rows.last() {
-        Some(p) if !end_ok(p) => Err(format!(
-            "the last sequence (v0 = {}, sample {}) ends at impact {} with {} particles left, \
-             but the sweep made {} impacts per sequence: the file is cut short",
-            p.v0,
-            p.sample,
-            p.impact,
-            p.particles,
-            impacts.unwrap_or_default()
-        )),
+        Some(p) if !end_ok(p) => Err(cut_short(p)),
         _ => Ok(()),
     }
 }
