@@ -96,6 +96,22 @@ fn analyze_and_compare_write_their_contracts() {
             None,
         );
     }
+    // A record of another analysis (here: of fewer sequences) is not drawn against these rows.
+    let mut stale = s.clone();
+    stale["sequences"] = serde_json::json!(5);
+    std::fs::create_dir_all(d.join("stale")).unwrap();
+    std::fs::write(d.join("stale/scaling.json"), stale.to_string()).unwrap();
+    assert_refused(
+        d,
+        &["analyze", "sw", "--out", "stale", "--replot"],
+        &[
+            "is not the analysis of",
+            "5 sequences",
+            "and 9",
+            "run `attrition analyze`",
+        ],
+        None,
+    );
     // The mean mass curve of every speed starts at 1 (impact 0: the intact body) and never
     // rises (mass only leaves the residue), with a standard error >= 0 and every sequence
     // counted: the three per speed.

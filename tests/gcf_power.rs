@@ -1,4 +1,4 @@
-//! The power flows `V = K^P` on the polytope scheme (`GcfParams::power`): the exact shrinking
+//! The power flows `V = K^P` on the polytope scheme (`PolytopeParams::power`): the exact shrinking
 //! sphere `r^(2P+1) = r0^(2P+1) − (2P+1) t` at several `P`, converging in the number of
 //! normals, and `P = 1` as the limit of the general-`P` arithmetic.
 

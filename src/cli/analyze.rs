@@ -57,7 +57,7 @@ pub struct AnalyzeArgs {
     /// Redraw the three figures from the records alone, without analysing again: the
     /// sweep's sequences.csv and the scaling.json an earlier `analyze` wrote in the output
     /// directory (the same PNGs, byte for byte).
-    #[arg(long, conflicts_with_all = ["phases", "partial"])]
+    #[arg(long, conflicts_with_all = ["phases", "partial", "bootstrap", "seed", "threads"])]
     pub replot: bool,
 }
 
@@ -191,6 +191,21 @@ struct MassRow {
     sequences: usize,
 }
 
+/// The rows of the finished sweep `sweep` (its `sequences.csv`, `csv`), checked as read
+/// ([`attrition::dem::sequence::check_rows`]).
+fn read_checked(sweep: &Path, csv: &Path) -> Result<Vec<SequenceRow>> {
+    let rows: Vec<SequenceRow> = read_csv(csv)?;
+    let impacts = attrition::dem::sequence::recorded_impacts(&sweep.join("params.toml"));
+    attrition::dem::sequence::check_rows(&rows, impacts).map_err(|why| {
+        anyhow::anyhow!(
+            "invalid {}: {why} (the file is damaged: rerun the `dem sweep` that wrote it, with \
+             the same flags and --out, to merge its finished tasks into it again)",
+            csv.display()
+        )
+    })?;
+    Ok(rows)
+}
+
 fn read_rows(a: &AnalyzeRun) -> Result<Vec<SequenceRow>> {
     let csv = a.sweep.join("sequences.csv");
     if !a.partial {
@@ -201,16 +216,7 @@ fn read_rows(a: &AnalyzeRun) -> Result<Vec<SequenceRow>> {
                 a.sweep.display()
             );
         }
-        let rows: Vec<SequenceRow> = read_csv(&csv)?;
-        let impacts = attrition::dem::sequence::recorded_impacts(&a.sweep.join("params.toml"));
-        attrition::dem::sequence::check_rows(&rows, impacts).map_err(|why| {
-            anyhow::anyhow!(
-                "invalid {}: {why} (the file is damaged: rerun the `dem sweep` that wrote it, \
-                 with the same flags and --out, to merge its finished tasks into it again)",
-                csv.display()
-            )
-        })?;
-        return Ok(rows);
+        return read_checked(&a.sweep, &csv);
     }
     let dir = a.sweep.join("tasks");
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
@@ -319,6 +325,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<()> {
     if a.replot {
         let out = a.out.clone().unwrap_or_else(|| a.sweep.clone());
         let png = ScalingPngs::in_dir(&out);
+        let _lock = OutLock::acquire(&out)?;
         draw_recorded(&a.sweep, &out.join("scaling.json"), &png)?;
         println!(
             "redrew {} from {}",
@@ -407,7 +414,7 @@ pub fn run_params(a: &AnalyzeRun, p: &AnalyzeParams) -> Result<()> {
         &out.join("mass_curves.csv"),
         &mass_rows(&groups, laws.n_max),
     )?;
-    Drawn::of(&laws).plots(&groups, &ScalingPngs::in_dir(&out))?;
+    Drawn::of(&laws, json.sequences).plots(&groups, &ScalingPngs::in_dir(&out))?;
     if !a.quiet {
         print(&json, &out);
     }
@@ -636,6 +643,8 @@ impl ScalingPngs {
 /// numbers either way (JSON keeps every bit of an f64).
 struct Drawn {
     n_max: usize,
+    /// Sequences analysed.
+    sequences: usize,
     /// `(v0, m_r^a)` per speed.
     asymptotes: Vec<(f64, f64)>,
     alpha: Option<f64>,
@@ -649,6 +658,7 @@ struct Drawn {
 #[derive(Deserialize)]
 struct Recorded {
     n_max: usize,
+    sequences: usize,
     m_r_asymptotic: Vec<RecordedSpeed>,
     alpha: Option<Estimate>,
     gamma: Option<Estimate>,
@@ -666,9 +676,10 @@ struct RecordedSpeed {
 }
 
 impl Drawn {
-    fn of(laws: &Laws) -> Self {
+    fn of(laws: &Laws, sequences: usize) -> Self {
         Self {
             n_max: laws.n_max,
+            sequences,
             asymptotes: laws.asymptotes.iter().map(|(v, a)| (*v, a.m_a)).collect(),
             alpha: laws.alpha.map(|c| c.exponent),
             gamma: laws.gamma.map(|c| c.exponent),
@@ -697,6 +708,7 @@ impl Drawn {
         };
         Ok(Self {
             n_max: r.n_max,
+            sequences: r.sequences,
             asymptotes: r.m_r_asymptotic.iter().map(|s| (s.v0, s.value)).collect(),
             alpha: r.alpha.map(|e| e.value),
             gamma: r.gamma.map(|e| e.value),
@@ -848,6 +860,26 @@ pub fn draw_recorded(sweep: &Path, scaling: &Path, png: &ScalingPngs) -> Result<
             "has no sequences.csv: --replot draws a finished, analysed sweep"
         ));
     }
-    let rows: Vec<SequenceRow> = read_csv(&csv)?;
-    Drawn::read(scaling)?.plots(&group(&rows), png)
+    let rows = read_checked(sweep, &csv)?;
+    let drawn = Drawn::read(scaling)?;
+    let groups = group(&rows);
+    // The record must be the analysis of these rows: the same speeds and sequences (rows
+    // merged again after the analysis would be drawn against stale laws).
+    let speeds: Vec<f64> = groups.iter().map(|g| g.v0).collect();
+    let recorded: Vec<f64> = drawn.asymptotes.iter().map(|p| p.0).collect();
+    let sequences: usize = groups.iter().map(|g| g.sequences.len()).sum();
+    if speeds != recorded || sequences != drawn.sequences {
+        bail!(attrition::error::InputError::new(
+            "--replot",
+            scaling.display(),
+            format!(
+                "is not the analysis of {}: it records the speeds {recorded:?} and {} \
+                 sequences, the file has {speeds:?} and {sequences}; run `attrition analyze` \
+                 again",
+                csv.display(),
+                drawn.sequences
+            )
+        ));
+    }
+    drawn.plots(&groups, png)
 }

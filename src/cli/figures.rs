@@ -117,7 +117,8 @@ fn sequences(
 
 /// The comparison of the default's 400-impact study with the committed flow runs (their
 /// default scenes), drawn from its record (`validation/compare/n2000_offset_healed`,
-/// written by `validation/compare/run.sh`).
+/// written by `validation/compare/run.sh`: `compare --dem …/n2000_offset_healed/run --csf
+/// validation/compare/n2000/csf --gcf validation/compare/n2000/gcf --fit`).
 fn compare_n2000(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
     let png = fig.join("compare_n2000.png");
     attrition::compare::Comparison::draw_recorded(&root.join(COMPARE_N2000), root, &png)?;
@@ -371,7 +372,7 @@ const JOBS: &[Job] = &[
     Job {
         figures: &["compare_n2000.png"],
         data: "validation/compare/n2000_offset_healed/{compare.csv,compare_summary.json}, its gcf run",
-        study: "validation/compare/run.sh",
+        study: "validation/compare/run.sh (its n2000_offset_healed comparison)",
         draw: compare_n2000,
     },
     Job {

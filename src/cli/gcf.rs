@@ -125,7 +125,7 @@ pub struct GcfArgs {
     /// Discretisation.
     #[arg(long, value_enum, default_value_t = SchemeArg::from(defaults().scheme))]
     pub scheme: SchemeArg,
-    // Polytope: the base normal set (`GcfParams::normals`).
+    // Polytope: the base normal set (`PolytopeParams::normals`).
     #[arg(long, allow_hyphen_values = true, help = with_default(
         "Polytope: Fibonacci normals added to the six axis normals, in [26, 1000000]; with \
          the default caps this is the coarse base set outside them (the default gives 3717 \
@@ -134,13 +134,13 @@ pub struct GcfArgs {
         defaults().polytope.normals,
     ))]
     pub normals: Option<usize>,
-    // Polytope: `GcfParams::face_share`.
+    // Polytope: `PolytopeParams::face_share`.
     #[arg(long, value_enum, help = with_default(
         "Polytope: Gauss-image share of the six face normals. Refused with --scheme mesh.",
         FaceShareArg::from(defaults().polytope.face_share),
     ))]
     pub face_share: Option<FaceShareArg>,
-    // Polytope: `GcfParams::cap_density`.
+    // Polytope: `PolytopeParams::cap_density`.
     #[arg(long, allow_hyphen_values = true, help = with_default(
         "Polytope: normal density within --cap-deg of the six axis normals (where the \
          flat-face boundaries move), relative to the rest; 1 = uniform, in [1, 64]. Refused \
@@ -148,14 +148,14 @@ pub struct GcfArgs {
         defaults().polytope.cap_density,
     ))]
     pub cap_density: Option<f64>,
-    // Polytope: `GcfParams::cap_deg`.
+    // Polytope: `PolytopeParams::cap_deg`.
     #[arg(long, allow_hyphen_values = true, help = with_default(
         "Polytope: angular radius of the refined caps [degrees], in (0, 45]. Refused with \
          --scheme mesh.",
         defaults().polytope.cap_deg,
     ))]
     pub cap_deg: Option<f64>,
-    // Polytope: `GcfParams::rounding`.
+    // Polytope: `PolytopeParams::rounding`.
     #[arg(long, allow_hyphen_values = true, help = with_default(
         "Polytope: edge-rounding radius of the initial body, as a fraction of its smallest \
          extent (dimensionless), in (0, 0.1). Refused with --scheme mesh (the mesh starts \
@@ -171,7 +171,7 @@ pub struct GcfArgs {
         defaults().mu_max,
     ))]
     pub mu_max: Option<f64>,
-    // Polytope: `GcfParams::tol`.
+    // Polytope: `PolytopeParams::tol`.
     #[arg(long, allow_hyphen_values = true, help = with_default(
         "Polytope: local error tolerance of the adaptive step, relative to V^(1/3) \
          (dimensionless), > 0; 2.5e-5 … 4e-4 change the face-extinction μ by < 2e-4. Refused \
@@ -179,20 +179,23 @@ pub struct GcfArgs {
         defaults().polytope.tol,
     ))]
     pub tol: Option<f64>,
-    // `GcfParams::power`.
+    // `PolytopeParams::power`.
     #[arg(long, allow_hyphen_values = true, help = with_default(
-        "Run V = K^P, the normal speed a power P of the Gauss curvature (dimensionless), in          [0.1, 5]; 1 is the Gauss curvature flow. Polytope scheme only (facet speeds          (omega_i/A_i)^P); refused with --scheme mesh. A sphere obeys r^(2P+1) =          r0^(2P+1) - (2P+1) t.",
+        "Run V = K^P, the normal speed a power P of the Gauss curvature (dimensionless), in \
+         [0.1, 5]; 1 is the Gauss curvature flow. Polytope scheme only (facet speeds \
+         (omega_i/A_i)^P); refused with --scheme mesh. A sphere obeys r^(2P+1) = \
+         r0^(2P+1) - (2P+1) t.",
         defaults().polytope.power,
     ))]
     pub power: Option<f64>,
-    // Mesh: `GcfParams::mesh_subdivisions`.
+    // Mesh: `MeshParams::subdivisions`.
     #[arg(long, help = with_default(
         "Mesh: subdivisions of the smallest side (at least 2; 12 → 1222 vertices). Refused \
          with --scheme polytope (its resolution is --normals).",
         defaults().mesh.subdivisions,
     ))]
     pub mesh_subdivisions: Option<usize>,
-    // Mesh: `GcfParams::mesh_cfl`.
+    // Mesh: `MeshParams::cfl`.
     #[arg(long, allow_hyphen_values = true, help = with_default(
         "Mesh: step Δt = cfl · min_v ℓ_v/|K_v| (largest vertex move per step, in units of \
          its shortest incident edge), in (0, 10); above ~0.05 the default mesh tangles \

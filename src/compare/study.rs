@@ -292,8 +292,7 @@ impl CompareParams {
         }
     }
 
-    /// The rows of the DEM sweep (`sequences.csv` of `dem`).
-    /// The rows of the DEM sweep, checked as `analyze` checks them
+    /// The rows of the DEM sweep (`sequences.csv` of `dem`), checked as `analyze` checks them
     /// ([`crate::dem::sequence::check_rows`]).
     pub fn read_sweep(&self) -> Result<Vec<SequenceRow>, OutputError> {
         let path = self.dem.join("sequences.csv");

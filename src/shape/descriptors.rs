@@ -36,16 +36,21 @@ pub struct Descriptors {
     pub c_over_a: Option<f64>,
     /// Axis ratio `b/a` of the body-frame extents sorted `a ≥ b ≥ c` (2D: smaller over larger
     /// of the two extents).
+    #[serde(deserialize_with = "column_b_over_a")]
     pub b_over_a: f64,
     /// Circularity `R = 4πA/P²`: of the curve itself (2D); of the convex hull of the body
     /// projected along the axis of its smallest extent (3D; DEM: of the particle centres).
-    #[serde(rename = "R")]
+    #[serde(rename = "R", deserialize_with = "column_r")]
     pub r: f64,
     /// Intact surface ratio `S/S0`. Mesh/polytope: area of the facets that carry the six
     /// initial face normals over the initial total area. DEM: particles of the initial outer
     /// layer still in the residue over their initial number. 2D: length of the initial sides
     /// still within `δ` of their original line over `P0` (the column `flat_fraction`).
-    #[serde(rename = "S_over_S0", alias = "flat_fraction")]
+    #[serde(
+        rename = "S_over_S0",
+        alias = "flat_fraction",
+        deserialize_with = "column_s_over_s0"
+    )]
     pub s_over_s0: f64,
 }
 
@@ -182,14 +187,22 @@ pub fn solid<'de, D: Deserializer<'de>>(d: D) -> Result<Descriptors, D::Error> {
     Ok(shape)
 }
 
-/// An optional number that reads an empty field as `None`: `Option<f64>` alone refuses `""`
-/// inside a flattened record (the csv crate hands it on as a string).
-fn optional_f64<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
-    struct V;
+/// A number of the column `column`, or with `optional` an empty field as `None`. Inside a
+/// flattened record the csv crate hands every field on as a string or a number it guessed,
+/// and serde's own messages then lose the column: these name it.
+fn number<'de, D: Deserializer<'de>>(
+    d: D,
+    column: &'static str,
+    optional: bool,
+) -> Result<Option<f64>, D::Error> {
+    struct V {
+        column: &'static str,
+        optional: bool,
+    }
     impl<'de> Visitor<'de> for V {
         type Value = Option<f64>;
         fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-            f.write_str("a number or an empty field")
+            write!(f, "a number in column {}", self.column)
         }
         fn visit_f64<E: de::Error>(self, v: f64) -> Result<Self::Value, E> {
             Ok(Some(v))
@@ -202,23 +215,51 @@ fn optional_f64<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error
         }
         fn visit_str<E: de::Error>(self, v: &str) -> Result<Self::Value, E> {
             if v.is_empty() {
-                return Ok(None);
+                return if self.optional {
+                    Ok(None)
+                } else {
+                    Err(E::custom(format!(
+                        "column {} is empty: it needs a number",
+                        self.column
+                    )))
+                };
             }
             v.parse()
                 .map(Some)
-                .map_err(|_| E::invalid_value(de::Unexpected::Str(v), &self))
+                .map_err(|_| E::custom(format!("column {}: '{v}' is not a number", self.column)))
         }
         fn visit_none<E: de::Error>(self) -> Result<Self::Value, E> {
-            Ok(None)
+            self.visit_str("")
         }
         fn visit_unit<E: de::Error>(self) -> Result<Self::Value, E> {
-            Ok(None)
+            self.visit_str("")
         }
         fn visit_some<D2: Deserializer<'de>>(self, d: D2) -> Result<Self::Value, D2::Error> {
-            d.deserialize_any(V)
+            d.deserialize_any(self)
         }
     }
-    d.deserialize_any(V)
+    d.deserialize_any(V { column, optional })
+}
+
+fn required<'de, D: Deserializer<'de>>(d: D, column: &'static str) -> Result<f64, D::Error> {
+    Ok(number(d, column, false)?.unwrap_or_default())
+}
+
+/// `c_over_a`: empty in a 2D row (read as `None`).
+fn optional_f64<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    number(d, "c_over_a", true)
+}
+
+fn column_b_over_a<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    required(d, "b_over_a")
+}
+
+fn column_r<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    required(d, "R")
+}
+
+fn column_s_over_s0<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    required(d, "S_over_S0 (flat_fraction in csf.csv)")
 }
 
 #[cfg(test)]
@@ -311,14 +352,27 @@ mod tests {
     }
 
     #[test]
-    fn a_bad_number_is_refused_with_its_text() {
-        let text = "t,c_over_a,b_over_a,R,S_over_S0,n\n0.5,abc,1.0,0.7,1.0,3\n";
-        let err = csv::Reader::from_reader(text.as_bytes())
-            .deserialize::<Row>()
-            .next()
-            .unwrap()
-            .unwrap_err()
-            .to_string();
-        assert!(err.contains("abc"), "{err}");
+    fn a_bad_or_missing_number_is_refused_by_its_column() {
+        let read = |line: &str| {
+            let text = format!("t,c_over_a,b_over_a,R,S_over_S0,n\n{line}\n");
+            csv::Reader::from_reader(text.as_bytes())
+                .deserialize::<Row>()
+                .next()
+                .unwrap()
+                .unwrap_err()
+                .to_string()
+        };
+        let err = read("0.5,abc,1.0,0.7,1.0,3");
+        assert!(
+            err.contains("column c_over_a: 'abc' is not a number"),
+            "{err}"
+        );
+        let err = read("0.5,0.2,1.0,,1.0,3");
+        assert!(err.contains("column R is empty"), "{err}");
+        let err = read("0.5,0.2,x,0.7,1.0,3");
+        assert!(
+            err.contains("column b_over_a: 'x' is not a number"),
+            "{err}"
+        );
     }
 }

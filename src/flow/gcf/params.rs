@@ -1,10 +1,11 @@
 //! The parameters of a Gauss-curvature-flow run, by scheme: what every run needs
 //! ([`GcfParams`]: the body, the scheme, where to stop, a fixed step), what only the polytope
 //! scheme reads ([`PolytopeParams`]: its normal set, its start, its adaptive step, the power
-//! `P` of `V = K^P`) and what only the mesh reads ([`MeshParams`]). A scheme is handed its own
-//! struct; a new scheme adds its struct here and its keys to the file record.
+//! `P` of `V = K^P`) and what only the mesh reads ([`MeshParams`]). Each scheme reads the
+//! common fields and its own struct (`p.polytope`, `p.mesh`), never the other's; a new scheme
+//! adds its struct here and its keys to the file record.
 //!
-//! The file (`params.toml` of `attrition gcf`, the `[gcf]` of a scene) stays flat, in the
+//! The file (`params.toml` of `attrition gcf`) stays flat, in the
 //! order it always had (`cuboid, polytope, scheme, normals, …, mesh_subdivisions, mesh_cfl`), so
 //! every committed run reads and regenerates byte for byte; an unknown key is refused.
 //! Lengths are dimensionless (units of the body), time in the matching unit (`V = K` with unit

@@ -1,7 +1,7 @@
 //! The polytope scheme behind [`GcfScheme`]: the fixed-normal polytope of [`super::stepper`]
 //! with its adaptive step control.
 //!
-//! For the power flow `V = K^P` (`GcfParams::power ≠ 1`) every `V0/(4π)` below, the time per
+//! For the power flow `V = K^P` (`PolytopeParams::power ≠ 1`) every `V0/(4π)` below, the time per
 //! unit of `μ`, is `V0/|dV/dt|` of the current state instead (the volume rate is no longer
 //! constant); `P = 1` keeps the constant, so its runs are bitwise unchanged.
 //!
