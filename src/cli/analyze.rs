@@ -689,8 +689,7 @@ impl Drawn {
     }
 
     fn read(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .with_context(|| format!("cannot read {}", path.display()))?;
+        let text = attrition::io::read_text(path)?;
         let r: Recorded = serde_json::from_str(&text).with_context(|| {
             format!(
                 "{} is not a scaling.json of `attrition analyze`",
