@@ -79,6 +79,12 @@ pub struct PhasesArgs {
     /// Safety cap on the steps of one impact (reaching it is an error).
     #[arg(long, allow_hyphen_values = true, default_value_t = PhasesStudy::default().max_steps)]
     pub max_steps: u64,
+    /// When an impact ends: 'rebound' (every fragment clear of the wall; the default, and
+    /// what every committed study ran with) or 'partition' (once the fragments can no longer
+    /// change: the same masses at a fraction of the steps, validation/perf/impact_cost.json;
+    /// energies and restitution are then those of the end step).
+    #[arg(long, default_value = "rebound", value_parser = attrition::dem::impact::ImpactEnd::parse_flag)]
+    pub end: attrition::dem::impact::ImpactEnd,
     /// Worker threads (0 = one per core). Results do not depend on it.
     #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
     pub threads: usize,
@@ -258,6 +264,7 @@ impl PhasesArgs {
             grid: self.phases_params()?,
             seed: self.seed,
             max_steps: self.max_steps,
+            end: self.end,
         })
     }
 

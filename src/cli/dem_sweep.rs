@@ -84,6 +84,12 @@ pub struct SweepArgs {
     /// Safety cap on the steps of one impact (reaching it is an error).
     #[arg(long, allow_hyphen_values = true, default_value_t = SweepParams::default().max_steps)]
     pub max_steps: u64,
+    /// When an impact ends: 'rebound' (every fragment clear of the wall; the default, and
+    /// what every committed study ran with) or 'partition' (once the fragments can no longer
+    /// change: the same masses at a fraction of the steps, validation/perf/impact_cost.json;
+    /// energies and restitution are then those of the end step).
+    #[arg(long, default_value = "rebound", value_parser = attrition::dem::impact::ImpactEnd::parse_flag)]
+    pub end: attrition::dem::impact::ImpactEnd,
     /// Worker threads (0 = one per core); sequences run in parallel. Results do not depend on it.
     #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
     pub threads: usize,
@@ -172,6 +178,9 @@ struct TimingRow {
     particle_steps: u64,
     fast_forward_time: f64,
     wall_s: f64,
+    /// The last step a beam broke at (0: none; empty for a task written before it was
+    /// recorded).
+    last_break_step: Option<u64>,
 }
 
 impl SweepArgs {
@@ -203,6 +212,7 @@ impl SweepArgs {
             impacts,
             seed: self.seed,
             max_steps: self.max_steps,
+            end: self.end,
         })
     }
 }
@@ -438,6 +448,7 @@ fn timing_rows(results: &[SequenceResult]) -> Vec<TimingRow> {
                 particle_steps: c.particle_steps,
                 fast_forward_time: c.fast_forward_time,
                 wall_s: c.wall_s,
+                last_break_step: c.last_break_step,
             })
         })
         .collect()

@@ -143,6 +143,87 @@ pub struct ImpactParams {
     /// twice the energy the impact holds (`E_0` plus the Hertz energy released by breaking):
     /// that is an error at once. Range: (0, 1].
     pub max_balance_error: f64,
+    /// When the impact ends ([`ImpactEnd`]). Default `rebound` (every fragment clear of the
+    /// wall); `partition` ends it once the fragments can no longer change. Written to a
+    /// study's `params.toml` only when it is not the default, so the records of studies run
+    /// before it existed read and resume unchanged.
+    #[serde(skip_serializing_if = "ImpactEnd::is_rebound")]
+    pub end: ImpactEnd,
+    /// `end = "partition"`: the largest load ratio of an intact beam must stay below this
+    /// value. Default 0.7. Range: (0, 1].
+    #[serde(skip_serializing_if = "is_default_partition_load_ratio")]
+    pub partition_load_ratio: f64,
+    /// `end = "partition"`: for this many steps in a row, without a beam breaking.
+    /// Default 100. Range: ≥ 1.
+    #[serde(skip_serializing_if = "is_default_partition_quiet_steps")]
+    pub partition_quiet_steps: u64,
+    /// `end = "partition"`: while no particle of a fragment of at least
+    /// `partition_min_particles` particles moves toward the wall faster than this fraction of
+    /// `v0` (a corner swinging back onto the wall or a fragment on its way back could still
+    /// break beams). Default 0.1. Range: (0, 1].
+    #[serde(skip_serializing_if = "is_default_partition_approach")]
+    pub partition_approach: f64,
+    /// `end = "partition"`: fragments smaller than this many particles are not watched by
+    /// `partition_approach` (debris: it may still chip, which changes the fragment count but
+    /// neither the largest fragment nor the second). Default 10. Range: ≥ 1.
+    #[serde(skip_serializing_if = "is_default_partition_min_particles")]
+    pub partition_min_particles: usize,
+}
+
+/// When an impact ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ImpactEnd {
+    /// Every fragment clear of the wall (the stop criterion of the module documentation):
+    /// the masses, the energies and the restitution are final.
+    #[default]
+    Rebound,
+    /// The partition is final: after the whole body's momentum has turned away from the wall,
+    /// no beam broke and every intact beam stayed below `partition_load_ratio` for
+    /// `partition_quiet_steps` steps in a row, while no particle of a fragment of at least
+    /// `partition_min_particles` moved toward the wall faster than `partition_approach · v0`
+    /// (checked every `check_every` steps); or the rebound rule
+    /// held first. The fragments (masses, count, which particles) are what a rebound would
+    /// give unless a beam breaks later, which the rule's three conditions guard against and
+    /// `validation/perf/impact_cost.json` measures; the energies and the restitution are those
+    /// of that step, not of the end of the rebound (`stop = "partition"` in the result).
+    Partition,
+}
+
+impl ImpactEnd {
+    fn is_rebound(&self) -> bool {
+        *self == ImpactEnd::Rebound
+    }
+
+    /// The value of `--end`: `rebound` or `partition`; the error lists the names.
+    pub fn parse_flag(text: &str) -> Result<Self, String> {
+        match text.trim() {
+            "rebound" => Ok(Self::Rebound),
+            "partition" => Ok(Self::Partition),
+            _ => Err(
+                "must be 'rebound' (every fragment clear of the wall: final masses, energies \
+                 and restitution) or 'partition' (the fragments can no longer change: final \
+                 masses only, validation/perf/impact_cost.json)"
+                    .to_string(),
+            ),
+        }
+    }
+}
+
+fn is_default_partition_load_ratio(x: &f64) -> bool {
+    *x == ImpactParams::default().partition_load_ratio
+}
+
+fn is_default_partition_quiet_steps(x: &u64) -> bool {
+    *x == ImpactParams::default().partition_quiet_steps
+}
+
+fn is_default_partition_approach(x: &f64) -> bool {
+    *x == ImpactParams::default().partition_approach
+}
+
+fn is_default_partition_min_particles(x: &usize) -> bool {
+    *x == ImpactParams::default().partition_min_particles
 }
 
 impl Default for ImpactParams {
@@ -161,6 +242,11 @@ impl Default for ImpactParams {
             retire_gap: 0.5,
             retire_load_ratio: 0.5,
             max_balance_error: 0.05,
+            end: ImpactEnd::Rebound,
+            partition_load_ratio: 0.7,
+            partition_quiet_steps: 100,
+            partition_approach: 0.1,
+            partition_min_particles: 10,
         }
     }
 }
@@ -188,6 +274,20 @@ impl ImpactParams {
         require_fraction("retire_fraction", self.retire_fraction)?;
         require_fraction("retire_load_ratio", self.retire_load_ratio)?;
         require_fraction("max_balance_error", self.max_balance_error)?;
+        require_fraction("partition_load_ratio", self.partition_load_ratio)?;
+        require_at_least(
+            "partition_quiet_steps",
+            self.partition_quiet_steps,
+            1,
+            "step",
+        )?;
+        require_fraction("partition_approach", self.partition_approach)?;
+        require_at_least(
+            "partition_min_particles",
+            self.partition_min_particles as u64,
+            1,
+            "particle",
+        )?;
         require_non_negative("retire_gap", self.retire_gap)
     }
 }
@@ -342,6 +442,9 @@ pub struct ImpactResult {
     /// of the run; `steps × particles` without retirement.
     #[serde(default)]
     pub particle_steps: u64,
+    /// The last step at which a beam broke (0: none broke).
+    #[serde(default)]
+    pub last_break_step: u64,
     /// Retirements done (each drops the fragments that have flown off).
     #[serde(default)]
     pub retirements: usize,
@@ -489,6 +592,9 @@ fn impact_on_pool(
         load_ratio: ip.retire_load_ratio,
     };
     let mut last = (0usize, 0usize);
+    // `end = "partition"`: the first step of the current run of quiet steps.
+    let mut quiet_since: Option<u64> = None;
+    let partition = ip.end == ImpactEnd::Partition;
     let reason = loop {
         if w.step >= ip.max_steps {
             let m = fragment_motions(&w, &frag);
@@ -507,6 +613,11 @@ fn impact_on_pool(
         particle_steps += w.particles.len() as u64;
         if !info.newly_broken.is_empty() {
             last_break = w.step;
+        }
+        if partition
+            && (!info.newly_broken.is_empty() || w.max_load_ratio() >= ip.partition_load_ratio)
+        {
+            quiet_since = None;
         }
         for b in &info.newly_broken {
             broken_energy += w.beam_energy(b.0 as usize);
@@ -527,6 +638,16 @@ fn impact_on_pool(
                 stop_check_flags(&w, &frag, &m, info.wall_contacts, info.contacts, look);
             if let Some(r) = c.reason() {
                 break r;
+            }
+            if partition {
+                if partition_quiet(&w, &frag, ip) {
+                    let since = *quiet_since.get_or_insert(w.step);
+                    if w.step - since >= ip.partition_quiet_steps {
+                        break StopReason::Partition;
+                    }
+                } else {
+                    quiet_since = None;
+                }
             }
             if let Some(r) = ret.as_mut() {
                 if look.is_some() {
@@ -565,9 +686,40 @@ fn impact_on_pool(
         skipped,
         ff_change,
         particle_steps,
+        last_break,
         broken_before: spec.sample.broken.len(),
     };
     finish(w, ret, &tally, ip, reason, &rot, seed)
+}
+
+/// The state conditions of `end = "partition"` at a check ([`ImpactEnd::Partition`]): the whole
+/// body's momentum points away from the wall, every intact beam is below
+/// `partition_load_ratio` (at the last force evaluation), and no particle moves toward the
+/// wall faster than `partition_approach · v0` among the fragments `f` of at least
+/// `partition_min_particles` particles.
+fn partition_quiet(
+    w: &DemWorld,
+    f: &crate::dem::impact::fragments::Fragments,
+    ip: &ImpactParams,
+) -> bool {
+    if w.max_load_ratio() >= ip.partition_load_ratio {
+        return false;
+    }
+    let p = &w.particles;
+    let mut size = vec![0usize; f.count()];
+    for &l in &f.label {
+        size[l as usize] += 1;
+    }
+    let limit = -ip.partition_approach * ip.v0;
+    let mut pz = 0.0;
+    for i in 0..p.len() {
+        let vz = p.velocity[i].z;
+        if vz < limit && size[f.label[i] as usize] >= ip.partition_min_particles {
+            return false;
+        }
+        pz += p.mass[i] * vz;
+    }
+    pz > 0.0
 }
 
 /// What an impact has summed along the way (energies \[J\], time \[s\], cost).
@@ -579,6 +731,8 @@ struct Tally {
     skipped: f64,
     ff_change: f64,
     particle_steps: u64,
+    /// The last step a beam broke at (0: none).
+    last_break: u64,
     /// Beams of the specimen broken before the impact (a residue's).
     broken_before: usize,
 }
@@ -677,6 +831,7 @@ fn finish(
         stop: reason,
         fast_forward_time: t.skipped,
         particle_steps: t.particle_steps,
+        last_break_step: t.last_break,
         retirements,
         retired_particles,
         retired_encounters,

@@ -103,6 +103,8 @@ pub struct PhasesStudy {
     pub seed: u64,
     /// Safety cap on the steps of one impact ([`ImpactParams::max_steps`]). Default 500,000.
     pub max_steps: u64,
+    /// When an impact ends ([`ImpactParams::end`]). Default `rebound`.
+    pub end: crate::dem::impact::ImpactEnd,
 }
 
 impl Default for PhasesStudy {
@@ -111,6 +113,7 @@ impl Default for PhasesStudy {
             grid: PhasesParams::default(),
             seed: 1,
             max_steps: ImpactParams::default().max_steps,
+            end: crate::dem::impact::ImpactEnd::Rebound,
         }
     }
 }
@@ -119,7 +122,10 @@ impl PhasesStudy {
     /// The impact parameters of the study: the defaults with its step cap, validated (the
     /// error names the field).
     pub fn impact(&self) -> Result<ImpactParams, InputError> {
-        let ip = ImpactParams::with_step_cap(self.max_steps);
+        let ip = ImpactParams {
+            end: self.end,
+            ..ImpactParams::with_step_cap(self.max_steps)
+        };
         ip.validate()?;
         Ok(ip)
     }

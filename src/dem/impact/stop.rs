@@ -15,6 +15,9 @@ pub enum StopReason {
     Rebound,
     /// No contact at all, no fragment moving toward the wall.
     Separated,
+    /// The partition is final (`end = "partition"`,
+    /// [`crate::dem::impact::ImpactEnd::Partition`]); the body may still touch the wall.
+    Partition,
 }
 
 /// What the stop criterion sees at one check.

@@ -307,6 +307,13 @@ pub struct ImpactCost {
     pub fast_forward_time: f64,
     /// Wall time of the impact, set-up and residue cut included \[s\].
     pub wall_s: f64,
+    /// The last step at which a beam broke (0: none broke; absent in task files written
+    /// before it was recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub last_break_step: Option<u64>,
+    /// Which rule ended the impact (absent in task files written before it was recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stop: Option<crate::dem::impact::StopReason>,
 }
 
 /// The shortest and the longest step the impacts of `costs` ran with \[s\] ([`ImpactCost::dt`];
@@ -517,6 +524,8 @@ pub fn run_sequence_from(
             particle_steps: r.particle_steps,
             fast_forward_time: r.fast_forward_time,
             wall_s: t0.elapsed().as_secs_f64(),
+            last_break_step: Some(r.last_break_step),
+            stop: Some(r.stop),
         });
         on_impact(&row, &residue);
         rows.push(row);

@@ -5,7 +5,7 @@
 //! One place for the defaults: the flags of `dem sweep` take theirs from
 //! [`SweepParams::default`], and `run` starts from it too.
 
-use crate::dem::impact::{check_v0, ImpactParams};
+use crate::dem::impact::{check_v0, ImpactEnd, ImpactParams};
 use crate::dem::sequence::SequenceParams;
 use crate::error::InputError;
 use crate::sweep::{check_distinct_speeds, log_speeds};
@@ -69,6 +69,8 @@ pub struct SweepParams {
     pub seed: u64,
     /// Safety cap on the steps of one impact ([`ImpactParams::max_steps`]). Default 500,000.
     pub max_steps: u64,
+    /// When an impact ends ([`ImpactParams::end`]). Default `rebound`.
+    pub end: ImpactEnd,
 }
 
 /// Largest number of sequences per speed.
@@ -92,6 +94,7 @@ impl Default for SweepParams {
             impacts: SequenceParams::default().impacts,
             seed: 1,
             max_steps: ImpactParams::default().max_steps,
+            end: ImpactEnd::Rebound,
         }
     }
 }
@@ -161,10 +164,13 @@ impl SweepParams {
         Ok(sp)
     }
 
-    /// The impact parameters of the sweep: the defaults with its step cap (the `[impact]`
-    /// record of its `params.toml`; `v0` is the default's, every task sets its own).
+    /// The impact parameters of the sweep: the defaults with its step cap and end rule (the
+    /// `[impact]` record of its `params.toml`; `v0` is the default's, every task sets its own).
     pub fn impact(&self) -> ImpactParams {
-        ImpactParams::with_step_cap(self.max_steps)
+        ImpactParams {
+            end: self.end,
+            ..ImpactParams::with_step_cap(self.max_steps)
+        }
     }
 
     /// Checks every field ([`Self::speed_list`], the sequences, [`Self::sequence`], and

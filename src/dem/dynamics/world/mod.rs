@@ -170,6 +170,12 @@ impl DemWorld {
         self.contact_state.wall_contacts
     }
 
+    /// Largest load ratio `(ε/ε_th)² + max(Θ_i, Θ_j)/Θ_th` of an intact beam at the last force
+    /// evaluation (before that step's breaking; 0 without beams).
+    pub fn max_load_ratio(&self) -> f64 {
+        self.max_ratio
+    }
+
     /// A world at rest in the sample's configuration (which is the beams' rest state), with
     /// identity orientations. Validates the parameters and the sample, estimates the critical
     /// step and decides the step from it ([`TimeStep::decide`], no contact limit): refuses
