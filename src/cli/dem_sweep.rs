@@ -85,9 +85,10 @@ pub struct SweepArgs {
     #[arg(long, allow_hyphen_values = true, default_value_t = SweepParams::default().max_steps)]
     pub max_steps: u64,
     /// When an impact ends: 'rebound' (every fragment clear of the wall; the default, and
-    /// what every committed study ran with) or 'partition' (once the fragments can no longer
-    /// change: the same masses at a fraction of the steps, validation/perf/impact_cost.json;
-    /// energies and restitution are then those of the end step).
+    /// what every committed study ran with) or 'partition' (earlier, once no beam is loaded,
+    /// none broke for 100 steps and no fragment falls back toward the wall; final masses,
+    /// energies and restitution of that step; in the abrasion phase it seldom ends earlier:
+    /// validation/perf/RESULTS.md §10).
     #[arg(long, default_value = "rebound", value_parser = attrition::dem::impact::ImpactEnd::parse_flag)]
     pub end: attrition::dem::impact::ImpactEnd,
     /// Worker threads (0 = one per core); sequences run in parallel. Results do not depend on it.

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The paper's study at the paper's size (issue 32 item 2): N = 12,000 (dem pack --seed 1, the
+# sample of validation/dem/onset/samples/n12000, fingerprint c7966fffb715a2f8), today's default
+# model (offset + healed) with the measured speed knobs of validation/dem/variants/study_fast.toml
+# (mixed precision, dt 0.8 of critical: validation/perf/impact_cost.json).
+#
+#   vf     single impacts 150-300 m/s (7 log-spaced speeds, ratio 1.12) x 12 orientations
+#          (seed 2, independent of the committed grid's seed 1) around the peak of m_2nd found
+#          by the committed grid (validation/dem/onset/offset/phases/n12000: 207 ± 49 m/s);
+#          --end partition (validation/perf/RESULTS.md §10).
+#   seq    the sequences (speeds from v_f; see RESULTS.md here), 8 per speed, 800 impacts.
+#
+# Every stage is resumable: rerun it after a kill (finished tasks are kept in DIR/tasks).
+# Usage: validation/dem/sequences/n12000_paper/run.sh vf|seq [BIN]
+set -euo pipefail
+STAGE=${1:-vf}
+BIN=${2:-target/release/attrition}
+D=validation/dem/sequences/n12000_paper
+S=validation/dem/onset/samples/n12000
+[ -f "$S/sample.json" ] || "$BIN" dem pack --particles 12000 --seed 1 --out "$S" > /dev/null
+P=validation/dem/variants/study_fast.toml
+case "$STAGE" in
+  vf)
+    /usr/bin/time -v -o "$D/vf_time.txt" "$BIN" dem phases --sample "$S/sample.json" --params "$P" \
+      --v0-min 150 --v0-max 300 --velocities 7 --orientations 12 --seed 2 --end partition \
+      --threads 2 --out "$D/vf" > "$D/vf_log.txt" 2>&1
+    ;;
+  seq)
+    SPEEDS=$(cat "$D/speeds.txt")
+    /usr/bin/time -v -o "$D/seq_time.txt" "$BIN" dem sweep --sample "$S/sample.json" --params "$P" \
+      --v0 "$SPEEDS" --sequences 8 --impacts 800 --seed 1 --threads 2 --out "$D/run" \
+      > "$D/seq_log.txt" 2>&1
+    ;;
+  *) echo "unknown stage $STAGE (vf|seq)" >&2; exit 2 ;;
+esac
