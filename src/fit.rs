@@ -16,11 +16,16 @@
 //!   section; `at_bound` if it lies at an end (then it is only a bound). Its error: the
 //!   bootstrap over sequences (the target recomputed from resampled sequences, the fit
 //!   repeated), ChaCha8 from `seed`.
+//! * **What the data do not determine** ([`crate::analysis::determined`], the rules `analyze`
+//!   uses too): `P` at an end of the range, `P` where the members do not differ on the `μ` the
+//!   DEM covers (a flat `χ²`: e.g. DEM data at `μ = 0` only, where every flow starts from the
+//!   same body), and a bootstrap error that vanishes are undetermined, with the reason;
+//!   `best_on_range` keeps the `χ²` minimum the figure draws.
 //! * **Residuals** per descriptor: the root-mean-square of `y_DEM − y_P` at the best `P` and its
 //!   share of `χ²`.
 
+use crate::analysis::determined::Determined;
 use crate::analysis::golden::golden_section;
-use crate::analysis::phase_diagram::Estimate;
 use crate::compare::{ensemble, value_at, Quantity};
 use crate::series::ShapeSeries;
 use serde::Serialize;
@@ -184,13 +189,34 @@ pub fn best_p(target: &[TargetPoint], members: &[Member], floor: f64) -> Option<
     Some(if f(p) <= grid[i].1 { p } else { grid[i].0 })
 }
 
+/// Whether the family's `χ²` against `target` is the same at every member's parameter and at
+/// the midpoints between them (within 1e-9 relative): the members do not differ on the
+/// target's points, so no `P` is preferred.
+pub fn flat_chi2(target: &[TargetPoint], members: &[Member], floor: f64) -> bool {
+    let mut ps: Vec<f64> = members.iter().map(|m| m.p).collect();
+    ps.extend(members.windows(2).map(|w| 0.5 * (w[0].p + w[1].p)));
+    let c: Vec<f64> = ps
+        .iter()
+        .filter_map(|&p| chi2(target, members, p, floor).map(|c| c.0))
+        .collect();
+    let (mn, mx) = c
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    c.len() >= 2 && mx - mn <= 1e-9 * mx.abs().max(f64::MIN_POSITIVE)
+}
+
 /// The result of a fit (`fit.json`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FitResult {
     /// The family (`gcf_power`: `V = K^P` on the polytope scheme).
     pub family: String,
-    /// The best `P` and its bootstrap error over sequences.
-    pub p: Estimate,
+    /// The best `P` and its bootstrap error over sequences, or why the data do not determine
+    /// it ([`crate::analysis::determined`]: at an end of the range, a family the data do not
+    /// distinguish, a vanishing error).
+    pub p: Determined,
+    /// The `χ²` minimum on the family's range (what `compare_fit.png` draws); a measurement
+    /// only where `p` is determined.
+    pub best_on_range: f64,
     /// Whether the best `P` lies within 1 % of the family's range end (only a bound then).
     pub at_bound: bool,
     /// The family's range `[P_1, P_m]` and its members.
@@ -244,13 +270,33 @@ pub fn fit(
         })
         .collect();
     let (lo, hi) = (members[0].p, members[members.len() - 1].p);
+    let at_bound = p <= lo + 0.01 * (hi - lo) || p >= hi - 0.01 * (hi - lo);
+    let mus: Vec<f64> = t.iter().map(|t| t.mu).collect();
+    let (mu_lo, mu_hi) = mus
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    let determined = if flat_chi2(&t, members, floor) {
+        Determined::undetermined(format!(
+            "the family is not distinguished on the μ the data cover (μ = {mu_lo:.3} to \
+             {mu_hi:.3}: every member gives the same χ²)"
+        ))
+    } else {
+        Determined::from_bootstrap(p, &reps)
+            .at_bound(
+                at_bound,
+                &if p < 0.5 * (lo + hi) {
+                    format!("P <= {lo} (the low end of the family's range [{lo}, {hi}])")
+                } else {
+                    format!("P >= {hi} (the high end of the family's range [{lo}, {hi}])")
+                },
+            )
+            .with_dof(n - 1)
+    };
     Ok(FitResult {
         family: family.into(),
-        p: Estimate {
-            value: p,
-            err: crate::analysis::scaling::bootstrap_err(&reps),
-        },
-        at_bound: p <= lo + 0.01 * (hi - lo) || p >= hi - 0.01 * (hi - lo),
+        p: determined,
+        best_on_range: p,
+        at_bound,
         powers: members.iter().map(|m| m.p).collect(),
         chi2_per_dof: c / (n - 1).max(1) as f64,
         points: n,
@@ -340,12 +386,9 @@ mod tests {
             1,
         )
         .unwrap();
-        assert!(
-            (r.p.value - p_true).abs() < 3.0 * r.p.err.max(1e-3),
-            "{:?}",
-            r.p
-        );
-        assert!(r.p.err < 0.02, "{:?}", r.p);
+        let e = r.p.estimate().unwrap();
+        assert!((e.value - p_true).abs() < 3.0 * e.err.max(1e-3), "{:?}", r.p);
+        assert!(e.err < 0.02, "{:?}", r.p);
         // The weights are the standard errors of the means: χ²/dof ≈ 1 for pure noise.
         assert!(
             r.chi2_per_dof > 0.7 && r.chi2_per_dof < 1.4,
@@ -377,6 +420,13 @@ mod tests {
         )
         .unwrap();
         assert_eq!(r.residual.len(), 3);
-        assert!(r.at_bound && (r.p.value - 1.5).abs() < 0.01, "{:?}", r.p);
+        assert!(r.at_bound && (r.best_on_range - 1.5).abs() < 0.01, "{:?}", r.p);
+        assert!(
+            r.p.reason()
+                .unwrap()
+                .starts_with(crate::analysis::determined::AT_BOUND),
+            "{:?}",
+            r.p
+        );
     }
 }

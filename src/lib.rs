@@ -16,6 +16,10 @@
 //! Reference: Pál, Domokos, Kun, "Curvature flows, scaling laws and the geometry of attrition
 //! under impacts", *Sci. Rep.* 11 (2021), doi:10.1038/s41598-021-00030-1.
 
+/// The commit this build was made from (`git rev-parse --short=12 HEAD` at build time, by
+/// `build.rs`; `unknown` outside a git checkout): what a record says made it.
+pub const BUILD_COMMIT: &str = env!("ATTRITION_COMMIT");
+
 pub mod analysis;
 pub mod clock;
 pub mod compare;

@@ -17,6 +17,29 @@ use serde::{de::DeserializeOwned, Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+/// Largest number of tasks of one sweep or phase diagram: every task is a file in `tasks/` and
+/// an entry of the lists that run, resume, merge and report them. Counts each allowed on their
+/// own (10,000 speeds × 100,000 sequences) made a billion and aborted on allocation, leaving the
+/// lock behind (issue 34 defect 3).
+pub const MAX_TASKS: usize = 1_000_000;
+
+/// Refuses `count × per` tasks (`what`, e.g. "sequences") above [`MAX_TASKS`], naming the
+/// `flags` and the numbers; before anything is written or locked.
+pub fn check_task_count(flags: &str, count: usize, per: usize, what: &str) -> Result<(), InputError> {
+    let total = count.saturating_mul(per);
+    if total > MAX_TASKS {
+        return Err(InputError::new(
+            flags,
+            format!("{count} x {per} = {total} {what}"),
+            format!(
+                "a study runs at most {MAX_TASKS} {what} (each is a task file); use fewer, or \
+                 split the study into several --out directories"
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// The task-file name of a speed (`v0_<this>_sNNN.json`): 7 significant digits.
 pub fn speed_key(v0: f64) -> String {
     format!("{v0:.6e}")

@@ -189,9 +189,22 @@ pub struct Asymptote {
     pub n_c: f64,
     /// Root-mean-square residual of the fit.
     pub rms: f64,
-    /// Whether the data reach the plateau: `N_max ≥ 3 N_c`.
+    /// Whether the data reach the plateau: `N_max ≥ 3 N_c`, on a curve that left its initial
+    /// value.
     pub reached: bool,
+    /// Whether `N_c` lies at an end of its search bracket [`N_C_BRACKET`] (then the data do
+    /// not determine it: `analyze` records it as undetermined).
+    #[serde(default)]
+    pub at_bound: bool,
+    /// Whether the curve never leaves its initial value
+    /// ([`super::determined::never_leaves_initial`]): then neither `m_a` nor `N_c` is
+    /// determined by it.
+    #[serde(default)]
+    pub flat: bool,
 }
+
+/// The search bracket of `N_c` in [`fit_asymptote`] (impacts).
+pub const N_C_BRACKET: (f64, f64) = (0.1, 1e5);
 
 fn best_m_a(curve: &[(f64, f64)], n_c: f64) -> (f64, f64) {
     let (mut num, mut den) = (0.0, 0.0);
@@ -217,7 +230,7 @@ fn best_m_a(curve: &[(f64, f64)], n_c: f64) -> (f64, f64) {
 
 /// Least-squares fit of the asymptotic residual mass to a mean mass curve.
 pub fn fit_asymptote(curve: &[(f64, f64)]) -> Asymptote {
-    let (lo, hi) = (0.1f64.ln(), 1e5f64.ln());
+    let (lo, hi) = (N_C_BRACKET.0.ln(), N_C_BRACKET.1.ln());
     let sse = |l: f64| best_m_a(curve, l.exp()).1;
     let k = 200;
     let grid: Vec<f64> = (0..=k)
@@ -230,11 +243,16 @@ pub fn fit_asymptote(curve: &[(f64, f64)]) -> Asymptote {
     let n_c = l.exp();
     let (m_a, s) = best_m_a(curve, n_c);
     let n_max = curve.last().map_or(0.0, |p| p.0);
+    let flat =
+        super::determined::never_leaves_initial(&curve.iter().map(|p| p.1).collect::<Vec<_>>());
+    let tol = 1e-3 * (hi - lo);
     Asymptote {
         m_a,
         n_c,
         rms: (s / curve.len().max(1) as f64).sqrt(),
-        reached: n_max >= 3.0 * n_c,
+        reached: n_max >= 3.0 * n_c && !flat,
+        at_bound: l - lo < tol || hi - l < tol,
+        flat,
     }
 }
 
@@ -587,13 +605,18 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
     let shape_families = [shape(|r| r.c_over_a()), shape(|r| r.b_over_a())];
     let gamma = best_collapse(&shape_families, 0.0, 8.0);
     let gamma_at_alpha = match (alpha, gamma) {
-        (Some(a), Some(g)) => dispersion_at(&shape_families, a.exponent).map(|d| GammaAtAlpha {
-            alpha: a.exponent,
-            dispersion_at_alpha: d,
-            dispersion_at_gamma: g.dispersion,
-            dispersion_unscaled: g.dispersion_unscaled,
-            ratio: d / g.dispersion.max(1e-300),
-        }),
+        // The ratio needs a best γ that leaves a dispersion to compare with (a perfect
+        // collapse, D = 0, made it 1e300 times D at α, whose bootstrap spread overflowed:
+        // issue 34 defect 1).
+        (Some(a), Some(g)) if g.dispersion > 0.0 => dispersion_at(&shape_families, a.exponent)
+            .filter(|d| d.is_finite() && (d / g.dispersion).is_finite())
+            .map(|d| GammaAtAlpha {
+                alpha: a.exponent,
+                dispersion_at_alpha: d,
+                dispersion_at_gamma: g.dispersion,
+                dispersion_unscaled: g.dispersion_unscaled,
+                ratio: d / g.dispersion,
+            }),
         _ => None,
     };
     let gamma_pca = best_collapse(

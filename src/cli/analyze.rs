@@ -20,8 +20,9 @@
 //!   in `--out`, without analysing again (`attrition figures` does the same).
 
 use anyhow::{bail, Context, Result};
-use attrition::analysis::phase_diagram::{mean_with_error, ratio_with_error, Estimate};
-use attrition::analysis::scaling::{estimate, group, mean_curve, AnalyzeParams, Laws, SpeedGroup};
+use attrition::analysis::determined::{self, Determined};
+use attrition::analysis::phase_diagram::{mean_with_error, Estimate};
+use attrition::analysis::scaling::{group, mean_curve, AnalyzeParams, Laws, SpeedGroup};
 use attrition::dem::sequence::{SequenceResult, SequenceRow};
 use attrition::io::plot::{Figure, Mark, Panel, Series};
 use attrition::io::{read_csv, write_csv, write_json, OutLock};
@@ -94,10 +95,16 @@ impl AnalyzeRun {
 #[derive(Debug, Serialize)]
 struct SpeedOut {
     v0: f64,
+    /// The fit's `m_r^a` (drawn in the figures); a measurement only where `err` is a number.
     value: f64,
-    err: f64,
-    n_c: Estimate,
-    /// Whether the sequences reach the plateau (N_max >= 3 N_c); else m_r^a is extrapolated.
+    /// Its bootstrap error; `null` where the data do not determine `m_r^a` (`reason`).
+    err: Option<f64>,
+    /// Why `m_r^a` is not determined (`analysis::determined`); absent where it is.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reason: Option<String>,
+    n_c: Determined,
+    /// Whether the sequences reach the plateau (N_max >= 3 N_c, on a curve that left its
+    /// initial value); else m_r^a is extrapolated.
     reached: bool,
     /// Root-mean-square residual of the fit m_a + (1 − m_a) e^(−N/N_c) to <m_r>(N): how well
     /// the paper's f ≈ exp(−x) describes this speed.
@@ -107,7 +114,8 @@ struct SpeedOut {
     /// `⟨c/a⟩`, `⟨b/a⟩` over the last tenth of the sequences (those still alive there).
     late_c_over_a: Option<f64>,
     late_b_over_a: Option<f64>,
-    /// Standard errors of `late_c_over_a`, `late_b_over_a` over the sequences.
+    /// Standard errors of `late_c_over_a`, `late_b_over_a` over the sequences; `null` where
+    /// every sequence gives the same value (an error that vanishes is none).
     late_c_over_a_err: Option<f64>,
     late_b_over_a_err: Option<f64>,
 }
@@ -119,9 +127,11 @@ struct Dispersions {
     gamma_pca: Option<[f64; 2]>,
 }
 
+/// `scaling.json`. Every law is a [`Determined`]: `{value, err}`, or `{value: null, err: null,
+/// reason}` where the data do not determine it (`analysis::determined`).
 #[derive(Debug, Serialize)]
 struct ScalingJson {
-    v_c: Option<Estimate>,
+    v_c: Determined,
     /// Whether the fitted v_c lies at an end of its search bracket (then it is only a bound,
     /// and beta with it is not determined by the data).
     v_c_at_bound: Option<bool>,
@@ -131,28 +141,32 @@ struct ScalingJson {
     /// The amplitude `A` of the fit `m_r^a = A (v_c − v0)^β` (its point estimate), so the
     /// figure's power law can be redrawn from this record.
     v_c_amplitude: Option<f64>,
-    v_f: Option<Estimate>,
-    vc_over_vf: Option<Estimate>,
+    v_f: Determined,
+    vc_over_vf: Determined,
     /// `v_c` by the plateau of the residue (`analysis::scaling::plateau_reading`): between
     /// the fastest speed below which every residue levelled off and the next one; the error
     /// is half the bracket.
-    v_c_plateau: Option<Estimate>,
-    vc_plateau_over_vf: Option<Estimate>,
+    v_c_plateau: Determined,
+    vc_plateau_over_vf: Determined,
     /// Its data: every speed's relative loss over the last quarter of the sequences, the
     /// bracket, the threshold.
     plateau: Option<PlateauOut>,
-    alpha: Option<Estimate>,
-    alpha_lifetime: Option<Estimate>,
-    beta: Option<Estimate>,
-    gamma: Option<Estimate>,
-    gamma_pca: Option<Estimate>,
+    alpha: Determined,
+    alpha_lifetime: Determined,
+    beta: Determined,
+    gamma: Determined,
+    gamma_pca: Determined,
     /// The shape collapse with γ := α (μ-universality): D of c/a, b/a at γ = α beside D at
     /// the best γ, and their ratio with its bootstrap error.
     gamma_at_alpha: Option<attrition::analysis::scaling::GammaAtAlpha>,
-    gamma_at_alpha_ratio: Option<Estimate>,
+    gamma_at_alpha_ratio: Determined,
     m_r_asymptotic: Vec<SpeedOut>,
-    saturated_c_over_a: Option<Estimate>,
-    saturated_b_over_a: Option<Estimate>,
+    /// Speeds of a `--partial` analysis left out: fewer than two finished sequences (no
+    /// bootstrap error), `[v0, sequences]`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    speeds_left_out: Vec<[f64; 2]>,
+    saturated_c_over_a: Determined,
+    saturated_b_over_a: Determined,
     /// `[D at the exponent, D unscaled]` of every collapse.
     collapse_dispersion: Dispersions,
     abrasion_speeds: Vec<f64>,
@@ -379,7 +393,30 @@ pub fn run_params(a: &AnalyzeRun, p: &AnalyzeParams) -> Result<()> {
             e
         }
     })?;
-    let groups = group(&rows);
+    let mut groups = group(&rows);
+    // A running sweep (--partial) may have finished one sequence of a speed: that speed has
+    // no bootstrap error, so it is left out, and said (issue 34 defect 5).
+    let mut speeds_left_out = Vec::new();
+    if a.partial && groups.iter().any(|g| g.sequences.len() >= 2) {
+        groups.retain(|g| {
+            let keep = g.sequences.len() >= 2;
+            if !keep {
+                speeds_left_out.push([g.v0, g.sequences.len() as f64]);
+            }
+            keep
+        });
+        if !speeds_left_out.is_empty() && !a.quiet {
+            eprintln!(
+                "note: --partial leaves out {} (fewer than two finished sequences: no bootstrap \
+                 error)",
+                speeds_left_out
+                    .iter()
+                    .map(|p| format!("v0 = {} m/s ({} sequence)", p[0], p[1]))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+    }
     // What the data cannot determine is refused, not reported with a vanishing error
     // (issue 24: one sequence per speed gave "m_r^a = 0.9692 ± 0.0000"): the errors are a
     // bootstrap over the sequences of a speed, and the asymptotic mass needs a mass curve.
@@ -396,6 +433,22 @@ pub fn run_params(a: &AnalyzeRun, p: &AnalyzeParams) -> Result<()> {
         .flat_map(|g| g.sequences.iter().map(|s| s.len()))
         .max()
         .unwrap_or(0);
+    let all_destroyed = groups
+        .iter()
+        .flat_map(|g| g.sequences.iter())
+        .all(|s| s.last().is_some_and(|r| r.particles <= 1));
+    if longest < 4 && all_destroyed {
+        bail!(attrition::error::InputError::new(
+            "SWEEP_DIR",
+            a.sweep.display(),
+            format!(
+                "every sequence was destroyed (one particle left) by impact {}: there is no \
+                 residue whose mass curve m_r(N) could be fitted; run the sweep at slower \
+                 speeds (--v0)",
+                longest.saturating_sub(1)
+            )
+        ));
+    }
     if longest < 4 {
         bail!(attrition::error::InputError::new(
             "SWEEP_DIR",
@@ -408,19 +461,34 @@ pub fn run_params(a: &AnalyzeRun, p: &AnalyzeParams) -> Result<()> {
         ));
     }
     let (laws, reps) = p.laws(&groups);
-    let json = summarise(&laws, &reps, &groups, v_f, a, p);
+    let json = summarise(&laws, &reps, &groups, v_f, a, p, speeds_left_out);
     write_json(&out.join("scaling.json"), &json)?;
     write_csv(
         &out.join("mass_curves.csv"),
         &mass_rows(&groups, laws.n_max),
     )?;
-    Drawn::of(&laws, json.sequences).plots(&groups, &ScalingPngs::in_dir(&out))?;
+    // The figures draw what the record says (what it leaves undetermined is not drawn), the
+    // same as `--replot` from the file.
+    Drawn::of(&json, &out.join("scaling.json"))?.plots(&groups, &ScalingPngs::in_dir(&out))?;
     if !a.quiet {
         print(&json, &out);
     }
     Ok(())
 }
 
+/// Whether the mean curves of `get` of every speed in `gs` never leave their initial values
+/// (`analysis::determined::never_leaves_initial`); `true` for no speed.
+fn curves_flat(gs: &[&SpeedGroup], n_max: usize, get: fn(&SequenceRow) -> f64) -> bool {
+    gs.iter().all(|g| {
+        let s: Vec<&[SequenceRow]> = g.sequences.iter().map(|x| x.as_slice()).collect();
+        let c = mean_curve(&s, n_max, get, false);
+        determined::never_leaves_initial(&c.iter().map(|p| p.1).collect::<Vec<_>>())
+    })
+}
+
+/// The record of the laws `laws` of `groups` with their bootstrap `reps`: every law
+/// [`Determined`] by the rules of `analysis::determined` (a fit at its bound, a vanishing or
+/// non-finite error, a curve that never leaves its initial value: undetermined, with why).
 fn summarise(
     laws: &Laws,
     reps: &[Laws],
@@ -428,22 +496,101 @@ fn summarise(
     v_f: Option<Estimate>,
     a: &AnalyzeRun,
     p: &AnalyzeParams,
+    speeds_left_out: Vec<[f64; 2]>,
 ) -> ScalingJson {
     let rep =
         |f: &dyn Fn(&Laws) -> Option<f64>| -> Vec<f64> { reps.iter().filter_map(f).collect() };
-    let est = |f: &dyn Fn(&Laws) -> Option<f64>| f(laws).map(|v| estimate(v, &rep(f)));
-    let v_c = est(&|l| l.critical.map(|c| c.v_c));
+    // The point estimate with its bootstrap error, or why the data do not determine it.
+    let det = |f: &dyn Fn(&Laws) -> Option<f64>, none: &str| match f(laws) {
+        Some(v) => Determined::from_bootstrap(v, &rep(f)),
+        None => Determined::undetermined(none),
+    };
+    let all: Vec<&SpeedGroup> = groups.iter().collect();
+    let ab: Vec<&SpeedGroup> = groups
+        .iter()
+        .filter(|g| laws.abrasion.contains(&g.v0))
+        .collect();
+    let n_max = laws.n_max;
+    let mass_flat = curves_flat(&all, n_max, |r| r.m_r);
+    let c_flat = curves_flat(&ab, n_max, |r| r.c_over_a());
+    let b_flat = curves_flat(&ab, n_max, |r| r.b_over_a());
+    let c_pca_flat = curves_flat(&ab, n_max, |r| r.c_over_a_pca);
+    let b_pca_flat = curves_flat(&ab, n_max, |r| r.b_over_a_pca);
+    let no_abrasion = ab.is_empty();
+    let flat = |cond: bool, what: &str| {
+        if no_abrasion {
+            "no abrasion-phase speed".to_string()
+        } else if cond {
+            format!("{}: {what}", determined::NEVER_LEAVES_INITIAL)
+        } else {
+            String::new()
+        }
+    };
+    // A shape law: undetermined without abrasion-phase speeds or on curves that never move.
+    let shape_law = |d: Determined, cond: bool, what: &str| {
+        let why = flat(cond, what);
+        d.unless(!why.is_empty(), why)
+    };
+    let bracket = laws.critical.map_or(String::new(), |c| {
+        format!(
+            "v_c = {:.2} m/s at an end of its bracket [{:.2}, {:.2}] m/s: only a bound",
+            c.v_c, c.bracket[0], c.bracket[1]
+        )
+    });
+    let at_bound = laws.critical.is_some_and(|c| c.at_bound);
+    let no_critical = "the fit of v_c needs three or more speeds with m_r^a > 0.02";
+    let v_c = det(&|l| l.critical.map(|c| c.v_c), no_critical).at_bound(at_bound, &bracket);
+    let beta = det(&|l| l.critical.map(|c| c.beta), no_critical).at_bound(at_bound, &bracket);
+    // A standard error over sequences that vanishes (every sequence the same) is none.
+    let late_err = |e: Estimate| Determined::of(e.value, e.err).estimate().map(|e| e.err);
     let m_r_asymptotic = laws
         .asymptotes
         .iter()
         .enumerate()
         .map(|(k, (v0, asy))| {
             let g = &groups[k];
+            let never = format!("{}: m_r stays 1", determined::NEVER_LEAVES_INITIAL);
+            let m_a = Determined::from_bootstrap(
+                asy.m_a,
+                &rep(&|l| l.asymptotes.get(k).map(|p| p.1.m_a)),
+            )
+            .at_bound(
+                asy.at_bound && asy.n_c > 1.0,
+                "N_c at the top of its bracket: m_r^a is extrapolated",
+            )
+            .at_bound(
+                asy.m_a <= 0.0 || asy.m_a >= 1.0,
+                &format!(
+                    "m_r^a = {} at an end of [0, 1] (the residue after the last impact is {:.4})",
+                    asy.m_a,
+                    g.sequences
+                        .iter()
+                        .filter_map(|s| s.last().map(|r| r.m_r))
+                        .sum::<f64>()
+                        / g.sequences.len().max(1) as f64
+                ),
+            )
+            .unless(asy.flat, never.clone());
+            let n_c = Determined::from_bootstrap(
+                asy.n_c,
+                &rep(&|l| l.asymptotes.get(k).map(|p| p.1.n_c)),
+            )
+            .at_bound(
+                asy.at_bound,
+                &format!(
+                    "N_c = {:.3} at an end of its bracket [{}, {}] impacts",
+                    asy.n_c,
+                    attrition::analysis::scaling::N_C_BRACKET.0,
+                    attrition::analysis::scaling::N_C_BRACKET.1
+                ),
+            )
+            .unless(asy.flat, never);
             SpeedOut {
                 v0: *v0,
                 value: asy.m_a,
-                err: estimate(asy.m_a, &rep(&|l| l.asymptotes.get(k).map(|p| p.1.m_a))).err,
-                n_c: estimate(asy.n_c, &rep(&|l| l.asymptotes.get(k).map(|p| p.1.n_c))),
+                err: m_a.estimate().map(|e| e.err),
+                reason: m_a.reason().map(str::to_string),
+                n_c,
                 reached: asy.reached,
                 fit_rms: asy.rms,
                 sequences: g.sequences.len(),
@@ -454,44 +601,102 @@ fn summarise(
                     .count(),
                 late_c_over_a: laws.late_ratios.get(k).and_then(|p| p.1).map(|e| e.value),
                 late_b_over_a: laws.late_ratios.get(k).and_then(|p| p.2).map(|e| e.value),
-                late_c_over_a_err: laws.late_ratios.get(k).and_then(|p| p.1).map(|e| e.err),
-                late_b_over_a_err: laws.late_ratios.get(k).and_then(|p| p.2).map(|e| e.err),
+                late_c_over_a_err: laws.late_ratios.get(k).and_then(|p| p.1).and_then(late_err),
+                late_b_over_a_err: laws.late_ratios.get(k).and_then(|p| p.2).and_then(late_err),
             }
         })
         .collect();
     let pair = |c: Option<attrition::analysis::scaling::Collapse>| {
         c.map(|c| [c.dispersion, c.dispersion_unscaled])
     };
+    let v_f = v_f.map_or_else(
+        || Determined::undetermined("no --phases given"),
+        Determined::from,
+    );
+    let plateau_v_c = match &laws.plateau {
+        None => Determined::undetermined("the sequences are shorter than 4 impacts"),
+        Some(p) => match (p.v_c, p.levelled_up_to) {
+            (Some(e), _) => Determined::of(e.value, e.err),
+            (None, None) => {
+                Determined::undetermined("not located: the slowest speed's residue did not level off")
+            }
+            (None, Some(_)) => Determined::undetermined(format!(
+                "{}: every speed's residue levelled off (v_c is above the fastest)",
+                determined::AT_BOUND
+            )),
+        },
+    };
+    let no_collapse = "no collapse: fewer than two speeds, or a dispersion that varies by less \
+                       than 5 % over [0, 8] or is least at its end";
+    let alpha = det(&|l| l.alpha.map(|c| c.exponent), no_collapse).unless(
+        mass_flat,
+        format!("{}: m_r stays 1 at every speed", determined::NEVER_LEAVES_INITIAL),
+    );
+    let alpha_lifetime = det(
+        &|l| l.alpha_lifetime,
+        "fewer than two speeds whose mean residual mass fell to 0.9 or below",
+    );
+    let gamma = shape_law(
+        det(&|l| l.gamma.map(|c| c.exponent), no_collapse),
+        c_flat && b_flat,
+        "c/a and b/a of every abrasion-phase speed",
+    );
+    let gamma_pca = shape_law(
+        det(&|l| l.gamma_pca.map(|c| c.exponent), no_collapse),
+        c_pca_flat && b_pca_flat,
+        "the principal-axis c/a and b/a of every abrasion-phase speed",
+    );
+    let gamma_at_alpha_ratio = shape_law(
+        det(
+            &|l| l.gamma_at_alpha.map(|g| g.ratio),
+            "needs alpha, gamma and a best gamma that leaves a dispersion",
+        ),
+        c_flat && b_flat,
+        "c/a and b/a of every abrasion-phase speed",
+    );
+    // The ratio to the best γ's dispersion says nothing where that γ is not determined.
+    let gamma_at_alpha_ratio = match (gamma.reason(), alpha.reason()) {
+        (Some(r), _) => Determined::undetermined(format!("gamma is not determined: {r}")),
+        (None, Some(r)) => Determined::undetermined(format!("alpha is not determined: {r}")),
+        _ => gamma_at_alpha_ratio,
+    };
+    let saturated = "no abrasion-phase speed with sequences in the last tenth";
+    let saturated_c_over_a = shape_law(
+        det(&|l| l.saturated_c_over_a, saturated),
+        c_flat,
+        "c/a of every abrasion-phase speed",
+    );
+    let saturated_b_over_a = shape_law(
+        det(&|l| l.saturated_b_over_a, saturated),
+        b_flat,
+        "b/a of every abrasion-phase speed",
+    );
     ScalingJson {
+        vc_over_vf: v_c.ratio(&v_f),
         v_c,
         v_c_at_bound: laws.critical.map(|c| c.at_bound),
         v_c_bracket: laws.critical.map(|c| c.bracket),
         v_c_amplitude: laws.critical.map(|c| c.a),
+        vc_plateau_over_vf: plateau_v_c.ratio(&v_f),
         v_f,
-        vc_over_vf: v_c.zip(v_f).map(|(c, f)| ratio_with_error(c, f)),
-        v_c_plateau: laws.plateau.as_ref().and_then(|p| p.v_c),
-        vc_plateau_over_vf: laws
-            .plateau
-            .as_ref()
-            .and_then(|p| p.v_c)
-            .zip(v_f)
-            .map(|(c, f)| ratio_with_error(c, f)),
+        v_c_plateau: plateau_v_c,
         plateau: laws.plateau.as_ref().map(|p| PlateauOut {
             late_loss: p.late_loss.iter().map(|&(v, l)| [v, l]).collect(),
             levelled_up_to: p.levelled_up_to,
             first_not_levelled: p.first_not_levelled,
             threshold: attrition::analysis::scaling::PLATEAU_LOSS,
         }),
-        alpha: est(&|l| l.alpha.map(|c| c.exponent)),
-        alpha_lifetime: est(&|l| l.alpha_lifetime),
-        beta: est(&|l| l.critical.map(|c| c.beta)),
-        gamma: est(&|l| l.gamma.map(|c| c.exponent)),
-        gamma_pca: est(&|l| l.gamma_pca.map(|c| c.exponent)),
+        alpha,
+        alpha_lifetime,
+        beta,
+        gamma,
+        gamma_pca,
         gamma_at_alpha: laws.gamma_at_alpha,
-        gamma_at_alpha_ratio: est(&|l| l.gamma_at_alpha.map(|g| g.ratio)),
+        gamma_at_alpha_ratio,
         m_r_asymptotic,
-        saturated_c_over_a: est(&|l| l.saturated_c_over_a),
-        saturated_b_over_a: est(&|l| l.saturated_b_over_a),
+        speeds_left_out,
+        saturated_c_over_a,
+        saturated_b_over_a,
         collapse_dispersion: Dispersions {
             alpha: pair(laws.alpha),
             gamma: pair(laws.gamma),
@@ -537,21 +742,36 @@ fn mass_rows(groups: &[SpeedGroup], n_max: usize) -> Vec<MassRow> {
     out
 }
 
-fn fmt(e: Option<Estimate>) -> String {
-    e.map_or("not determined".into(), |e| {
-        format!("{:.3} ± {:.3}", e.value, e.err)
-    })
+fn fmt(e: &Determined) -> String {
+    e.display(3)
+}
+
+/// [`fmt`] with the unit after a value (none after a reason).
+fn with_unit(e: &Determined, unit: &str) -> String {
+    if e.is_determined() {
+        format!("{} {unit}", e.display(3))
+    } else {
+        e.display(3)
+    }
 }
 
 fn print(j: &ScalingJson, out: &Path) {
     for s in &j.m_r_asymptotic {
+        let m_a = match (s.err, &s.reason) {
+            (Some(e), _) => format!("{:.4} ± {:.4}", s.value, e),
+            (None, r) => format!(
+                "{:.4} (not determined: {})",
+                s.value,
+                r.as_deref().unwrap_or("")
+            ),
+        };
+        let n_c = match s.n_c.estimate() {
+            Some(e) => format!("{:.1} ± {:.1}", e.value, e.err),
+            None => s.n_c.display(1),
+        };
         println!(
-            "v0 = {:>7.2} m/s: m_r^a = {:.4} ± {:.4}, N_c = {:.1} ± {:.1}{} ({} sequences, {} destroyed); late c/a = {}, b/a = {}",
+            "v0 = {:>7.2} m/s: m_r^a = {m_a}, N_c = {n_c}{} ({} sequences, {} destroyed); late c/a = {}, b/a = {}",
             s.v0,
-            s.value,
-            s.err,
-            s.n_c.value,
-            s.n_c.err,
             if s.reached { "" } else { " (plateau not reached: extrapolated)" },
             s.sequences,
             s.destroyed,
@@ -559,23 +779,18 @@ fn print(j: &ScalingJson, out: &Path) {
             s.late_b_over_a.map_or("-".into(), |v| format!("{v:.3}"))
         );
     }
-    let bound = if j.v_c_at_bound == Some(true) {
-        " — at an end of its bracket: the data do not locate v_c, it is only a bound"
-    } else {
-        ""
-    };
     println!("abrasion-phase speeds: {:?} m/s", j.abrasion_speeds);
     println!(
-        "v_c = {} m/s, v_c/v_f = {} (paper 0.224 ± 0.005){bound}",
-        fmt(j.v_c),
-        fmt(j.vc_over_vf)
+        "v_c = {}, v_c/v_f = {} (paper 0.224 ± 0.005)",
+        with_unit(&j.v_c, "m/s"),
+        fmt(&j.vc_over_vf)
     );
     if let Some(p) = &j.plateau {
         let bracket = match (p.levelled_up_to, p.first_not_levelled) {
             (Some(lo), Some(hi)) => format!(
-                "{} m/s, v_c/v_f = {} (between {lo:.2} m/s, the fastest below which every residue levelled off, and {hi:.2} m/s, which did not)",
-                fmt(j.v_c_plateau),
-                fmt(j.vc_plateau_over_vf)
+                "{}, v_c/v_f = {} (between {lo:.2} m/s, the fastest below which every residue levelled off, and {hi:.2} m/s, which did not)",
+                with_unit(&j.v_c_plateau, "m/s"),
+                fmt(&j.vc_plateau_over_vf)
             ),
             (None, _) => "not located: the slowest speed's residue did not level off".into(),
             (Some(_), None) => {
@@ -588,31 +803,31 @@ fn print(j: &ScalingJson, out: &Path) {
             p.threshold
         );
     }
-    println!("beta = {} (paper 4.2 ± 0.2)", fmt(j.beta));
+    println!("beta = {} (paper 4.2 ± 0.2)", fmt(&j.beta));
     println!(
         "alpha = {} by collapse, {} by lifetimes (paper 2.1 ± 0.15)",
-        fmt(j.alpha),
-        fmt(j.alpha_lifetime)
+        fmt(&j.alpha),
+        fmt(&j.alpha_lifetime)
     );
     println!(
         "gamma = {} (bounding box), {} (principal axes) (paper 3.0 ± 0.07)",
-        fmt(j.gamma),
-        fmt(j.gamma_pca)
+        fmt(&j.gamma),
+        fmt(&j.gamma_pca)
     );
     if let Some(g) = j.gamma_at_alpha {
         println!(
             "c/a, b/a collapse with gamma := alpha = {:.2}: dispersion {:.3e}, {} x the best gamma's {:.3e} (unscaled {:.3e}; 1 = alpha collapses the shapes as well)",
             g.alpha,
             g.dispersion_at_alpha,
-            fmt(j.gamma_at_alpha_ratio),
+            fmt(&j.gamma_at_alpha_ratio),
             g.dispersion_at_gamma,
             g.dispersion_unscaled
         );
     }
     println!(
         "saturated c/a = {}, b/a = {} (paper 0.865, 0.925); wrote {}",
-        fmt(j.saturated_c_over_a),
-        fmt(j.saturated_b_over_a),
+        fmt(&j.saturated_c_over_a),
+        fmt(&j.saturated_b_over_a),
         out.display()
     );
 }
@@ -660,11 +875,11 @@ struct Recorded {
     n_max: usize,
     sequences: usize,
     m_r_asymptotic: Vec<RecordedSpeed>,
-    alpha: Option<Estimate>,
-    gamma: Option<Estimate>,
+    alpha: Determined,
+    gamma: Determined,
     abrasion_speeds: Vec<f64>,
-    v_c: Option<Estimate>,
-    beta: Option<Estimate>,
+    v_c: Determined,
+    beta: Determined,
     #[serde(default)]
     v_c_amplitude: Option<f64>,
 }
@@ -676,16 +891,13 @@ struct RecordedSpeed {
 }
 
 impl Drawn {
-    fn of(laws: &Laws, sequences: usize) -> Self {
-        Self {
-            n_max: laws.n_max,
-            sequences,
-            asymptotes: laws.asymptotes.iter().map(|(v, a)| (*v, a.m_a)).collect(),
-            alpha: laws.alpha.map(|c| c.exponent),
-            gamma: laws.gamma.map(|c| c.exponent),
-            abrasion: laws.abrasion.clone(),
-            critical: laws.critical.map(|c| (c.v_c, c.beta, c.a)),
-        }
+    /// What the record `json` (to be written at `path`) draws: the same as [`Self::read`]
+    /// of the file.
+    fn of(json: &ScalingJson, path: &Path) -> Result<Self> {
+        let r: Recorded = serde_json::to_value(json)
+            .and_then(serde_json::from_value)
+            .context("cannot read back the analysis record")?;
+        Self::recorded(r, path)
     }
 
     fn read(path: &Path) -> Result<Self> {
@@ -696,8 +908,12 @@ impl Drawn {
                 path.display()
             )
         })?;
-        let critical = match (r.v_c, r.beta, r.v_c_amplitude) {
-            (Some(c), Some(b), Some(a)) => Some((c.value, b.value, a)),
+        Self::recorded(r, path)
+    }
+
+    fn recorded(r: Recorded, path: &Path) -> Result<Self> {
+        let critical = match (r.v_c.value(), r.beta.value(), r.v_c_amplitude) {
+            (Some(c), Some(b), Some(a)) => Some((c, b, a)),
             (Some(_), _, None) => bail!(
                 "{} has v_c but no v_c_amplitude (written before 2026-12-24): run `attrition \
                  analyze` on its sweep again to record it",
@@ -709,8 +925,8 @@ impl Drawn {
             n_max: r.n_max,
             sequences: r.sequences,
             asymptotes: r.m_r_asymptotic.iter().map(|s| (s.v0, s.value)).collect(),
-            alpha: r.alpha.map(|e| e.value),
-            gamma: r.gamma.map(|e| e.value),
+            alpha: r.alpha.value(),
+            gamma: r.gamma.value(),
             abrasion: r.abrasion_speeds,
             critical,
         })

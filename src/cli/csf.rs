@@ -372,6 +372,7 @@ fn figure(run: &csf::CsfRun, scheme: &str) -> Figure {
 /// Runs `attrition csf`.
 pub fn run(args: &CsfArgs) -> Result<()> {
     let (shape, params) = plan(args)?;
+    super::refuse_other_study(&args.out, "csf")?;
     let _lock = attrition::io::OutLock::acquire(&args.out)?;
     let result =
         csf::run(&shape, &params, csf::RunOptions::default()).map_err(|e| run_error(e, args))?;

@@ -211,6 +211,7 @@ pub fn run(args: &DemArgs) -> Result<()> {
 fn run_pack(a: &PackArgs) -> Result<()> {
     let params = a.params()?;
     super::configure_threads(a.threads)?;
+    super::refuse_other_study(&a.out, "dem pack")?;
     let _lock = OutLock::acquire(&a.out)?;
     let (sample, report) = pack_sample(&params).context("cannot make the sample")?;
     let t_write = std::time::Instant::now();

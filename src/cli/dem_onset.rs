@@ -96,25 +96,29 @@ struct OnsetSummary {
     sequence_screen: Vec<ScreenRow>,
 }
 
-/// The mass of the body a phase diagram ran on.
-fn body_mass(s: &Summary) -> f64 {
+/// The mass of the body a phase diagram ran on (the run `dir`): its sample file's, or for a
+/// body packed on the fly the `dem pack` defaults'. A sample file that cannot be read is
+/// refused, not replaced by the defaults' mass.
+fn body_mass(s: &Summary, dir: &Path) -> Result<f64> {
     if let Some(path) = s.sample.strip_prefix("file ") {
-        if let Ok(sample) = Sample::read(Path::new(path)) {
-            return (0..sample.len()).map(|i| sample.mass(i)).sum();
-        }
+        let sample = Sample::read(Path::new(path)).with_context(|| {
+            format!(
+                "invalid --runs {}: cannot read its sample file {path} (the first-crack energy \
+                 needs the body's mass; run from the directory the phase diagram was run from, \
+                 or restore the file)",
+                dir.display()
+            )
+        })?;
+        return Ok((0..sample.len()).map(|i| sample.mass(i)).sum());
     }
     // dem pack defaults: <d> = 0.5 mm, 3000 kg/m³.
-    s.particles as f64 * 3000.0 * 4.0 / 3.0 * std::f64::consts::PI * 2.5e-4f64.powi(3)
+    Ok(s.particles as f64 * 3000.0 * 4.0 / 3.0 * std::f64::consts::PI * 2.5e-4f64.powi(3))
 }
 
+/// The commit the binary was built from (`build.rs`), not the current directory's (issue 34
+/// defect 9: another repository's HEAD when run inside one, `unknown` from `/`).
 fn commit() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "--short=12", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".into())
+    attrition::BUILD_COMMIT.to_string()
 }
 
 /// Runs `attrition dem onset`.
@@ -127,11 +131,46 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
         ));
     }
     let mut sizes = Vec::new();
+    // One model variant: every run's resolved DEM parameters (`[dem]` of its params.toml,
+    // the residue rule included) are the first run's, and the --sequences sweep's too
+    // (issue 34 defect 7: a `compressed_bending = "never"` body was fitted with default
+    // ones, and a sweep of another residue rule accepted).
+    let mut first_dem: Option<(PathBuf, toml::Value)> = None;
+    let mut same_variant = |flag: &str, dir: &Path| -> Result<()> {
+        let Some(dem) = super::study_record(dir).and_then(|r| r.get("dem").cloned()) else {
+            return Ok(());
+        };
+        match &first_dem {
+            None => first_dem = Some((dir.to_path_buf(), dem)),
+            Some((d0, dem0)) => {
+                let diff = super::record_diff(dem0, &dem);
+                if !diff.is_empty() {
+                    bail!(InputError::new(
+                        flag,
+                        dir.display(),
+                        format!(
+                            "is another model variant than {} (dem.{}): `dem onset` reads one \
+                             variant; run it once per variant",
+                            d0.display(),
+                            diff.join("; dem.")
+                        )
+                    ));
+                }
+            }
+        }
+        Ok(())
+    };
+    for dir in &a.runs {
+        same_variant("--runs", dir)?;
+    }
+    if let Some(d) = &a.sequences {
+        same_variant("--sequences", d)?;
+    }
     for dir in &a.runs {
         let s = read_summary(dir)?;
         let rows: Vec<ImpactRow> = read_csv(&dir.join("phases.csv"))?;
         let readings = va_readings(&rows, &s.onset, s.v_a, s.v_f);
-        let mass = body_mass(&s);
+        let mass = body_mass(&s, dir)?;
         let energy = readings
             .iter()
             .map(|(k, r)| {
@@ -217,7 +256,12 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
         sizes,
         sequence_screen,
     };
-    std::fs::create_dir_all(&a.out)?;
+    std::fs::create_dir_all(&a.out).with_context(|| {
+        format!(
+            "invalid --out = {}: cannot create the directory",
+            a.out.display()
+        )
+    })?;
     write_json(&a.out.join("onset_summary.json"), &summary)?;
     println!(
         "{}: kappa (first beam) = {}",
@@ -254,6 +298,25 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
 fn screen(dir: &Path) -> Result<Vec<ScreenRow>> {
     let rows: Vec<SequenceRow> = read_csv(&dir.join("sequences.csv"))
         .with_context(|| format!("invalid --sequences {}", dir.display()))?;
+    attrition::dem::sequence::check_rows(&rows, None).map_err(|why| {
+        anyhow::anyhow!(
+            "invalid --sequences {}: sequences.csv {why}",
+            dir.display()
+        )
+    })?;
+    let longest = rows.iter().map(|r| r.impact).max().unwrap_or(0);
+    if longest < 50 {
+        bail!(InputError::new(
+            "--sequences",
+            dir.display(),
+            format!(
+                "holds {} rows, the longest sequence {longest} impacts: the screen reads the mean \
+                 m_r after 50, 100, 150 and 200 impacts, so it needs sequences of 50 impacts or \
+                 more",
+                rows.len()
+            )
+        ));
+    }
     let mut speeds: Vec<f64> = rows.iter().map(|r| r.v0).collect();
     speeds.sort_by(f64::total_cmp);
     speeds.dedup();

@@ -316,6 +316,9 @@ pub fn run_study(
 ) -> Result<()> {
     study.grid.validate()?;
     let pp = study.grid.clone();
+    // Every refusal before anything is written (issue 34 defect 8: a refused grid left a
+    // params.toml that then blocked every later phase diagram in that directory).
+    attrition::sweep::check_distinct_speeds("--v0-min/--v0-max/--velocities", &pp.grid())?;
     let shard_arg: ShardArg = shard.parse()?;
     let (shard, merge) = match shard_arg {
         ShardArg::Run(s) => (s, false),
@@ -373,7 +376,6 @@ pub fn run_study(
     }
 
     let grid = pp.grid();
-    attrition::sweep::check_distinct_speeds("--v0-min/--v0-max/--velocities", &grid)?;
     let t0 = std::time::Instant::now();
     let c0 = cpu_seconds();
     let Some((grid_impacts, ran)) = run_grid(a, &spec, &ip, &pp, shard, &resolved)? else {
@@ -804,16 +806,24 @@ pub(super) fn read_summary(dir: &Path) -> Result<Summary> {
 /// Runs `attrition dem pool`.
 pub fn run_pool(a: &PoolArgs) -> Result<()> {
     let mut rows = Vec::new();
-    let mut seen: Vec<(PathBuf, String, String)> = Vec::new();
+    let mut seen: Vec<(PathBuf, String, String, Option<String>)> = Vec::new();
+    let mut first_dem: Option<(PathBuf, toml::Value)> = None;
     for dir in &a.runs {
         let s = read_summary(dir)?;
+        let record = super::study_record(dir);
         // One packing counted twice would shrink the error by √2 (issue 24): the same
-        // directory, or two directories of the same sample, are refused.
+        // directory, or two directories of the same sample, are refused; the same sample is
+        // its fingerprint, not its path (a copy of the sample file elsewhere is the same
+        // packing: issue 34 defect 6).
+        let fingerprint = record
+            .as_ref()
+            .and_then(|r| r.get("sample_fingerprint"))
+            .and_then(toml::Value::as_str)
+            .map(str::to_string);
         let canon = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.clone());
-        if let Some((_, first, _)) = seen
-            .iter()
-            .find(|(c, _, smp)| *c == canon || *smp == s.sample)
-        {
+        if let Some((_, first, _, _)) = seen.iter().find(|(c, _, smp, fp)| {
+            *c == canon || *smp == s.sample || (fp.is_some() && *fp == fingerprint)
+        }) {
             bail!(attrition::error::InputError::new(
                 "--runs",
                 dir.display(),
@@ -826,7 +836,38 @@ pub fn run_pool(a: &PoolArgs) -> Result<()> {
                 )
             ));
         }
-        seen.push((canon, dir.display().to_string(), s.sample.clone()));
+        seen.push((
+            canon,
+            dir.display().to_string(),
+            s.sample.clone(),
+            fingerprint,
+        ));
+        // Packings of one material and model only: the resolved DEM parameters of every
+        // run's params.toml are the first run's (issue 34 defect 6: `paper` and
+        // `table1-beams` solids were pooled together).
+        if let Some(dem) = record.as_ref().and_then(|r| r.get("dem")) {
+            match &first_dem {
+                None => first_dem = Some((dir.clone(), dem.clone())),
+                Some((d0, dem0)) => {
+                    let diff = super::record_diff(dem0, dem);
+                    if !diff.is_empty() {
+                        bail!(attrition::error::InputError::new(
+                            "--runs",
+                            dir.display(),
+                            format!(
+                                "pools packings of one material and model: its DEM parameters \
+                                 differ from {}'s ({}); pool each parameter set on its own",
+                                d0.display(),
+                                diff.iter()
+                                    .map(|d| format!("dem.{d}"))
+                                    .collect::<Vec<_>>()
+                                    .join("; ")
+                            )
+                        ));
+                    }
+                }
+            }
+        }
         rows.push(PackingRow {
             run: dir.display().to_string(),
             particles: s.particles,

@@ -407,6 +407,7 @@ pub fn run_default(out: &Path) -> Result<()> {
 pub fn run(args: &GcfArgs) -> Result<()> {
     let p = params(args)?;
     let out = &args.out;
+    super::refuse_other_study(out, "gcf")?;
     // Refuse an unusable --out before a run of many seconds, not after it.
     std::fs::create_dir_all(out).with_context(|| {
         format!(

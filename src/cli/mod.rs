@@ -251,6 +251,22 @@ fn flag_name<A: Args>(field: &str) -> String {
     }
 }
 
+/// The parameter record (`params.toml`) of the study in `dir`, if there and readable.
+pub fn study_record(dir: &std::path::Path) -> Option<toml::Value> {
+    toml::from_str(&std::fs::read_to_string(dir.join("params.toml")).ok()?).ok()
+}
+
+/// Where two recorded tables (e.g. two studies' `[dem]`) differ, as
+/// [`attrition::sweep::param_diff`] says; none where either record is the older form of the
+/// other (a key one lacks that older records imply).
+pub fn record_diff(a: &toml::Value, b: &toml::Value) -> Vec<String> {
+    let d = attrition::sweep::param_diff(a, b);
+    if d.is_empty() || attrition::sweep::param_diff(b, a).is_empty() {
+        return Vec::new();
+    }
+    d
+}
+
 /// Refuses to resume into `out` when its `params.toml` was written with other resolved
 /// parameters than `resolved`, naming every setting that differs (with both values); a
 /// directory without one is new. `what` names what the directory holds ("sweep").

@@ -36,11 +36,14 @@ pub fn plot_fit(
             let best: Vec<(f64, f64)> = g
                 .iter()
                 .filter_map(|&mu| {
-                    crate::fit::family_value(members, q, mu, r.p.value).map(|y| (mu, y))
+                    crate::fit::family_value(members, q, mu, r.best_on_range).map(|y| (mu, y))
                 })
                 .collect();
             series.push(Series::line(
-                format!("V = K^P, best P = {:.2} ± {:.2}", r.p.value, r.p.err),
+                match r.p.estimate() {
+                    Some(e) => format!("V = K^P, best P = {:.2} ± {:.2}", e.value, e.err),
+                    None => format!("V = K^P, P not determined ({:.2} drawn)", r.best_on_range),
+                },
                 best,
                 3,
             ));

@@ -940,7 +940,11 @@ impl FitOutcome {
             ),
             FitOutcome::None(why) => write_json(
                 &out.join("fit.json"),
-                &serde_json::json!({"family": "gcf_power", "p": null, "none": why}),
+                &serde_json::json!({
+                    "family": "gcf_power",
+                    "p": crate::analysis::determined::Determined::undetermined(why.clone()),
+                    "none": why
+                }),
             ),
         }
     }
@@ -968,11 +972,10 @@ impl FitOutcome {
             return String::new();
         };
         let mut text = format!(
-            "fit of V = K^P to the DEM (c/a, b/a, R, S/S0; floor {}): P = {:.3} ± {:.3}{}, chi2/dof = {:.1} over {} points; rms residuals: {}",
+            "fit of V = K^P to the DEM (c/a, b/a, R, S/S0; floor {}): P = {} (χ² least at {:.3} on the range), chi2/dof = {:.1} over {} points; rms residuals: {}",
             r.floor,
-            r.p.value,
-            r.p.err,
-            if r.at_bound { " (at the end of the family's range: a bound)" } else { "" },
+            r.p.display(3),
+            r.best_on_range,
             r.chi2_per_dof,
             r.points,
             r.residual
@@ -983,10 +986,9 @@ impl FitOutcome {
         );
         if let Some(s) = shape_only {
             text.push_str(&format!(
-                "\nthe same on c/a, b/a, R alone: P = {:.3} ± {:.3}{}, chi2/dof = {:.1}",
-                s.p.value,
-                s.p.err,
-                if s.at_bound { " (a bound)" } else { "" },
+                "\nthe same on c/a, b/a, R alone: P = {} (χ² least at {:.3}), chi2/dof = {:.1}",
+                s.p.display(3),
+                s.best_on_range,
                 s.chi2_per_dof
             ));
         }

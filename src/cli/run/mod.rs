@@ -68,6 +68,16 @@ pub struct RunArgs {
     pub threads: usize,
 }
 
+/// A sweep parameter's error as `run`'s flag (its sequences per speed are `--samples`).
+fn run_flag(e: attrition::error::InputError) -> anyhow::Error {
+    let field = if e.field == "--sequences" {
+        "--samples".to_string()
+    } else {
+        e.field.clone()
+    };
+    anyhow::anyhow!(attrition::error::InputError { field, ..e })
+}
+
 /// Runs `attrition run`.
 pub fn run(a: &RunArgs) -> Result<()> {
     if a.full {
@@ -141,10 +151,22 @@ pub fn run(a: &RunArgs) -> Result<()> {
         impacts: if a.full { 400 } else { impacts as usize },
         ..SweepParams::default()
     };
-    // --particles and --v0 by the sweep's own checks.
+    // --particles, --v0, --samples, --impacts by the sweep's own checks, every bound before
+    // any work (issue 34: --impacts 1000001, --samples 1e8 or --v0 1e4 were refused only after
+    // the flows and a phase diagram had run). Speeds chosen from the body's phases are
+    // checked by the same rules once chosen; here a placeholder stands for them.
     source.check_particles()?;
     if a.v0.is_some() || a.full {
-        sweep.speed_list()?;
+        sweep
+            .validate()
+            .map_err(run_flag)?;
+    } else {
+        SweepParams {
+            speeds: SweepSpeeds::List(vec![SweepParams::DEFAULT_RANGE.0]),
+            ..sweep.clone()
+        }
+        .validate()
+        .map_err(run_flag)?;
     }
     // Before anything uses rayon (packing the body does): the pool is built once.
     super::configure_threads(a.threads)?;

@@ -2,18 +2,38 @@
 
 use super::abrasion::{BodyPhases, V_C_OVER_V_F};
 use anyhow::Result;
+use attrition::analysis::determined::Determined;
 use attrition::compare::PAPER_MU_STAR;
 use attrition::io::read_json;
 use std::fmt::Write as _;
 use std::path::Path;
 
+/// A recorded estimate (`{value, err}`) as text; a quantity the data do not determine
+/// (`analysis::determined`: `{value: null, reason}`, or `null` in older records) as
+/// "not determined (reason)", never a value with a vanishing error.
 fn est(v: &serde_json::Value) -> String {
     match (v["value"].as_f64(), v["err"].as_f64()) {
-        // An error below the third decimal (a flow's recorded μ step) keeps one digit.
-        (Some(x), Some(e)) if e < 5e-4 => format!("{x:.4} ± {e:.0e}"),
-        (Some(x), Some(e)) => format!("{x:.3} ± {e:.3}"),
-        _ => "—".into(),
+        (Some(x), Some(e)) => {
+            // The rules of `analyze` and `compare --fit`: an error that vanishes (data that
+            // do not vary) is no measurement.
+            let d = Determined::of(x, e);
+            match d.estimate() {
+                // An error below the third decimal (a flow's recorded μ step) keeps one digit.
+                Some(_) if e < 5e-4 => format!("{x:.4} ± {e:.0e}"),
+                Some(_) => format!("{x:.3} ± {e:.3}"),
+                None => d.display(3),
+            }
+        }
+        _ => match v["reason"].as_str() {
+            Some(r) => format!("not determined ({r})"),
+            None => "—".into(),
+        },
     }
+}
+
+/// Whether a recorded estimate holds a value (not `null`, not `{value: null, reason}`).
+fn has_value(v: &serde_json::Value) -> bool {
+    v["value"].as_f64().is_some()
 }
 
 /// `OUT/summary.md` from the files the run wrote.
@@ -35,6 +55,17 @@ pub fn summary_md(out: &Path, wall: f64, phases: &BodyPhases, chosen: bool) -> R
         .map(|v| format!("{v:.2}"))
         .collect::<Vec<_>>()
         .join(", ");
+    // The sequences' abrasion speeds are those below the fitted v_c (or that kept a residue of
+    // 0.1): by the body's phase diagram they are its abrasion phase only where it has one.
+    let no_phase = phases.v_c <= phases.v_a.value;
+    let pooled = if no_phase {
+        format!(
+            "speeds that kept a residue ({abrasion} m/s; the body has no abrasion phase by its phase diagram: v_a = {:.2} m/s >= v_c = {:.2} m/s)",
+            phases.v_a.value, phases.v_c
+        )
+    } else {
+        format!("abrasion-phase speeds {abrasion} m/s")
+    };
     let _ = writeln!(m, "## μ* of every model\n");
     let _ = writeln!(
         m,
@@ -81,8 +112,16 @@ pub fn summary_md(out: &Path, wall: f64, phases: &BodyPhases, chosen: bool) -> R
         let _ = writeln!(
             m,
             "\nThe mean-field flow the DEM follows (`compare/fit.json`, `compare/compare_fit.png`): {}.",
-            if f["p"].is_null() {
+            if f["p"].is_null() || f["none"].is_string() {
                 format!("no fit ({})", f["none"].as_str().unwrap_or(""))
+            } else if !has_value(&f["p"]) {
+                format!(
+                    "V = K^P, P {} (χ² least at {} on the powers tried)",
+                    est(&f["p"]),
+                    f["best_on_range"]
+                        .as_f64()
+                        .map_or("—".to_string(), |v| format!("{v:.3}"))
+                )
             } else {
                 format!(
                     "V = K^P with P = {}{} (c/a, b/a, R, S/S0 on μ, weighted by their standard errors and a floor of {}), χ²/dof = {}",
@@ -118,8 +157,7 @@ pub fn summary_md(out: &Path, wall: f64, phases: &BodyPhases, chosen: bool) -> R
     }
     let _ = writeln!(
         m,
-        "\nThe DEM row pools the abrasion-phase speeds {} m/s; every speed on its own is in `compare/compare_summary.json`. The errors: DEM, bootstrap over sequences and the window end ± 0.1; flows, the recorded μ step and the window.\n",
-        abrasion
+        "\nThe DEM row pools the {pooled}; every speed on its own is in `compare/compare_summary.json`. The errors: DEM, bootstrap over sequences and the window end ± 0.1; flows, the recorded μ step and the window.\n"
     );
     let _ = writeln!(m, "## The DEM's phases\n");
     let speeds: Vec<f64> = w["speeds"]
@@ -150,8 +188,11 @@ pub fn summary_md(out: &Path, wall: f64, phases: &BodyPhases, chosen: bool) -> R
         },
         ratios.join(", ")
     );
-    let vc = if s["v_c"].is_null() {
-        "not determined from these speeds (the fit needs three or more)".to_string()
+    let vc = if !has_value(&s["v_c"]) {
+        match s["v_c"]["reason"].as_str() {
+            Some(r) => format!("not determined ({r})"),
+            None => "not determined from these speeds (the fit needs three or more)".to_string(),
+        }
     } else if s["v_c_at_bound"].as_bool() == Some(true) {
         format!(
             "{} m/s, at an end of its bracket: only a bound",
@@ -162,7 +203,7 @@ pub fn summary_md(out: &Path, wall: f64, phases: &BodyPhases, chosen: bool) -> R
     };
     let _ = writeln!(
         m,
-        "From the sequences (`dem/scaling.json`): v_c {vc}; abrasion-phase speeds {abrasion} m/s (cleavage speeds, if any, are shown apart in `compare/compare.png`).\n"
+        "From the sequences (`dem/scaling.json`): v_c {vc}; {pooled} (cleavage speeds, if any, are shown apart in `compare/compare.png`).\n"
     );
     let _ = writeln!(m, "## The DEM study\n");
     let _ = writeln!(

@@ -75,6 +75,13 @@ impl PhasesParams {
                 "must be >= 1 orientation per velocity",
             ));
         }
+        // The grid impacts and one bisection per orientation.
+        crate::sweep::check_task_count(
+            "--velocities/--orientations",
+            self.velocities.saturating_add(1),
+            self.samples,
+            "impacts (grid and onset tasks)",
+        )?;
         if !(self.va_tolerance > 0.0 && self.va_tolerance < 1.0) {
             return Err(InputError::new(
                 "--va-tolerance",

@@ -156,6 +156,16 @@ pub const MIN_NORMALS: usize = 26;
 /// and keeps every allocation finite).
 pub const MAX_NORMALS: usize = 1_000_000;
 
+/// Largest number of normals in all (the base set and its refined caps): what a run
+/// allocates grows with it, about [`BYTES_PER_NORMAL`] each (a 148,796-normal run peaked at
+/// 254 MB). `--normals 1000000` with the default caps made 7.4 million and aborted on
+/// allocation (issue 34 defect 3); this bound keeps a run within about 3.6 GB.
+pub const MAX_TOTAL_NORMALS: f64 = 2.0e6;
+
+/// Peak memory per normal of a polytope run \[bytes\] (measured: 254 MB at 148,796 normals,
+/// 72 MB at 37,000).
+pub const BYTES_PER_NORMAL: f64 = 1800.0;
+
 impl GcfParams {
     /// Initial extents along x, y, z: the cuboid's sides or the polytope's extents.
     pub fn initial_sides(&self) -> [f64; 3] {
@@ -225,6 +235,13 @@ impl GcfParams {
 }
 
 impl PolytopeParams {
+    /// About how many normals the run has in all: the base set, `cap_density` times denser
+    /// within the six caps of `cap_deg` (a fraction `3 (1 − cos cap_deg)` of the sphere).
+    pub fn estimated_normals(&self) -> f64 {
+        let f = (3.0 * (1.0 - self.cap_deg.to_radians().cos())).min(1.0);
+        self.normals as f64 * (1.0 - f + f * self.cap_density) + 6.0
+    }
+
     /// Checks the polytope scheme's knobs (`fixed_step`: whether the run has `fixed_dt`).
     pub fn validate(&self, fixed_step: bool) -> Result<(), InputError> {
         if let Some(v) = &self.vertices {
@@ -256,6 +273,23 @@ impl PolytopeParams {
                 "cap_deg",
                 self.cap_deg,
                 "must lie in (0, 45] degrees",
+            ));
+        }
+        let total = self.estimated_normals();
+        if total > MAX_TOTAL_NORMALS {
+            let gb = |n: f64| n * BYTES_PER_NORMAL / 1e9;
+            return Err(InputError::new(
+                "normals",
+                self.normals,
+                format!(
+                    "with cap_density = {} within cap_deg = {} degrees makes about {total:.3e} \
+                     normals in all, about {:.1} GB of memory; at most {MAX_TOTAL_NORMALS:.0} in \
+                     all (about {:.1} GB): use fewer normals or a lower cap_density",
+                    self.cap_density,
+                    self.cap_deg,
+                    gb(total),
+                    gb(MAX_TOTAL_NORMALS)
+                ),
             ));
         }
         require_open_interval("rounding", self.rounding, 0.0, 0.1)?;
