@@ -201,7 +201,9 @@ pub fn flat_chi2(target: &[TargetPoint], members: &[Member], floor: f64) -> bool
         .collect();
     let (mn, mx) = c
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
     c.len() >= 2 && mx - mn <= 1e-9 * mx.abs().max(f64::MIN_POSITIVE)
 }
 
@@ -274,7 +276,9 @@ pub fn fit(
     let mus: Vec<f64> = t.iter().map(|t| t.mu).collect();
     let (mu_lo, mu_hi) = mus
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
     let determined = if flat_chi2(&t, members, floor) {
         Determined::undetermined(format!(
             "the family is not distinguished on the μ the data cover (μ = {mu_lo:.3} to \
@@ -387,7 +391,11 @@ mod tests {
         )
         .unwrap();
         let e = r.p.estimate().unwrap();
-        assert!((e.value - p_true).abs() < 3.0 * e.err.max(1e-3), "{:?}", r.p);
+        assert!(
+            (e.value - p_true).abs() < 3.0 * e.err.max(1e-3),
+            "{:?}",
+            r.p
+        );
         assert!(e.err < 0.02, "{:?}", r.p);
         // The weights are the standard errors of the means: χ²/dof ≈ 1 for pure noise.
         assert!(
@@ -420,7 +428,11 @@ mod tests {
         )
         .unwrap();
         assert_eq!(r.residual.len(), 3);
-        assert!(r.at_bound && (r.best_on_range - 1.5).abs() < 0.01, "{:?}", r.p);
+        assert!(
+            r.at_bound && (r.best_on_range - 1.5).abs() < 0.01,
+            "{:?}",
+            r.p
+        );
         assert!(
             r.p.reason()
                 .unwrap()

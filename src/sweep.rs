@@ -25,7 +25,12 @@ pub const MAX_TASKS: usize = 1_000_000;
 
 /// Refuses `count × per` tasks (`what`, e.g. "sequences") above [`MAX_TASKS`], naming the
 /// `flags` and the numbers; before anything is written or locked.
-pub fn check_task_count(flags: &str, count: usize, per: usize, what: &str) -> Result<(), InputError> {
+pub fn check_task_count(
+    flags: &str,
+    count: usize,
+    per: usize,
+    what: &str,
+) -> Result<(), InputError> {
     let total = count.saturating_mul(per);
     if total > MAX_TASKS {
         return Err(InputError::new(

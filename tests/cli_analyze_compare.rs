@@ -83,7 +83,7 @@ fn analyze_and_compare_write_their_contracts() {
     }
     // A record written before v_c_amplitude existed cannot redraw the power law: refused
     // with what to do (the small sweep locates a v_c: 120 m/s).
-    assert!(!s["v_c"].is_null(), "{s}");
+    assert!(s["v_c"]["value"].is_f64(), "{s}");
     {
         let mut old = s.clone();
         old.as_object_mut().unwrap().remove("v_c_amplitude");

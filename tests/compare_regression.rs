@@ -278,9 +278,18 @@ fn the_fit_writes_its_contract_and_refuses_bad_families() {
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("f/fit.json")).unwrap())
             .unwrap();
     assert_eq!(f["family"], "gcf_power");
-    let p = f["p"]["value"].as_f64().unwrap();
-    assert!((0.75..=1.5).contains(&p), "{f}");
-    assert!(f["p"]["err"].as_f64().unwrap() >= 0.0);
+    // P is a measurement `{value, err}` inside the range, or `{value: null, reason}` where
+    // the data do not determine it (at an end of the range, issue 34); the χ² minimum the
+    // figure draws is recorded either way.
+    let best = f["best_on_range"].as_f64().unwrap();
+    assert!((0.75..=1.5).contains(&best), "{f}");
+    match f["p"]["value"].as_f64() {
+        Some(p) => {
+            assert!((0.75..=1.5).contains(&p), "{f}");
+            assert!(f["p"]["err"].as_f64().unwrap() > 0.0, "{f}");
+        }
+        None => assert!(f["p"]["reason"].is_string(), "{f}"),
+    }
     assert!(f["chi2_per_dof"].as_f64().unwrap() > 0.0);
     for q in ["c_over_a", "b_over_a", "R", "S_over_S0"] {
         assert!(f["residual"][q]["rms"].as_f64().is_some(), "{q}: {f}");

@@ -281,7 +281,10 @@ mod tests {
     fn the_rules_hold() {
         assert!(Determined::of(1.0, 0.1).is_determined());
         let flat = Determined::of(0.9, 3.3e-15);
-        assert!(flat.reason().unwrap().starts_with(DATA_DO_NOT_VARY), "{flat:?}");
+        assert!(
+            flat.reason().unwrap().starts_with(DATA_DO_NOT_VARY),
+            "{flat:?}"
+        );
         assert!(Determined::of(f64::NAN, 0.1)
             .reason()
             .unwrap()

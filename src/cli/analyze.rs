@@ -617,9 +617,9 @@ fn summarise(
         None => Determined::undetermined("the sequences are shorter than 4 impacts"),
         Some(p) => match (p.v_c, p.levelled_up_to) {
             (Some(e), _) => Determined::of(e.value, e.err),
-            (None, None) => {
-                Determined::undetermined("not located: the slowest speed's residue did not level off")
-            }
+            (None, None) => Determined::undetermined(
+                "not located: the slowest speed's residue did not level off",
+            ),
             (None, Some(_)) => Determined::undetermined(format!(
                 "{}: every speed's residue levelled off (v_c is above the fastest)",
                 determined::AT_BOUND
@@ -630,7 +630,10 @@ fn summarise(
                        than 5 % over [0, 8] or is least at its end";
     let alpha = det(&|l| l.alpha.map(|c| c.exponent), no_collapse).unless(
         mass_flat,
-        format!("{}: m_r stays 1 at every speed", determined::NEVER_LEAVES_INITIAL),
+        format!(
+            "{}: m_r stays 1 at every speed",
+            determined::NEVER_LEAVES_INITIAL
+        ),
     );
     let alpha_lifetime = det(
         &|l| l.alpha_lifetime,

@@ -53,16 +53,16 @@ pub struct CompareArgs {
     pub fit: bool,
     /// The powers P at which the flow runs for --fit (comma-separated, increasing, each in
     /// [0.1, 5], at least two); between them the descriptors are interpolated linearly in P.
-    #[arg(long, default_value_t = list_text(&CompareParams::default().fit_powers), allow_hyphen_values = true)]
+    #[arg(long, requires = "fit", default_value_t = list_text(&CompareParams::default().fit_powers), allow_hyphen_values = true)]
     pub fit_powers: String,
     /// The error floor of --fit, added in quadrature to every DEM standard error (absolute, in
     /// [0, 0.1]): the flows' resolution and the DEM's particle granularity, which the
     /// standard errors do not hold.
-    #[arg(long, default_value_t = CompareParams::default().fit_floor, allow_hyphen_values = true)]
+    #[arg(long, requires = "fit", default_value_t = CompareParams::default().fit_floor, allow_hyphen_values = true)]
     pub fit_floor: f64,
     /// Base normals of the --fit flow runs (the polytope's --normals; with the default caps
     /// 250 gives about 1,900 normals), in [26, 1000000].
-    #[arg(long, allow_hyphen_values = true, default_value_t = CompareParams::default().fit_normals)]
+    #[arg(long, requires = "fit", allow_hyphen_values = true, default_value_t = CompareParams::default().fit_normals)]
     pub fit_normals: usize,
     /// Bootstrap resamplings of the DEM sequences, >= 2.
     #[arg(long, allow_hyphen_values = true, default_value_t = CompareParams::default().bootstrap)]

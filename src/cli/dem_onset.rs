@@ -53,6 +53,8 @@ struct SizeRow {
     particles: usize,
     /// Total mass of the body \[kg\] (from its sample file, else N × the nominal sphere).
     mass: f64,
+    /// Where `mass` came from: the sample file, or the `dem pack` defaults (and why).
+    mass_from: String,
     v_f: Estimate,
     readings: BTreeMap<String, VaReading>,
     /// `½ M v²` of every reading \[J\].
@@ -96,23 +98,47 @@ struct OnsetSummary {
     sequence_screen: Vec<ScreenRow>,
 }
 
-/// The mass of the body a phase diagram ran on (the run `dir`): its sample file's, or for a
-/// body packed on the fly the `dem pack` defaults'. A sample file that cannot be read is
-/// refused, not replaced by the defaults' mass.
-fn body_mass(s: &Summary, dir: &Path) -> Result<f64> {
-    if let Some(path) = s.sample.strip_prefix("file ") {
-        let sample = Sample::read(Path::new(path)).with_context(|| {
-            format!(
-                "invalid --runs {}: cannot read its sample file {path} (the first-crack energy \
-                 needs the body's mass; run from the directory the phase diagram was run from, \
-                 or restore the file)",
-                dir.display()
+/// The mass of the body a phase diagram ran on (the run `dir`) and where it came from: its
+/// sample file's (a relative path is looked up from here, then from every directory above the
+/// run's: where it was run from), else the `dem pack` defaults' for `particles`, said on
+/// standard error and in the record (a sample file that is gone was replaced without a word).
+fn body_mass(s: &Summary, dir: &Path) -> (f64, String) {
+    let defaults =
+        s.particles as f64 * 3000.0 * 4.0 / 3.0 * std::f64::consts::PI * 2.5e-4f64.powi(3);
+    let Some(path) = s.sample.strip_prefix("file ") else {
+        // dem pack defaults: <d> = 0.5 mm, 3000 kg/m³.
+        return (defaults, "dem pack defaults (packed on the fly)".into());
+    };
+    let given = Path::new(path);
+    let found = if given.is_absolute() || given.exists() {
+        Some(given.to_path_buf())
+    } else {
+        std::fs::canonicalize(dir)
+            .ok()
+            .and_then(|d| d.ancestors().map(|a| a.join(given)).find(|p| p.exists()))
+    };
+    match found.as_deref().map(Sample::read) {
+        Some(Ok(sample)) => (
+            (0..sample.len()).map(|i| sample.mass(i)).sum(),
+            format!("sample file {}", found.unwrap_or_default().display()),
+        ),
+        other => {
+            let why = match other {
+                Some(Err(e)) => e.to_string(),
+                _ => "no such file".into(),
+            };
+            eprintln!(
+                "warning: --runs {}: cannot read its sample file {path} ({why}); the first-crack \
+                 energy uses the dem pack defaults' mass for {} particles",
+                dir.display(),
+                s.particles
+            );
+            (
+                defaults,
+                format!("dem pack defaults (the sample file {path} cannot be read: {why})"),
             )
-        })?;
-        return Ok((0..sample.len()).map(|i| sample.mass(i)).sum());
+        }
     }
-    // dem pack defaults: <d> = 0.5 mm, 3000 kg/m³.
-    Ok(s.particles as f64 * 3000.0 * 4.0 / 3.0 * std::f64::consts::PI * 2.5e-4f64.powi(3))
 }
 
 /// The commit the binary was built from (`build.rs`), not the current directory's (issue 34
@@ -170,7 +196,7 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
         let s = read_summary(dir)?;
         let rows: Vec<ImpactRow> = read_csv(&dir.join("phases.csv"))?;
         let readings = va_readings(&rows, &s.onset, s.v_a, s.v_f);
-        let mass = body_mass(&s, dir)?;
+        let (mass, mass_from) = body_mass(&s, dir);
         let energy = readings
             .iter()
             .map(|(k, r)| {
@@ -187,6 +213,7 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
             run: dir.display().to_string(),
             particles: s.particles,
             mass,
+            mass_from,
             v_f: s.v_f,
             readings,
             energy,
@@ -299,10 +326,7 @@ fn screen(dir: &Path) -> Result<Vec<ScreenRow>> {
     let rows: Vec<SequenceRow> = read_csv(&dir.join("sequences.csv"))
         .with_context(|| format!("invalid --sequences {}", dir.display()))?;
     attrition::dem::sequence::check_rows(&rows, None).map_err(|why| {
-        anyhow::anyhow!(
-            "invalid --sequences {}: sequences.csv {why}",
-            dir.display()
-        )
+        anyhow::anyhow!("invalid --sequences {}: sequences.csv {why}", dir.display())
     })?;
     let longest = rows.iter().map(|r| r.impact).max().unwrap_or(0);
     if longest < 50 {

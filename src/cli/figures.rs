@@ -436,6 +436,14 @@ pub fn run(a: &FiguresArgs) -> Result<()> {
             names.join(", ")
         );
     }
+    // The root is checked for --list too (issue 34: `--list --root <missing>` exited 0 where
+    // `--gallery` refused the same root).
+    if !a.root.join("validation").is_dir() {
+        bail!(
+            "--root {}: no validation/ directory there (run from the repository's root or give --root)",
+            a.root.display()
+        );
+    }
     if a.list {
         for j in &chosen {
             println!(
@@ -446,12 +454,6 @@ pub fn run(a: &FiguresArgs) -> Result<()> {
             );
         }
         return Ok(());
-    }
-    if !a.root.join("validation").is_dir() {
-        bail!(
-            "--root {}: no validation/ directory there (run from the repository's root or give --root)",
-            a.root.display()
-        );
     }
     std::fs::create_dir_all(&fig).with_context(|| format!("cannot create {}", fig.display()))?;
     let _lock = attrition::io::OutLock::acquire(&fig)?;

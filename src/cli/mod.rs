@@ -257,14 +257,16 @@ pub fn study_record(dir: &std::path::Path) -> Option<toml::Value> {
 }
 
 /// Where two recorded tables (e.g. two studies' `[dem]`) differ, as
-/// [`attrition::sweep::param_diff`] says; none where either record is the older form of the
-/// other (a key one lacks that older records imply).
+/// [`attrition::sweep::param_diff`] says from `a` to `b`: the keys it finds both ways (a key
+/// one record lacks because it is older, with the value older records imply, is found one
+/// way only and is no difference).
 pub fn record_diff(a: &toml::Value, b: &toml::Value) -> Vec<String> {
-    let d = attrition::sweep::param_diff(a, b);
-    if d.is_empty() || attrition::sweep::param_diff(b, a).is_empty() {
-        return Vec::new();
-    }
-    d
+    let key = |d: &String| d.split(':').next().unwrap_or("").to_string();
+    let back: Vec<String> = attrition::sweep::param_diff(b, a).iter().map(key).collect();
+    attrition::sweep::param_diff(a, b)
+        .into_iter()
+        .filter(|d| back.contains(&key(d)))
+        .collect()
 }
 
 /// Refuses to resume into `out` when its `params.toml` was written with other resolved

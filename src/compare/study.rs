@@ -401,9 +401,14 @@ const READINGS: [Reading; 3] = [
     ("first_layer", |r| r.s_over_s0_first_layer),
 ];
 
-/// The key of a level in `intact_levels`: its shortest decimal form (`0`, `0.01`).
-fn level_key(level: f64) -> String {
-    format!("{level}")
+/// The key of a level in `intact_levels`: its shortest decimal form (`0`, `0.01`), in
+/// exponent form below 1e-4 (`1e-300`, not a key of 300 digits: issue 34).
+pub fn level_key(level: f64) -> String {
+    if level != 0.0 && level.abs() < 1e-4 {
+        format!("{level:e}")
+    } else {
+        format!("{level}")
+    }
 }
 
 /// μ* (A) of the pooled sequences by every reading of `S/S0` ([`READINGS`]), at level 0 and

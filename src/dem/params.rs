@@ -532,6 +532,25 @@ fn find_type_mismatch(
     })
 }
 
+/// The names an enum field `field` (dotted) of the merged `table` allows, as serde lists them
+/// for an unknown name (`expected one of `a`, `b``): found by trying one.
+fn allowed_names(table: &toml::Table, field: &str) -> Option<String> {
+    let mut t = table.clone();
+    let mut cur = &mut t;
+    let parts: Vec<&str> = field.split('.').collect();
+    for k in &parts[..parts.len() - 1] {
+        cur = cur.get_mut(*k)?.as_table_mut()?;
+    }
+    cur.insert(
+        parts[parts.len() - 1].to_string(),
+        toml::Value::String("\u{1}".into()),
+    );
+    let e = DemParams::deserialize(t).err()?;
+    let m = e.message().to_string();
+    let i = m.find("expected one of")?;
+    Some(m[i..].replace('\n', " "))
+}
+
 /// Overwrites in `base` every key that `over` names, descending into tables.
 fn merge(base: &mut toml::Table, over: toml::Table) {
     for (k, v) in over {
@@ -597,10 +616,15 @@ impl DemParams {
         let named = over.clone();
         let base_table = table.clone();
         merge(&mut table, over);
-        let p: Self = table.try_into().map_err(|e| {
+        let p: Self = table.clone().try_into().map_err(|e| {
             let m = e.message();
             if m.starts_with("invalid type") {
                 if let Some((field, value)) = find_type_mismatch(&base_table, &named, "") {
+                    // A number or bool where a name belongs: the names allowed, as a misspelt
+                    // name gets them (serde says only "invalid type: unit variant").
+                    if let Some(names) = allowed_names(&table, &field) {
+                        return InputError::new(field, value, format!("must be a name: {names}"));
+                    }
                     return InputError::new(
                         field,
                         value,
@@ -675,6 +699,18 @@ impl DemParams {
         require_non_negative("contact.damping_tangential", c.damping_tangential)?;
         if let Some(k) = c.tangential_stiffness_ratio {
             require_positive("contact.tangential_stiffness_ratio", k)?;
+            // Read only by the spring law: with the viscous one it was ignored without a word.
+            if c.tangential != Tangential::Spring {
+                return Err(InputError::new(
+                    "contact.tangential_stiffness_ratio",
+                    k,
+                    format!(
+                        "is read only by the tangential = \"spring\" law, and contact.tangential \
+                         = \"{}\": set tangential = \"spring\", or drop the ratio",
+                        c.tangential.name()
+                    ),
+                ));
+            }
         }
         let w = &self.wall;
         require_positive("wall.modulus", w.modulus)?;

@@ -157,9 +157,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
     // checked by the same rules once chosen; here a placeholder stands for them.
     source.check_particles()?;
     if a.v0.is_some() || a.full {
-        sweep
-            .validate()
-            .map_err(run_flag)?;
+        sweep.validate().map_err(run_flag)?;
     } else {
         SweepParams {
             speeds: SweepSpeeds::List(vec![SweepParams::DEFAULT_RANGE.0]),

@@ -77,10 +77,10 @@ impl PhasesParams {
         }
         // The grid impacts and one bisection per orientation.
         crate::sweep::check_task_count(
-            "--velocities/--orientations",
+            "--velocities/--orientations (the grid and one onset bisection per orientation: (velocities + 1) x orientations)",
             self.velocities.saturating_add(1),
             self.samples,
-            "impacts (grid and onset tasks)",
+            "impacts",
         )?;
         if !(self.va_tolerance > 0.0 && self.va_tolerance < 1.0) {
             return Err(InputError::new(

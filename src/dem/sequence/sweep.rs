@@ -179,12 +179,7 @@ impl SweepParams {
                 SEQUENCES_ALLOWED,
             ));
         }
-        crate::sweep::check_task_count(
-            "--sequences",
-            speeds.len(),
-            self.sequences,
-            "sequences",
-        )?;
+        crate::sweep::check_task_count("--sequences", speeds.len(), self.sequences, "sequences")?;
         self.sequence()?;
         let ip = self.impact();
         for &v0 in &speeds {
