@@ -46,7 +46,8 @@ fn sweep(d: &Path, out: &str, particles: &str, v0: &str, seq: &str, impacts: &st
 }
 
 /// Every `{value, err}` in `v` is a measurement (finite, an error above 1e-12 of its value)
-/// or `{value: null, err: null, reason}`; returns the reasons found.
+/// or `{value: null, err: null, reason}` (a speed's `m_r^a`: the fit's value, drawn, with
+/// `err: null` and the reason); returns the reasons found.
 fn check_determined(v: &serde_json::Value, path: &str, reasons: &mut Vec<(String, String)>) {
     match v {
         serde_json::Value::Object(m) => {
@@ -56,7 +57,7 @@ fn check_determined(v: &serde_json::Value, path: &str, reasons: &mut Vec<(String
                         x.is_finite() && e.is_finite() && e > 1e-12 * x.abs().max(1e-300),
                         "{path}: {x} ± {e} is reported as a measurement"
                     ),
-                    (None, None) => {
+                    (_, None) => {
                         let r = m["reason"].as_str();
                         assert!(
                             r.is_some_and(|r| !r.is_empty()),
@@ -557,7 +558,7 @@ fn weak_a_number_where_a_variant_name_belongs_lists_the_names() {
         ],
         &[
             "beam.compressed_bending",
-            "expected one of",
+            "must be a name",
             "never",
             "offset",
         ],
@@ -630,23 +631,43 @@ fn weak_onset_names_its_flags_and_refuses_a_screen_it_cannot_read() {
         &["--out", "f"],
         None,
     );
-    // A sweep of 3 impacts: no m_r after 50 (before: an empty screen, without a word).
+    // Screens it cannot read (before: an empty screen, without a word, or NaN accepted):
+    // sequences of 3 impacts (no m_r after 50), a header-only csv, a NaN. The directories
+    // hold only the csv (no params.toml: no variant to compare).
     sweep(d, "sw", "20", "30", "2", "3", "1");
-    assert_refused(
-        d,
-        &[
-            "dem",
-            "onset",
-            "--runs",
-            &runs,
-            "--sequences",
-            "sw",
-            "--out",
-            "o",
-        ],
-        &["--sequences", "50 impacts"],
-        None,
-    );
+    let csv = std::fs::read_to_string(d.join("sw/sequences.csv")).unwrap();
+    let header = csv.lines().next().unwrap().to_string();
+    let second = csv.lines().nth(1).unwrap().to_string();
+    let mut first = second.split(',').map(str::to_string).collect::<Vec<_>>();
+    let m_r = header.split(',').position(|c| c == "m_r").unwrap();
+    first[m_r] = "NaN".into();
+    for (name, text, needle) in [
+        ("short", csv.clone(), "50 impacts"),
+        ("header", format!("{header}\n"), "50 impacts"),
+        (
+            "nan",
+            csv.replacen(&second, &first.join(","), 1),
+            "must be finite",
+        ),
+    ] {
+        std::fs::create_dir(d.join(name)).unwrap();
+        std::fs::write(d.join(name).join("sequences.csv"), text).unwrap();
+        assert_refused(
+            d,
+            &[
+                "dem",
+                "onset",
+                "--runs",
+                &runs,
+                "--sequences",
+                name,
+                "--out",
+                "o",
+            ],
+            &["--sequences", needle],
+            None,
+        );
+    }
 }
 
 #[test]

@@ -533,7 +533,8 @@ fn find_type_mismatch(
 }
 
 /// The names an enum field `field` (dotted) of the merged `table` allows, as serde lists them
-/// for an unknown name (`expected one of `a`, `b``): found by trying one.
+/// for an unknown name (`expected one of `a`, `b`, `c``, `expected `a` or `b``): found by
+/// trying one.
 fn allowed_names(table: &toml::Table, field: &str) -> Option<String> {
     let mut t = table.clone();
     let mut cur = &mut t;
@@ -547,7 +548,7 @@ fn allowed_names(table: &toml::Table, field: &str) -> Option<String> {
     );
     let e = DemParams::deserialize(t).err()?;
     let m = e.message().to_string();
-    let i = m.find("expected one of")?;
+    let i = m.find("expected")?;
     Some(m[i..].replace('\n', " "))
 }
 

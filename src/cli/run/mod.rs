@@ -168,6 +168,17 @@ pub fn run(a: &RunArgs) -> Result<()> {
     }
     // Before anything uses rayon (packing the body does): the pool is built once.
     super::configure_threads(a.threads)?;
+    // Given speeds against the body's own step (a speed too fast for it was refused by the
+    // sweep, after the flows and a phase diagram had run).
+    if a.v0.is_some() || a.full {
+        let (sample, _) = source.load()?;
+        let dem = source.dem_params()?;
+        let spec = attrition::dem::impact::specimen::Specimen::new(&sample, &dem)?;
+        for v in sweep.speed_list()? {
+            spec.impact_step(v)
+                .map_err(|e| anyhow::anyhow!("invalid --v0: {e}"))?;
+        }
+    }
     let _lock = OutLock::acquire(&a.out)?;
     let t0 = std::time::Instant::now();
     let phases = abrasion::body_phases(&source, a.threads, &a.out)?;
