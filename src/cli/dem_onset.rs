@@ -53,6 +53,8 @@ struct SizeRow {
     particles: usize,
     /// Total mass of the body \[kg\] (from its sample file, else N × the nominal sphere).
     mass: f64,
+    /// Where `mass` came from: the sample file, or the `dem pack` defaults (and why).
+    mass_from: String,
     v_f: Estimate,
     readings: BTreeMap<String, VaReading>,
     /// `½ M v²` of every reading \[J\].
@@ -96,25 +98,53 @@ struct OnsetSummary {
     sequence_screen: Vec<ScreenRow>,
 }
 
-/// The mass of the body a phase diagram ran on.
-fn body_mass(s: &Summary) -> f64 {
-    if let Some(path) = s.sample.strip_prefix("file ") {
-        if let Ok(sample) = Sample::read(Path::new(path)) {
-            return (0..sample.len()).map(|i| sample.mass(i)).sum();
+/// The mass of the body a phase diagram ran on (the run `dir`) and where it came from: its
+/// sample file's (a relative path is looked up from here, then from every directory above the
+/// run's: where it was run from), else the `dem pack` defaults' for `particles`, said on
+/// standard error and in the record (a sample file that is gone was replaced without a word).
+fn body_mass(s: &Summary, dir: &Path) -> (f64, String) {
+    let defaults =
+        s.particles as f64 * 3000.0 * 4.0 / 3.0 * std::f64::consts::PI * 2.5e-4f64.powi(3);
+    let Some(path) = s.sample.strip_prefix("file ") else {
+        // dem pack defaults: <d> = 0.5 mm, 3000 kg/m³.
+        return (defaults, "dem pack defaults (packed on the fly)".into());
+    };
+    let given = Path::new(path);
+    let found = if given.is_absolute() || given.exists() {
+        Some(given.to_path_buf())
+    } else {
+        std::fs::canonicalize(dir)
+            .ok()
+            .and_then(|d| d.ancestors().map(|a| a.join(given)).find(|p| p.exists()))
+    };
+    match found.as_deref().map(Sample::read) {
+        Some(Ok(sample)) => (
+            (0..sample.len()).map(|i| sample.mass(i)).sum(),
+            format!("sample file {}", found.unwrap_or_default().display()),
+        ),
+        other => {
+            let why = match other {
+                Some(Err(e)) => e.to_string(),
+                _ => "no such file".into(),
+            };
+            eprintln!(
+                "warning: --runs {}: cannot read its sample file {path} ({why}); the first-crack \
+                 energy uses the dem pack defaults' mass for {} particles",
+                dir.display(),
+                s.particles
+            );
+            (
+                defaults,
+                format!("dem pack defaults (the sample file {path} cannot be read: {why})"),
+            )
         }
     }
-    // dem pack defaults: <d> = 0.5 mm, 3000 kg/m³.
-    s.particles as f64 * 3000.0 * 4.0 / 3.0 * std::f64::consts::PI * 2.5e-4f64.powi(3)
 }
 
+/// The commit the binary was built from (`build.rs`), not the current directory's (issue 34
+/// defect 9: another repository's HEAD when run inside one, `unknown` from `/`).
 fn commit() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "--short=12", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".into())
+    attrition::BUILD_COMMIT.to_string()
 }
 
 /// Runs `attrition dem onset`.
@@ -127,11 +157,46 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
         ));
     }
     let mut sizes = Vec::new();
+    // One model variant: every run's resolved DEM parameters (`[dem]` of its params.toml,
+    // the residue rule included) are the first run's, and the --sequences sweep's too
+    // (issue 34 defect 7: a `compressed_bending = "never"` body was fitted with default
+    // ones, and a sweep of another residue rule accepted).
+    let mut first_dem: Option<(PathBuf, toml::Value)> = None;
+    let mut same_variant = |flag: &str, dir: &Path| -> Result<()> {
+        let Some(dem) = super::study_record(dir).and_then(|r| r.get("dem").cloned()) else {
+            return Ok(());
+        };
+        match &first_dem {
+            None => first_dem = Some((dir.to_path_buf(), dem)),
+            Some((d0, dem0)) => {
+                let diff = super::record_diff(dem0, &dem);
+                if !diff.is_empty() {
+                    bail!(InputError::new(
+                        flag,
+                        dir.display(),
+                        format!(
+                            "is another model variant than {} (dem.{}): `dem onset` reads one \
+                             variant; run it once per variant",
+                            d0.display(),
+                            diff.join("; dem.")
+                        )
+                    ));
+                }
+            }
+        }
+        Ok(())
+    };
+    for dir in &a.runs {
+        same_variant("--runs", dir)?;
+    }
+    if let Some(d) = &a.sequences {
+        same_variant("--sequences", d)?;
+    }
     for dir in &a.runs {
         let s = read_summary(dir)?;
         let rows: Vec<ImpactRow> = read_csv(&dir.join("phases.csv"))?;
         let readings = va_readings(&rows, &s.onset, s.v_a, s.v_f);
-        let mass = body_mass(&s);
+        let (mass, mass_from) = body_mass(&s, dir);
         let energy = readings
             .iter()
             .map(|(k, r)| {
@@ -148,6 +213,7 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
             run: dir.display().to_string(),
             particles: s.particles,
             mass,
+            mass_from,
             v_f: s.v_f,
             readings,
             energy,
@@ -217,7 +283,12 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
         sizes,
         sequence_screen,
     };
-    std::fs::create_dir_all(&a.out)?;
+    std::fs::create_dir_all(&a.out).with_context(|| {
+        format!(
+            "invalid --out = {}: cannot create the directory",
+            a.out.display()
+        )
+    })?;
     write_json(&a.out.join("onset_summary.json"), &summary)?;
     println!(
         "{}: kappa (first beam) = {}",
@@ -254,6 +325,22 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
 fn screen(dir: &Path) -> Result<Vec<ScreenRow>> {
     let rows: Vec<SequenceRow> = read_csv(&dir.join("sequences.csv"))
         .with_context(|| format!("invalid --sequences {}", dir.display()))?;
+    attrition::dem::sequence::check_rows(&rows, None).map_err(|why| {
+        anyhow::anyhow!("invalid --sequences {}: sequences.csv {why}", dir.display())
+    })?;
+    let longest = rows.iter().map(|r| r.impact).max().unwrap_or(0);
+    if longest < 50 {
+        bail!(InputError::new(
+            "--sequences",
+            dir.display(),
+            format!(
+                "holds {} rows, the longest sequence {longest} impacts: the screen reads the mean \
+                 m_r after 50, 100, 150 and 200 impacts, so it needs sequences of 50 impacts or \
+                 more",
+                rows.len()
+            )
+        ));
+    }
     let mut speeds: Vec<f64> = rows.iter().map(|r| r.v0).collect();
     speeds.sort_by(f64::total_cmp);
     speeds.dedup();
