@@ -648,7 +648,7 @@ fn analyse(dir: &Path) {
             va_over_vf: ratio_with_error(e_va, v_f),
             va_mass_loss_over_vf: ratio_with_error(e_ml, v_f),
             v_loss_1pct_over_vf: e_1.map(|e| ratio_with_error(e, v_f)),
-            paper_va_over_vf: 0.124,
+            paper_va_over_vf: attrition::paper::VA_OVER_VF,
         };
         println!("\n{s:#?}");
         println!("mean curve: v0, count, <m_1st>, <m_2nd>");

@@ -26,6 +26,11 @@ pub mod fit;
 pub mod flow;
 pub mod io;
 pub mod math;
+pub mod paper;
 pub mod series;
 pub mod shape;
 pub mod sweep;
+
+/// The master seed every seeded command and parameter set starts from unless told otherwise
+/// (`--seed`; packings, orientations, sequences, bootstraps).
+pub const DEFAULT_SEED: u64 = 1;

@@ -1,4 +1,4 @@
-//! The one recorded-series type every model hands to the comparison (DESIGN.md §0, §1, §6):
+//! The one recorded-series type every model hands to the comparison (docs/layers.md, docs/shape.md, docs/contracts.md):
 //! a [`ShapeSeries`] of [`ShapeRow`]s, the shape descriptors of §1 against the relative
 //! abraded mass `μ`, whatever produced them.
 //!
@@ -6,7 +6,7 @@
 //!   axis, so `c_over_a` is `None`, and the intact surface is the flat fraction of the sides.
 //! * `gcf` (3D): [`ShapeSeries::from_gcf`] from the [`GcfRow`]s of a run.
 //! * `dem`: [`ShapeSeries::from_sequence`] from the [`SequenceRow`]s of one impact sequence
-//!   (DESIGN §4.7): one row per impact, the residue's descriptors in its reference frame,
+//!   (docs/dem.md §7): one row per impact, the residue's descriptors in its reference frame,
 //!   `μ = 1 − M_residue/M_0`; no face pairs (the outer layer is counted as one). So `compare`
 //!   reads all three models alike and aligns them on `μ`.
 //!
@@ -18,7 +18,7 @@ use crate::flow::csf::CsfRow;
 use crate::flow::gcf::GcfRow;
 use crate::shape::Descriptors;
 
-/// One recorded state in the descriptors of DESIGN.md §1, shared by all models.
+/// One recorded state in the descriptors of docs/shape.md, shared by all models.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShapeRow {
     /// Relative abraded mass `μ = 1 − m_r`, with the residual mass fraction `m_r` = `A/A0`

@@ -1,4 +1,4 @@
-//! Resumable, shardable parameter sweeps (DESIGN.md §4.8).
+//! Resumable, shardable parameter sweeps (docs/dem.md §8).
 //!
 //! A sweep is a list of tasks, each with a stable `key` (its file name) and a seed derived from
 //! one master seed and the task's index ([`task_seed`]), so a task's result never depends on the

@@ -1,5 +1,5 @@
 //! `attrition analyze` and `attrition compare` on a small sweep: the files and keys of the
-//! contracts (DESIGN.md §6), the paper's values beside ours, and bad input refused by name.
+//! contracts (docs/contracts.md), the paper's values beside ours, and bad input refused by name.
 
 mod util;
 

@@ -45,7 +45,7 @@ fn impact_writes_its_json_params_and_vtk_frames() {
     ] {
         assert!(j.get(k).is_some(), "impact.json lacks {k}: {text}");
     }
-    // DESIGN.md's top-level `dt` is the step that ran, the same as the record's.
+    // The top-level `dt` of docs/contracts.md §2 is the step that ran, the same as the record's.
     assert_eq!(j["dt"], j["step"]["dt"], "{text}");
     for k in [
         "dt",

@@ -1,4 +1,4 @@
-//! `attrition gcf`: the files of DESIGN.md §6 with their exact columns and keys, and a clear
+//! `attrition gcf`: the files of docs/contracts.md with their exact columns and keys, and a clear
 //! refusal (field and value named, nothing written) of every bad input.
 
 mod util;

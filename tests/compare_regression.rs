@@ -1,4 +1,4 @@
-//! Regression of `μ*` through the comparator (`attrition compare`, DESIGN.md §5): the DEM's
+//! Regression of `μ*` through the comparator (`attrition compare`, docs/analysis.md §4): the DEM's
 //! from the committed 2,000-particle sweep (validation/dem/sequences, 64 sequences × 400
 //! impacts) against its validated values and errors, the GCF's intact-surface lifetime
 //! (Hamilton: every face pair vanishes at a finite μ) against validation/gcf, and a small live

@@ -1,4 +1,4 @@
-//! A packed and bonded sample has the properties DESIGN.md §4.1–4.2 asks for:
+//! A packed and bonded sample has the properties docs/dem.md §1–2 asks for:
 //! solid fraction 0.65 ± 0.01 (spheres confined by the walls, so `Σ V_i / V_box` counts no
 //! volume outside the box; net of overlap lenses and wall caps too), every centre inside the
 //! box, bounded overlaps, diameters in `⟨d⟩(1 ± spread/2)`, beams per particle in the Delaunay

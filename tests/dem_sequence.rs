@@ -1,4 +1,4 @@
-//! Impact sequences (DESIGN.md §4.7): the residue is cut in its reference configuration with
+//! Impact sequences (docs/dem.md §7): the residue is cut in its reference configuration with
 //! exactly its intact beams, starts at rest without elastic energy and breaks nothing when
 //! left alone; `m_r` and `S/S0` never increase and `μ = 1 − m_r`; a destroyed residue ends the
 //! sequence by name; a gentle sequence keeps the initial cuboid's descriptors.

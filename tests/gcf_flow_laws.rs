@@ -1,5 +1,5 @@
 //! Exact laws of the Gauss curvature flow, checked on whole runs of the polytope scheme
-//! (DESIGN.md §3): `dV/dt = −4π` (Gauss–Bonnet), the sphere `r³ = r0³ − 3t` staying round,
+//! (docs/gcf.md): `dV/dt = −4π` (Gauss–Bonnet), the sphere `r³ = r0³ − 3t` staying round,
 //! the bounding box exactly constant while the faces that pin it have area (Hamilton's flat
 //! sides), `S/S0` non-increasing, and independence of the initial rounding radius.
 
@@ -7,7 +7,7 @@ use attrition::flow::gcf::PolytopeParams;
 use attrition::flow::gcf::{run, run_flow, FaceShare, GcfParams, NormalSet, PolytopeFlow};
 use std::f64::consts::PI;
 
-/// Uniform normal sets (no cap refinement): the plain scheme of DESIGN.md §3.
+/// Uniform normal sets (no cap refinement): the plain scheme of docs/gcf.md.
 fn params(normals: usize) -> GcfParams {
     GcfParams {
         polytope: PolytopeParams {

@@ -1,4 +1,4 @@
-//! Exact identities of the fixed-normal polytope (DESIGN.md §3):
+//! Exact identities of the fixed-normal polytope (docs/gcf.md):
 //! `Σω = 4π`; Euler's identity `Σ_j (∂A_i/∂h_j) h_j = 2A_i`; the exact Jacobian against
 //! central finite differences; `V = (1/3) Σ h_i A_i` against the volume of the convex hull of
 //! the vertices (an independent construction).

@@ -1,4 +1,4 @@
-//! The bilinear ("constant, then rising") fit of DESIGN.md §5 (B):
+//! The bilinear ("constant, then rising") fit of docs/analysis.md §4 (B):
 //!
 //! `y(μ) = y0` for `μ ≤ μ*`, `y(μ) = y0 + s (μ − μ*)` for `μ > μ*`,
 //!

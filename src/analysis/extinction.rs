@@ -2,7 +2,7 @@
 //!
 //! `y(x) = C (x_e − x)^p`  for `x < x_e`
 //!
-//! (DESIGN.md §3: a face's area near extinction falls like a power of `μ_e − μ`, so a straight
+//! (docs/gcf.md §3: a face's area near extinction falls like a power of `μ_e − μ`, so a straight
 //! line extrapolates early unless `p = 1`). For a fixed `x_e` the model is linear in
 //! `(ln C, p)` after taking logarithms and is solved in closed form; `x_e` minimises the
 //! residual sum of squares of `ln y`, found by a logarithmic scan of `x_e − max x` followed by

@@ -1,4 +1,4 @@
-//! The energy phase diagram of single impacts (DESIGN.md §5; the paper's "three energy phases"):
+//! The energy phase diagram of single impacts (docs/analysis.md §1; the paper's "three energy phases"):
 //!
 //! * `v_f`, the fragmentation velocity: the maximum of the mean second-largest fragment mass
 //!   `⟨m_2nd⟩(v0)` over samples and orientations. The discrete maximum is refined by a parabola

@@ -1,4 +1,4 @@
-//! The scaling laws of impact sequences (DESIGN.md §5; Pál, Domokos, Kun 2021,
+//! The scaling laws of impact sequences (docs/analysis.md §2–3; Pál, Domokos, Kun 2021,
 //! `paper.toml [scaling]`), from the rows of a sweep of sequences ([`SequenceRow`]).
 //!
 //! * **Mean curves.** `⟨m_r⟩(N)` per speed: the mean over its sequences at every impact
@@ -656,7 +656,7 @@ impl Default for AnalyzeParams {
     fn default() -> Self {
         Self {
             bootstrap: 200,
-            seed: 1,
+            seed: crate::DEFAULT_SEED,
         }
     }
 }

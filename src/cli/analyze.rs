@@ -1,5 +1,5 @@
-//! `attrition analyze SWEEP_DIR`: the scaling laws of a sweep of impact sequences (DESIGN.md
-//! §5, [`attrition::analysis::scaling`]) — the asymptotic residual mass `m_r^a(v0)`, `v_c` and
+//! `attrition analyze SWEEP_DIR`: the scaling laws of a sweep of impact sequences (docs/analysis.md
+//! §2–3, [`attrition::analysis::scaling`]) — the asymptotic residual mass `m_r^a(v0)`, `v_c` and
 //! `β`, the collapse exponents `α` (mass) and `γ` (shape), the saturated axis ratios — with
 //! bootstrap errors over sequences. Simulates nothing: it reads `SWEEP_DIR/sequences.csv`
 //! (or, with `--partial`, the finished sequences in `SWEEP_DIR/tasks/`) and writes into
@@ -25,6 +25,10 @@ use attrition::analysis::scaling::{estimate, group, mean_curve, AnalyzeParams, L
 use attrition::dem::sequence::{SequenceResult, SequenceRow};
 use attrition::io::plot::{Figure, Mark, Panel, Series};
 use attrition::io::{read_csv, write_csv, write_json, OutLock};
+use attrition::paper::{
+    ALPHA, ALPHA_ERR, BETA, BETA_ERR, GAMMA, GAMMA_ERR, SATURATED_B_OVER_A, SATURATED_C_OVER_A,
+    VC_OVER_VF, VC_OVER_VF_ERR,
+};
 use clap::Args;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -503,12 +507,12 @@ fn summarise(
         bootstrap: p.bootstrap,
         partial: a.partial,
         paper: Paper {
-            vc_over_vf: [0.224, 0.005],
-            alpha: [2.1, 0.15],
-            beta: [4.2, 0.2],
-            gamma: [3.0, 0.07],
-            saturated_c_over_a: 0.865,
-            saturated_b_over_a: 0.925,
+            vc_over_vf: [VC_OVER_VF, VC_OVER_VF_ERR],
+            alpha: [ALPHA, ALPHA_ERR],
+            beta: [BETA, BETA_ERR],
+            gamma: [GAMMA, GAMMA_ERR],
+            saturated_c_over_a: SATURATED_C_OVER_A,
+            saturated_b_over_a: SATURATED_B_OVER_A,
         },
     }
 }
@@ -566,7 +570,7 @@ fn print(j: &ScalingJson, out: &Path) {
     };
     println!("abrasion-phase speeds: {:?} m/s", j.abrasion_speeds);
     println!(
-        "v_c = {} m/s, v_c/v_f = {} (paper 0.224 ± 0.005){bound}",
+        "v_c = {} m/s, v_c/v_f = {} (paper {VC_OVER_VF} ± {VC_OVER_VF_ERR}){bound}",
         fmt(j.v_c),
         fmt(j.vc_over_vf)
     );
@@ -588,14 +592,14 @@ fn print(j: &ScalingJson, out: &Path) {
             p.threshold
         );
     }
-    println!("beta = {} (paper 4.2 ± 0.2)", fmt(j.beta));
+    println!("beta = {} (paper {BETA} ± {BETA_ERR})", fmt(j.beta));
     println!(
-        "alpha = {} by collapse, {} by lifetimes (paper 2.1 ± 0.15)",
+        "alpha = {} by collapse, {} by lifetimes (paper {ALPHA} ± {ALPHA_ERR})",
         fmt(j.alpha),
         fmt(j.alpha_lifetime)
     );
     println!(
-        "gamma = {} (bounding box), {} (principal axes) (paper 3.0 ± 0.07)",
+        "gamma = {} (bounding box), {} (principal axes) (paper {GAMMA:.1} ± {GAMMA_ERR})",
         fmt(j.gamma),
         fmt(j.gamma_pca)
     );
@@ -610,7 +614,7 @@ fn print(j: &ScalingJson, out: &Path) {
         );
     }
     println!(
-        "saturated c/a = {}, b/a = {} (paper 0.865, 0.925); wrote {}",
+        "saturated c/a = {}, b/a = {} (paper {SATURATED_C_OVER_A}, {SATURATED_B_OVER_A}); wrote {}",
         fmt(j.saturated_c_over_a),
         fmt(j.saturated_b_over_a),
         out.display()

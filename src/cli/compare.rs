@@ -1,6 +1,6 @@
 //! `attrition compare`: the curvature flows and the DEM sequences side by side on the relative
-//! abraded mass `μ`. The comparison is the library's ([`attrition::compare::study`], DESIGN.md
-//! §1, §5, §6); this file maps the flags to a [`CompareParams`], runs a flow that is not given
+//! abraded mass `μ`. The comparison is the library's ([`attrition::compare::study`], docs/shape.md,
+//! docs/analysis.md §4, docs/contracts.md); this file maps the flags to a [`CompareParams`], runs a flow that is not given
 //! on its default scene into `OUT/csf` or `OUT/gcf` (seconds), and prints the summary.
 //!
 //! Writes into `--out`: `compare.csv`, `compare_summary.json`, `compare.png`, `params.toml`;

@@ -1,4 +1,4 @@
-//! `attrition csf`: the curve-shortening flow `V = κ` of a polygon (DESIGN.md §2, §6).
+//! `attrition csf`: the curve-shortening flow `V = κ` of a polygon (docs/csf.md, docs/contracts.md).
 //!
 //! Flags → validated [`CsfParams`] + [`InitialShape`] → `flow::csf::run` → `csf.csv`,
 //! `csf_summary.json`, `params.toml`, `csf.png` in `--out`. Everything is validated and the

@@ -152,15 +152,8 @@ fn parse_sides(text: &str) -> Result<[f64; 3], InputError> {
 impl PackArgs {
     /// Raw flags → validated parameters.
     pub fn params(&self) -> Result<PackParams, InputError> {
-        if self.particles < 4 || self.particles > 10_000_000 {
-            return Err(InputError::new(
-                "--particles",
-                self.particles,
-                "must be an integer from 4 to 10000000",
-            ));
-        }
         let p = PackParams {
-            particles: self.particles as usize,
+            particles: attrition::dem::solid::pack::check_particles(self.particles)?,
             seed: self.seed,
             sides: parse_sides(&self.sides)?,
             solid_fraction: self.solid_fraction,

@@ -16,7 +16,6 @@ use attrition::dem::dynamics::world::DemError;
 use attrition::dem::params::DemParams;
 use attrition::dem::solid::lattice::{lattice_sample, LatticeParams};
 use attrition::dem::solid::sample::Sample;
-use attrition::error::InputError;
 use attrition::figures::dem_material::{draw_compress, CompressLabel, CurvePoint};
 use attrition::io::{write_csv, write_json, write_toml, OutLock};
 use clap::Args;
@@ -52,7 +51,7 @@ pub struct CompressArgs {
     #[arg(long, default_value = "tall", value_name = "SHAPE")]
     pub sample_shape: String,
     /// Seed of the packing (or of the lattice jitter and radii).
-    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
+    #[arg(long, default_value_t = attrition::DEFAULT_SEED, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Axial strain rate ε̇ [1/s]; the top platen moves at ε̇H after a 20 µs ramp. The default
     /// 20 is quasi-static: a 2,000-particle tall sample (H ≈ 9 mm, wave transit H/c ≈ 5 µs)
@@ -127,18 +126,9 @@ fn source(args: &CompressArgs) -> Result<Source> {
         return Ok(Source::Lattice([l[0], l[1], l[2]]));
     }
     let shape = SampleShape::from_name("--sample-shape", &args.sample_shape)?;
-    if !(4..=10_000_000).contains(&args.particles) {
-        return Err(InputError::new(
-            "--particles",
-            args.particles,
-            "must be an integer from 4 to 10000000",
-        )
-        .into());
-    }
-    shape
-        .pack_params(args.particles as usize, args.seed)
-        .validate()?;
-    Ok(Source::Packed(shape, args.particles as usize))
+    let particles = attrition::dem::solid::pack::check_particles(args.particles)?;
+    shape.pack_params(particles, args.seed).validate()?;
+    Ok(Source::Packed(shape, particles))
 }
 
 /// Runs `attrition dem compress`.
@@ -182,13 +172,16 @@ pub fn run(args: &CompressArgs) -> Result<()> {
     })?;
     let summary = Summary {
         youngs_modulus_gpa: r.youngs_modulus / 1e9,
-        paper_youngs_modulus_gpa: 7.4,
-        paper_youngs_modulus_err_gpa: 0.5,
-        youngs_modulus_in_paper_band: (r.youngs_modulus / 1e9 - 7.4).abs() <= 0.5,
+        paper_youngs_modulus_gpa: attrition::paper::table1::YOUNGS_MODULUS / 1e9,
+        paper_youngs_modulus_err_gpa: attrition::paper::table1::YOUNGS_MODULUS_ERR / 1e9,
+        youngs_modulus_in_paper_band: (r.youngs_modulus / 1e9
+            - attrition::paper::table1::YOUNGS_MODULUS / 1e9)
+            .abs()
+            <= attrition::paper::table1::YOUNGS_MODULUS_ERR / 1e9,
         poisson_ratio: r.poisson_ratio,
-        paper_poisson_ratio: 0.2,
+        paper_poisson_ratio: attrition::paper::table1::POISSON_RATIO,
         strength_mpa: r.strength / 1e6,
-        paper_strength_mpa: 110.0,
+        paper_strength_mpa: attrition::paper::table1::STRENGTH / 1e6,
         strain_at_peak: r.strain_at_peak,
         strength_is_lower_bound: r.strain_at_peak >= 0.98 * cp.max_strain,
         strain_rate: cp.strain_rate,

@@ -1,4 +1,4 @@
-//! `attrition dem impact`: one impact of the bonded body on the wall (DESIGN.md §4.6, §6).
+//! `attrition dem impact`: one impact of the bonded body on the wall (docs/dem.md §6, docs/contracts.md).
 //!
 //! Writes `DIR/impact.json` (`v0`, `m_1st`, `m_2nd`, `fragments`, `n_fragments`,
 //! `broken_beams`, `energies`, `steps`, `step`, …; `energies` holds `initial_total`,
@@ -46,7 +46,7 @@ pub struct SampleSource {
     #[arg(long, allow_hyphen_values = true)]
     pub particles: Option<i64>,
     /// Seed of the on-the-fly packing (with --particles).
-    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
+    #[arg(long, default_value_t = attrition::DEFAULT_SEED, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub pack_seed: u64,
     #[command(flatten)]
     pub dem: DemParamsSource,
@@ -59,9 +59,11 @@ pub struct DemParamsSource {
     /// beam.radius_factor = 0.62, beam.modulus = 10.8e9, which reproduce Table 1's E, ν,
     /// strength in the compression test; the paper does not give the beam section) or
     /// table1-beams (beam section = particle section, E^b = 6 GPa: twice as stiff and strong).
-    /// Both break beams by stretching and bending only; the literal rule, in which a shortened
-    /// beam breaks too, is [beam] compression_breaks = true in a --params file. Earlier names:
-    /// calibrated = paper, table1 = table1-beams.
+    /// Both run today's model: the offset breaking rule (a shortened beam breaks by bending only
+    /// when Θ/Θ_th + ε/ε_th >= 1: compression offsets bending) and the healed residue. Other
+    /// rules are [beam] compressed_bending = "breaks" | "never" | "threshold" (breaks: the model
+    /// before issue 22) and compression_breaks = true (the literal signed rule) in a --params
+    /// file. Earlier names: calibrated = paper, table1 = table1-beams.
     #[arg(long, value_name = "NAME")]
     pub preset: Option<String>,
     /// DEM parameters (TOML with tables material, beam, contact, wall, time; SI units). The
@@ -107,15 +109,8 @@ impl SampleSource {
     }
 
     fn pack_params(&self, n: i64) -> Result<PackParams, InputError> {
-        if !(4..=10_000_000).contains(&n) {
-            return Err(InputError::new(
-                "--particles",
-                n,
-                "must be an integer from 4 to 10000000",
-            ));
-        }
         let p = PackParams {
-            particles: n as usize,
+            particles: attrition::dem::solid::pack::check_particles(n)?,
             seed: self.pack_seed,
             ..PackParams::default()
         };
@@ -170,7 +165,7 @@ pub struct ImpactArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub v0: f64,
     /// Seed of the orientation (uniform on SO(3); ChaCha8).
-    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
+    #[arg(long, default_value_t = attrition::DEFAULT_SEED, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Safety cap on the number of steps (reaching it is an error, never a silent stop).
     #[arg(long, allow_hyphen_values = true, default_value_t = ImpactParams::default().max_steps)]
@@ -213,7 +208,7 @@ struct Resolved<'a> {
 struct ImpactJson<'a> {
     #[serde(flatten)]
     result: &'a ImpactResult,
-    /// The step that ran \[s\] (`step.dt`; DESIGN.md §6's `dt`, kept for readers of it).
+    /// The step that ran \[s\] (`step.dt`; docs/contracts.md's `dt`, kept for readers of it).
     dt: f64,
     wall_seconds: f64,
     cpu_seconds: Option<f64>,

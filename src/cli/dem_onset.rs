@@ -5,7 +5,7 @@
 //! `va_over_vf` per size (`n300`, …; first broken beam), `va_readings` per size (every
 //! reading, `{v, over_vf}`), `va_paper_reading` (the reading argued to be the paper's, at the
 //! largest size), `v_f`, the first-crack energy `½ M v_a²` per size and reading, and, with
-//! `--sequences`, the mean residual mass of a sequence screen after 50, 100, 150, 200 impacts.
+//! `--sweep`, the mean residual mass of a sequence screen after 50, 100, 150, 200 impacts.
 
 use super::dem_phases::{read_summary, va_readings, Summary, VaReading};
 use anyhow::{bail, Context, Result};
@@ -38,9 +38,10 @@ pub struct OnsetArgs {
     #[arg(long, default_value = "loss_0.3pct")]
     pub paper_reading: String,
     /// A sequence sweep directory (`dem sweep`) of the same variant: its mean m_r after 50,
-    /// 100, 150, 200 impacts per speed is added to the summary.
-    #[arg(long)]
-    pub sequences: Option<PathBuf>,
+    /// 100, 150, 200 impacts per speed is added to the summary. (The old name --sequences
+    /// still works; `--sequences` is a count in every other command.)
+    #[arg(long, visible_alias = "sequences", value_name = "SWEEP_DIR")]
+    pub sweep: Option<PathBuf>,
     /// Output directory (created if missing): DIR/onset_summary.json.
     #[arg(long, default_value = "out/dem_onset")]
     pub out: PathBuf,
@@ -184,10 +185,10 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
             particles: largest.particles,
             value: r.over_vf.value,
             err: r.over_vf.err,
-            paper: 0.124,
-            paper_err: 0.004,
+            paper: attrition::paper::VA_OVER_VF,
+            paper_err: attrition::paper::VA_OVER_VF_ERR,
         });
-    let sequence_screen = match &a.sequences {
+    let sequence_screen = match &a.sweep {
         None => Vec::new(),
         Some(d) => screen(d)?,
     };
@@ -253,7 +254,7 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
 /// The sequence screen of a sweep directory: mean `m_r` after 50, 100, 150, 200 impacts.
 fn screen(dir: &Path) -> Result<Vec<ScreenRow>> {
     let rows: Vec<SequenceRow> = read_csv(&dir.join("sequences.csv"))
-        .with_context(|| format!("invalid --sequences {}", dir.display()))?;
+        .with_context(|| format!("invalid --sweep {}", dir.display()))?;
     let mut speeds: Vec<f64> = rows.iter().map(|r| r.v0).collect();
     speeds.sort_by(f64::total_cmp);
     speeds.dedup();

@@ -1,5 +1,5 @@
 //! `attrition dem phases`: single impacts over a log-spaced `v0` grid × `K` orientations and
-//! the energy phase diagram (DESIGN.md §4.8, §5).
+//! the energy phase diagram (docs/dem.md §8, docs/analysis.md §1).
 //!
 //! A resumable, shardable sweep ([`attrition::sweep`]): every impact writes
 //! `DIR/tasks/<key>.json` atomically; a rerun with the same flags skips finished impacts. Once
@@ -41,6 +41,7 @@ use attrition::dem::impact::specimen::Specimen;
 use attrition::dem::impact::ImpactParams;
 use attrition::dem::params::DemParams;
 use attrition::io::{write_csv, write_json, write_toml};
+use attrition::paper::{VA_OVER_VF, VA_OVER_VF_ERR};
 use attrition::sweep::{self, task_path, Shard, ShardArg, Task};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -424,8 +425,8 @@ pub fn run_study(
         v1pct_over_vf: v_1pct.map(|v| ratio_with_error(v, v_f)),
         v_1pct_unbracketed,
         va_readings: va_readings(&rows, &onset, v_a, v_f),
-        paper_va_over_vf: 0.124,
-        paper_va_over_vf_err: 0.004,
+        paper_va_over_vf: attrition::paper::VA_OVER_VF,
+        paper_va_over_vf_err: attrition::paper::VA_OVER_VF_ERR,
         onset,
         onset_unbracketed: unbracketed,
         impacts: rows.len(),
@@ -649,7 +650,7 @@ fn print_summary(summary: &Summary, step: &TimeStep, out: &Path) {
             .unwrap_or_else(|| "n/a (no bracket)".into())
     };
     println!(
-        "v_f = {:.3} ± {:.3} m/s, v_a = {} m/s, v_a/v_f = {} (paper 0.124 ± 0.004), v(1 %) = {} \
+        "v_f = {:.3} ± {:.3} m/s, v_a = {} m/s, v_a/v_f = {} (paper {VA_OVER_VF} ± {VA_OVER_VF_ERR}), v(1 %) = {} \
          m/s, v(1 %)/v_f = {}; {} orientations; dt = {:.3e} s ({:.2} of the critical {:.3e} s{}); \
          {} impacts + {} in bisections; {:.1} s wall now, {:.1} s of impacts in all{} -> {}",
         v_f.value,
@@ -861,8 +862,8 @@ pub fn run_pool(a: &PoolArgs) -> Result<()> {
         va_over_vf: all(|r| r.va_over_vf),
         v_1pct: all(|r| r.v_1pct),
         v1pct_over_vf: all(|r| r.v1pct_over_vf),
-        paper_va_over_vf: 0.124,
-        paper_va_over_vf_err: 0.004,
+        paper_va_over_vf: attrition::paper::VA_OVER_VF,
+        paper_va_over_vf_err: attrition::paper::VA_OVER_VF_ERR,
         method: "mean over packings; err = sqrt(max(s^2, <err_i^2>)/P), s the standard deviation between packings",
         packings: rows,
     };
@@ -878,7 +879,7 @@ pub fn run_pool(a: &PoolArgs) -> Result<()> {
         .unwrap_or_else(|| "n/a (missing in some packing)".into())
     };
     println!(
-        "{} packings: v_f = {} m/s; v_a = {} m/s; v_a/v_f = {} (paper 0.124 ± 0.004); v(1 %) = {} \
+        "{} packings: v_f = {} m/s; v_a = {} m/s; v_a/v_f = {} (paper {VA_OVER_VF} ± {VA_OVER_VF_ERR}); v(1 %) = {} \
          m/s; v(1 %)/v_f = {} -> {}",
         summary.n_packings,
         f(summary.v_f),

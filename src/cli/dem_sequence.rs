@@ -1,4 +1,4 @@
-//! `attrition dem sequence`: one impact sequence (DESIGN.md §4.7): the body hit again and again
+//! `attrition dem sequence`: one impact sequence (docs/dem.md §7): the body hit again and again
 //! at `--v0`, its largest fragment carried on as the residue
 //! ([`attrition::dem::sequence`]).
 //!
@@ -52,7 +52,7 @@ pub struct SequenceArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub v0: f64,
     /// Seed of the orientations (impact k is drawn from a seed derived from it and k).
-    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::parse_seed)]
+    #[arg(long, default_value_t = attrition::DEFAULT_SEED, allow_hyphen_values = true, value_parser = super::parse_seed)]
     pub seed: u64,
     /// Largest number of impacts N_max, 1 to 1,000,000; the sequence ends earlier when the
     /// residue is a single particle (destroyed).

@@ -1,5 +1,5 @@
 //! `attrition dem sweep`: impact sequences over a list of speeds × `K` sequences per speed
-//! (DESIGN.md §4.7–4.8), the data of the scaling laws (`attrition analyze`).
+//! (docs/dem.md §7–8), the data of the scaling laws (`attrition analyze`).
 //!
 //! A resumable, shardable sweep ([`attrition::sweep`]): sequence `s` at speed `v0` is one task
 //! (`DIR/tasks/v0_<v0>_s<s>.json`, written atomically when it ends), its seed derived from the

@@ -1,4 +1,4 @@
-//! `attrition gcf`: the Gauss curvature flow `V = K` of a cuboid (DESIGN.md §3, §6).
+//! `attrition gcf`: the Gauss curvature flow `V = K` of a cuboid (docs/gcf.md, docs/contracts.md).
 //!
 //! Writes `gcf.csv` (columns `t,mu,volume,area,a,b,c,c_over_a,b_over_a,R,S_over_S0,S_a,S_b,S_c`),
 //! `gcf_summary.json`, `params.toml` (the resolved parameters) and `gcf.png` into `--out`.

@@ -180,7 +180,7 @@ pub fn refuse_other_study(out: &std::path::Path, command: &str) -> Result<()> {
 /// Value parser of every `--seed` (and `--pack-seed`): an integer from 0 to 2^64 − 1. Use it
 /// with `allow_hyphen_values = true`, so that `--seed -1` reaches it and is refused by name
 /// instead of clap's "unexpected argument '-1'":
-/// `#[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = parse_seed)]`.
+/// `#[arg(long, default_value_t = attrition::DEFAULT_SEED, allow_hyphen_values = true, value_parser = parse_seed)]`.
 pub fn parse_seed(text: &str) -> Result<u64, String> {
     text.trim().parse::<u64>().map_err(|_| {
         let negative = text.trim().parse::<i128>().is_ok_and(|v| v < 0);

@@ -1,4 +1,4 @@
-//! The alignment and the readings of `μ*` (DESIGN.md §1, §5, §6): every model's recorded
+//! The alignment and the readings of `μ*` (docs/shape.md, docs/analysis.md §4, docs/contracts.md): every model's recorded
 //! series on one axis, the relative abraded mass `μ`, and the transition `μ*` of each by both
 //! definitions of §5.
 //!

@@ -151,7 +151,7 @@ pub fn plot(
                 vlines.push((f[1], format!("gcf b faces {:.2}", f[1])));
             }
         }
-        // The four descriptors of DESIGN.md §1 have their own titles and ranges; any other
+        // The four descriptors of docs/shape.md have their own titles and ranges; any other
         // gets a plain panel.
         let (title, y_range, legend) = if q == Quantity::SOverS0 {
             (

@@ -1,4 +1,4 @@
-//! The comparator (DESIGN.md §1, §5, §6): every model's recorded series on one axis, the
+//! The comparator (docs/shape.md, docs/analysis.md §4, docs/contracts.md): every model's recorded series on one axis, the
 //! relative abraded mass `μ`, and the transition `μ*` of each by both definitions of §5.
 //!
 //! * [`align`] — the common grid, a series read on it, ensembles of DEM sequences, and the
@@ -23,4 +23,4 @@ pub use study::{
 
 /// The paper's transition between the two geometric phases, `μ* ≈ 0.34` (Pál, Domokos, Kun,
 /// *Sci. Rep.* 11, 2021): the reference every model's `μ*` is set against.
-pub const PAPER_MU_STAR: f64 = 0.34;
+pub const PAPER_MU_STAR: f64 = crate::paper::MU_STAR;

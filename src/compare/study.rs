@@ -99,7 +99,7 @@ impl Default for CompareParams {
             fit_floor: 0.005,
             fit_normals: 250,
             bootstrap: 200,
-            seed: 1,
+            seed: crate::DEFAULT_SEED,
         }
     }
 }

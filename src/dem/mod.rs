@@ -1,4 +1,4 @@
-//! Bonded-particle discrete element model (DESIGN.md §4): spheres glued by breakable
+//! Bonded-particle discrete element model (docs/dem.md): spheres glued by breakable
 //! Euler–Bernoulli beams along Delaunay edges, Hertz contacts, a hard wall `z = 0`.
 //!
 //! SI units throughout (m, kg, s, Pa, J).

@@ -1,4 +1,4 @@
-//! Parameters of the bonded-particle DEM (DESIGN.md §4, Table 1 of Pál, Domokos, Kun,
+//! Parameters of the bonded-particle DEM (docs/dem.md, Table 1 of Pál, Domokos, Kun,
 //! *Sci. Rep.* 11, 2021), nested by concern: particle material, beams, contacts, wall, time.
 //!
 //! Every field documents its meaning, unit, default and allowed range; derived quantities
@@ -6,12 +6,16 @@
 //! never stored. [`DemParams::validate`] names the first offending field. A TOML file with
 //! an unknown key is refused by serde (`deny_unknown_fields`).
 //!
-//! **Defaults** (DESIGN.md §4.3): the `paper` preset, Table 1 with calibrated beams
-//! (`radius_factor` 0.62, `E^b` = 10.8 GPa: the virtual compression test on a tall sample
-//! reproduces Table 1's E, ν and strength, validation/dem/RESULTS.md §7; the paper does not
-//! give the beam section), and the breaking rule with the axial term in stretching only,
-//! `(max(ε,0)/ε_th)² + max(Θ_i,Θ_j)/Θ_th ≥ 1` (the paper: "the breaking condition takes into
-//! account the stretching and shearing of particle contacts"). **Presets** ([`Preset`]):
+//! **Defaults** (today's model, since issue 22; docs/dem.md): the `paper` preset, Table 1
+//! with calibrated beams (`radius_factor` 0.62, `E^b` = 10.8 GPa: the virtual compression test
+//! on a tall sample reproduces Table 1's E and ν, validation/dem/RESULTS.md §7; the paper does
+//! not give the beam section); the `offset` breaking rule ([`CompressedBending::Offset`]): the
+//! paper's `(ε/ε_th)² + max(Θ_i,Θ_j)/Θ_th ≥ 1` while a beam is stretched, and
+//! `max(0, Θ/Θ_th + ε/ε_th) ≥ 1` while it is shortened (axial compression offsets the bending
+//! fibre tension); and the `healed` residue ([`ResidueBeams::Healed`]: every beam of the
+//! initial sample between the residue's particles is restored before the next impact). The
+//! model before issue 22 (the bending term counted whatever the strain, `breaks`, and a
+//! `damaged` residue) is `validation/dem/variants/stock.toml`. **Presets** ([`Preset`]):
 //! `paper` ([`DemParams::default`]) and `table1-beams` (beam section = particle section,
 //! `E^b` = 6 GPa). The literal signed rule is `[beam] compression_breaks = true`. A parameter
 //! file overrides the fields it names on top of the preset ([`DemParams::resolve`]); the
@@ -21,12 +25,14 @@
 //! `1/E* = (1 − ν₁²)/E₁ + (1 − ν₂²)/E₂`.
 
 use crate::error::{require_non_negative, require_poisson, require_positive, InputError};
+use crate::paper::table1;
 use serde::{Deserialize, Serialize};
 
 /// A named starting set of DEM parameters (`--preset`, or `preset = "…"` in a parameter file).
 ///
-/// The presets differ only in the beams' section and modulus; the breaking rule is
-/// [`BeamParams::compression_breaks`] (default `false`, stretching only) in both.
+/// The presets differ only in the beams' section and modulus; both break beams by today's
+/// rule, [`BeamParams::compressed_bending`] = `offset` (with
+/// [`BeamParams::compression_breaks`] = `false`), and both heal the residue.
 /// Measured with the compression test (`attrition dem compress`, strain rate 20 s⁻¹, beam
 /// damping 0.1, glued platens, seed 1 unless said; `validation/dem/calibration/run.sh presets
 /// presetsbig`, validation/dem/RESULTS.md §7.6) against
@@ -45,11 +51,13 @@ pub enum Preset {
     /// paper --particles 2000` (tall 1:1:2 sample) gave, with the literal rule,
     /// E = 7.45 GPa, ν = 0.199, strength 104 MPa (`--seed 2`: 7.51, 0.199, 109);
     /// `--particles 12000` 7.11 GPa, 0.192, 105 MPa; the stretching-only rule is in
-    /// validation/dem/RESULTS.md §7.7. Critical step ≈ 1.9e-7 s (the paper ran 1e-7 s).
+    /// validation/dem/RESULTS.md §7.7; under the default `offset` rule E = 7.414 GPa, ν = 0.199,
+    /// and no failure within 5 % strain (σ_c > 369 MPa; validation/dem/variants/RESULTS.md,
+    /// "Calibration under the new rules"). Critical step ≈ 1.9e-7 s (the paper ran 1e-7 s).
     #[default]
     #[serde(rename = "paper", alias = "calibrated")]
     Paper,
-    /// Table 1 with DESIGN.md's first mapping: beam section = the particle section
+    /// Table 1's beams taken literally (docs/dem.md §3): beam section = the particle section
     /// (`radius_factor` 1), `E^b` = 6 GPa. It gives a solid about twice as stiff and strong as
     /// Table 1's: `attrition dem compress --preset table1-beams --particles 2000` (tall 1:1:2
     /// sample, literal rule) E = 13.8 GPa, ν = 0.091, strength 207 MPa (N = 12,000: 13.3 GPa,
@@ -110,7 +118,7 @@ impl Preset {
                 preset: Preset::Table1Beams,
                 beam: BeamParams {
                     radius_factor: 1.0,
-                    modulus: 6.0e9,
+                    modulus: table1::BEAM_MODULUS,
                     ..BeamParams::default()
                 },
                 ..DemParams::default()
@@ -151,7 +159,7 @@ pub struct DemParams {
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SequenceRules {
-    /// The residue's beams (DESIGN.md §4.7; the paper: the residue "is replaced by its
+    /// The residue's beams (docs/dem.md §7; the paper: the residue "is replaced by its
     /// counterpart cut out of the initial sample, to ensure an undeformed, relaxed initial
     /// state", which allows both): `healed` (default since issue 22) restores every beam of
     /// the initial sample between the residue's particles before the next impact; `damaged`
@@ -188,14 +196,15 @@ pub struct MaterialParams {
 impl Default for MaterialParams {
     fn default() -> Self {
         Self {
-            modulus: 3.0e9,
+            modulus: table1::PARTICLE_MODULUS,
             poisson: 0.25,
         }
     }
 }
 
-/// Euler–Bernoulli beams glueing bonded particles, and their breaking rule
-/// `(max(ε, 0)/ε_th)² + max(Θ_i, Θ_j)/Θ_th ≥ 1` (see [`BeamParams::compression_breaks`]).
+/// Euler–Bernoulli beams glueing bonded particles, and their breaking rule: by default
+/// `(ε/ε_th)² + max(Θ_i, Θ_j)/Θ_th ≥ 1` while stretched and `Θ/Θ_th + ε/ε_th ≥ 1` while
+/// shortened (see [`BeamParams::compressed_bending`], [`BeamParams::compression_breaks`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct BeamParams {
@@ -222,13 +231,14 @@ pub struct BeamParams {
     /// velocity along the chord only (so it conserves linear and angular momentum). The paper
     /// is silent; default 0 (no beam damping). Range: ≥ 0.
     pub damping_ratio: f64,
-    /// Whether compression counts in the breaking rule. `false` (default, DESIGN.md §4.3):
-    /// only elongation counts, `(max(ε, 0)/ε_th)² + max(Θ_i, Θ_j)/Θ_th ≥ 1`, as the paper
-    /// says ("the breaking condition takes into account the stretching and shearing of
-    /// particle contacts") and as in the beam models of Kun and co-workers, where a shortened
-    /// beam fails only by bending. `true`: the literal signed reading, `(ε/ε_th)² + …`, so a
-    /// beam shortened by `ε_th` breaks too (the earlier default; validation/dem/va/RESULTS.md:
-    /// it is what made `v_a/v_f` four times smaller than the paper's).
+    /// Whether a compressive strain counts in the axial term of the breaking rule. `false`
+    /// (default, docs/dem.md §3): the axial term counts elongation only, `(max(ε, 0)/ε_th)²`,
+    /// as the paper says ("the breaking condition takes into account the stretching and
+    /// shearing of particle contacts"); how a shortened beam breaks by bending is then
+    /// [`BeamParams::compressed_bending`] (default `offset`). `true`: the literal signed
+    /// reading, `(ε/ε_th)² + max(Θ_i, Θ_j)/Θ_th`, so a beam shortened by `ε_th` breaks too (the
+    /// default before issue 10; validation/dem/va/RESULTS.md: it is what made `v_a/v_f` four
+    /// times smaller than the paper's); it allows only the `breaks` bending rule.
     pub compression_breaks: bool,
     /// How a compressed beam (`ε < 0`) can break by bending (issue 22: with `breaks` the
     /// beams under the contact break compressed, by bending, at every impact):
@@ -286,8 +296,8 @@ impl Default for BeamParams {
             modulus: 10.8e9,
             poisson: 0.3,
             radius_factor: 0.62,
-            strain_threshold: 0.02,
-            bending_threshold_deg: 3.0,
+            strain_threshold: table1::STRAIN_THRESHOLD,
+            bending_threshold_deg: table1::BENDING_THRESHOLD_DEG,
             damping_ratio: 0.0,
             compression_breaks: false,
             compressed_bending: CompressedBending::Offset,
@@ -391,9 +401,9 @@ pub enum ContactDamping {
 impl Default for ContactParams {
     fn default() -> Self {
         Self {
-            friction: 1.0,
-            damping_normal: 0.25,
-            damping_tangential: 0.05,
+            friction: table1::FRICTION,
+            damping_normal: table1::DAMPING_NORMAL,
+            damping_tangential: table1::DAMPING_TANGENTIAL,
             damping: ContactDamping::Ratio,
             tangential: Default::default(),
             tangential_stiffness_ratio: None,
@@ -434,7 +444,7 @@ impl Default for WallParams {
     fn default() -> Self {
         Self {
             enabled: true,
-            modulus: 7.0e10,
+            modulus: table1::WALL_MODULUS,
             poisson: 0.22,
             hertz_modulus: WallModulus::Combined,
         }

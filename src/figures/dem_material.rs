@@ -263,7 +263,11 @@ pub fn draw_compress(curve: &[CurvePoint], label: &CompressLabel, png: &Path) ->
         .map(|s| (100.0 * s.strain, 100.0 * s.lateral_strain))
         .collect();
     let eps_max = pts.iter().map(|p| p.0).fold(0.0, f64::max);
-    let paper_line = vec![(0.0, 0.0), (100.0 * 110e6 / 7.4e9, 110.0)];
+    use crate::paper::table1::{STRENGTH, YOUNGS_MODULUS};
+    let paper_line = vec![
+        (0.0, 0.0),
+        (100.0 * STRENGTH / YOUNGS_MODULUS, STRENGTH / 1e6),
+    ];
     let preset = label
         .preset
         .as_ref()
@@ -278,7 +282,16 @@ pub fn draw_compress(curve: &[CurvePoint], label: &CompressLabel, png: &Path) ->
         y_label: "axial stress [MPa]".into(),
         series: vec![
             Series::line("DEM (this run)", pts, 0),
-            Series::line("paper: E = 7.4 GPa up to 110 MPa", paper_line, 1).with_mark(Mark::Dashed),
+            Series::line(
+                format!(
+                    "paper: E = {} GPa up to {} MPa",
+                    YOUNGS_MODULUS / 1e9,
+                    STRENGTH / 1e6
+                ),
+                paper_line,
+                1,
+            )
+            .with_mark(Mark::Dashed),
         ],
         ..Default::default()
     };

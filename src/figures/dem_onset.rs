@@ -91,8 +91,11 @@ pub fn draw(dir: &Path, png: &Path) -> super::Drawn {
     }
     let paper = |x0: f64, x1: f64| {
         Series::line(
-            "paper 0.124 (N = 12,000)",
-            vec![(x0, 0.124), (x1, 0.124)],
+            format!("paper {} (N = 12,000)", crate::paper::VA_OVER_VF),
+            vec![
+                (x0, crate::paper::VA_OVER_VF),
+                (x1, crate::paper::VA_OVER_VF),
+            ],
             30,
         )
         .with_mark(Mark::Dashed)

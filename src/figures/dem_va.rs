@@ -139,7 +139,7 @@ pub fn draw(dir: &Path, png: &Path) -> super::Drawn {
         );
         let mut vlines = vec![
             (s.va_over_vf.value, "v_a".to_string()),
-            (0.124, "paper v_a".to_string()),
+            (crate::paper::VA_OVER_VF, "paper v_a".to_string()),
         ];
         if let Some(r) = s.v_loss_1pct_over_vf {
             vlines.push((r.value, "v(1 %)".to_string()));

@@ -1,4 +1,4 @@
-//! The one descriptor record (DESIGN.md §1): [`Descriptors`] holds `c/a`, `b/a`, `R` and `S/S0`
+//! The one descriptor record (docs/shape.md): [`Descriptors`] holds `c/a`, `b/a`, `R` and `S/S0`
 //! of one recorded state, and every model's row carries it (`CsfRow`, `GcfRow`,
 //! `SequenceRow`, and the comparison's `ShapeRow`), so the models are compared on the same
 //! record and a new descriptor is added here:
@@ -27,7 +27,7 @@ use serde::ser::SerializeStruct;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-/// The shape descriptors of one recorded state (DESIGN.md §1), whatever model produced it.
+/// The shape descriptors of one recorded state (docs/shape.md), whatever model produced it.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Descriptors {
     /// Axis ratio `c/a` of the body-frame extents sorted `a ≥ b ≥ c` (DEM: of the union of
@@ -120,7 +120,7 @@ pub const SOLID: Columns = &[
 ];
 
 impl Descriptors {
-    /// The record of a solid from its four descriptors of DESIGN.md §1, `c/a`, `b/a`, `R`,
+    /// The record of a solid from its four descriptors of docs/shape.md, `c/a`, `b/a`, `R`,
     /// `S/S0` (synthetic rows; a measured one comes from [`Descriptors::of_solid`]).
     pub fn new_solid(c_over_a: f64, b_over_a: f64, r: f64, s_over_s0: f64) -> Self {
         Self {

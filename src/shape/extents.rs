@@ -1,4 +1,4 @@
-//! Body-frame extents sorted `a ≥ b ≥ c` (DESIGN.md §1).
+//! Body-frame extents sorted `a ≥ b ≥ c` (docs/shape.md).
 //!
 //! The extents are measured along the fixed body axes (x, y, z), not along principal axes: the
 //! body frame moves with the body, so for a polytope or a DEM residue in its reference

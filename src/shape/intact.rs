@@ -1,4 +1,4 @@
-//! Intact-surface bookkeeping (DESIGN.md §1).
+//! Intact-surface bookkeeping (docs/shape.md).
 //!
 //! * 3D meshes and polytopes: the area still carried by the six initial face normals, per face
 //!   pair ([`IntactSurface`]); the pairs are named by the body axis they are normal to, sorted by

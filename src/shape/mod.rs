@@ -1,4 +1,4 @@
-//! Shape descriptors — one definition for every model (DESIGN.md §1).
+//! Shape descriptors — one definition for every model (docs/shape.md).
 //!
 //! * [`descriptors`]: the one descriptor record every model's row carries ([`Descriptors`]);
 //! * [`extents`]: body-frame extents sorted `a ≥ b ≥ c` (polygons, polyhedra, clouds of spheres);

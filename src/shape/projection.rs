@@ -1,5 +1,5 @@
 //! Projection of a 3D body along the axis of its smallest extent and the circularity
-//! `R = 4πA/P²` of the convex hull of the projected points (DESIGN.md §1; for the DEM the
+//! `R = 4πA/P²` of the convex hull of the projected points (docs/shape.md; for the DEM the
 //! paper uses the particle centres).
 
 use super::extents::Extents3;

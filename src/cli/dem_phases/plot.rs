@@ -83,9 +83,14 @@ pub fn draw(dir: &Path, phases_png: &Path, fragments_png: &Path) -> Result<Vec<P
     if let Some(r) = s.va_over_vf {
         vlines.push((r.value, "v_a".into()));
     }
-    vlines.push((0.124, "paper v_a".into()));
+    vlines.push((attrition::paper::VA_OVER_VF, "paper v_a".into()));
     // Room on the left for the legend (upper left), clear of the data and the line labels.
-    let xmin = x.iter().copied().fold(f64::INFINITY, f64::min).min(0.124) / 8.0;
+    let xmin = x
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min)
+        .min(attrition::paper::VA_OVER_VF)
+        / 8.0;
     let xmax = x.iter().copied().fold(0.0, f64::max).max(1.0) * 1.3;
     let title = format!(
         "N = {}: v_f = {:.1} m/s{}",

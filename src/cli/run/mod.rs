@@ -1,11 +1,11 @@
 //! `attrition run`: the main job — both mean-field flows and a DEM sequence study on the
-//! embedded default scenes, side by side on `μ` (DESIGN.md §6).
+//! embedded default scenes, side by side on `μ` (docs/contracts.md).
 //!
 //! 1. `OUT/csf`: the curve-shortening flow of the 1.4 × 1.2 rectangle (`attrition csf`
 //!    defaults); `OUT/gcf`: the Gauss curvature flow of the 1.4 × 1.2 × 1.0 cuboid (`attrition
 //!    gcf` defaults) — seconds.
 //! 2. `OUT/dem`: a sweep of impact sequences (`attrition dem sweep`) on a body packed on the
-//!    fly (`--particles`, pack seed 1, default DEM parameters), at `--v0` × `--samples`
+//!    fly (`--particles`, pack seed 1, default DEM parameters), at `--v0` × `--sequences`
 //!    sequences × `--impacts`, then its scaling laws (`attrition analyze`). Without `--v0` the
 //!    speeds are chosen inside the body's own abrasion phase, `v_a < v0 < v_c` ([`abrasion`]):
 //!    two speeds log-spaced between the first broken beam `v_a` of its phase diagram (the
@@ -51,16 +51,16 @@ pub struct RunArgs {
     #[arg(long)]
     pub v0: Option<String>,
     /// DEM sequences per speed, >= 2 (the scaling laws' errors are a bootstrap over them).
-    /// Default 3.
-    #[arg(long, allow_hyphen_values = true)]
-    pub samples: Option<i64>,
+    /// Default 3. (The old name --samples still works.)
+    #[arg(long, visible_alias = "samples", allow_hyphen_values = true)]
+    pub sequences: Option<i64>,
     /// Impacts per DEM sequence N_max, >= 3. Default 400.
     #[arg(long, allow_hyphen_values = true)]
     pub impacts: Option<i64>,
     /// Run the validation-scale DEM study instead (2,000 particles, 8 speeds 17.4–104.2 m/s
     /// across both phases × 8 sequences × 400 impacts, about 1 h on two cores with the
     /// default model; validation/dem/sequences/n2000_offset_healed); it fixes the DEM study,
-    /// so it cannot be combined with --particles, --v0, --samples or --impacts.
+    /// so it cannot be combined with --particles, --v0, --sequences or --impacts.
     #[arg(long)]
     pub full: bool,
     /// Worker threads (0 = one per core). Results do not depend on it.
@@ -74,7 +74,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
         for (flag, given) in [
             ("--particles", a.particles.is_some()),
             ("--v0", a.v0.is_some()),
-            ("--samples", a.samples.is_some()),
+            ("--sequences", a.sequences.is_some()),
             ("--impacts", a.impacts.is_some()),
         ] {
             if given {
@@ -89,15 +89,15 @@ pub fn run(a: &RunArgs) -> Result<()> {
         }
     }
     let particles = a.particles.unwrap_or(2000);
-    let samples = a.samples.unwrap_or(3);
+    let sequences = a.sequences.unwrap_or(3);
     let impacts = a.impacts.unwrap_or(400);
     // The DEM flags are checked before the flows run (minutes of work must not end in a
     // refusal of a flag the user gave at the start). The scaling laws' errors are a bootstrap over each speed's sequences, and the mass
     // curve needs a few impacts (`attrition analyze` refuses less).
     for (flag, v, min, why) in [
         (
-            "--samples",
-            samples,
+            "--sequences",
+            sequences,
             2,
             "sequences per speed (the errors are a bootstrap over them)",
         ),
@@ -120,7 +120,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
     let source = SampleSource {
         sample: None,
         particles: Some(if a.full { 2000 } else { particles }),
-        pack_seed: 1,
+        pack_seed: attrition::DEFAULT_SEED,
         dem: DemParamsSource {
             preset: None,
             params: None,
@@ -137,7 +137,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
                 count: 8,
             },
         },
-        sequences: if a.full { 8 } else { samples as usize },
+        sequences: if a.full { 8 } else { sequences as usize },
         impacts: if a.full { 400 } else { impacts as usize },
         ..SweepParams::default()
     };

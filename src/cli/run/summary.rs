@@ -4,6 +4,10 @@ use super::abrasion::{BodyPhases, V_C_OVER_V_F};
 use anyhow::Result;
 use attrition::compare::PAPER_MU_STAR;
 use attrition::io::read_json;
+use attrition::paper::{
+    ALPHA, ALPHA_ERR, GAMMA, GAMMA_ERR, SATURATED_B_OVER_A, SATURATED_C_OVER_A, VA_OVER_VF,
+    VA_OVER_VF_ERR, VC_OVER_VF,
+};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -135,7 +139,7 @@ pub fn summary_md(out: &Path, wall: f64, phases: &BodyPhases, chosen: bool) -> R
         .collect();
     let _ = writeln!(
         m,
-        "The body's phases, from {}: v_a = {:.2} ± {:.2} m/s (first broken beam), v_f = {:.1} ± {:.1} m/s, v_a/v_f = {:.3} (paper 0.124 ± 0.004); the abrasion phase ends at v_c = {V_C_OVER_V_F} v_f = {:.1} m/s (where the default model's residue stops levelling off, validation/dem/sequences/n2000_offset_healed; the paper's v_c is 0.224 v_f). The speeds run{}: {}.",
+        "The body's phases, from {}: v_a = {:.2} ± {:.2} m/s (first broken beam), v_f = {:.1} ± {:.1} m/s, v_a/v_f = {:.3} (paper {VA_OVER_VF} ± {VA_OVER_VF_ERR}); the abrasion phase ends at v_c = {V_C_OVER_V_F} v_f = {:.1} m/s (where the default model's residue stops levelling off, validation/dem/sequences/n2000_offset_healed; the paper's v_c is {VC_OVER_VF} v_f). The speeds run{}: {}.",
         phases.source,
         phases.v_a.value,
         phases.v_a.err,
@@ -167,7 +171,7 @@ pub fn summary_md(out: &Path, wall: f64, phases: &BodyPhases, chosen: bool) -> R
     let _ = writeln!(m, "## The DEM study\n");
     let _ = writeln!(
         m,
-        "{} particles, {} sequences, {} impacts. Scaling (`dem/scaling.json`; the paper's in brackets): α = {} by collapse, {} by lifetimes (2.1 ± 0.15); γ = {} (3.0 ± 0.07); late c/a = {}, b/a = {} (0.865, 0.925).\n",
+        "{} particles, {} sequences, {} impacts. Scaling (`dem/scaling.json`; the paper's in brackets): α = {} by collapse, {} by lifetimes ({ALPHA} ± {ALPHA_ERR}); γ = {} ({GAMMA:.1} ± {GAMMA_ERR}); late c/a = {}, b/a = {} ({SATURATED_C_OVER_A}, {SATURATED_B_OVER_A}).\n",
         w["particles"], w["sequences"], w["impacts"], est(&s["alpha"]), est(&s["alpha_lifetime"]), est(&s["gamma"]), est(&s["saturated_c_over_a"]), est(&s["saturated_b_over_a"])
     );
     let _ = writeln!(

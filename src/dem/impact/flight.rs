@@ -1,4 +1,4 @@
-//! Rigid free flight of fragments between contacts (DESIGN.md §4.6): the look-ahead of the
+//! Rigid free flight of fragments between contacts (docs/dem.md §6): the look-ahead of the
 //! stop criterion and the fast-forward of an impact.
 //!
 //! A fragment off the wall and out of contact flies freely: its centre of mass moves at

@@ -1,5 +1,5 @@
 //! Fragments: the connected components of the graph of intact beams (union–find with path
-//! halving and union by size), and their masses as fractions of the body (DESIGN.md §4.6);
+//! halving and union by size), and their masses as fractions of the body (docs/dem.md §6);
 //! the fragments of a world and their rigid-body kinematics ([`fragment_motions`]: mass,
 //! centre, velocity, bounding sphere), which the stop criterion, the free flight and the
 //! retirement read.

@@ -1,4 +1,4 @@
-//! A single impact of the bonded body on the wall `z = 0` (DESIGN.md §4.6).
+//! A single impact of the bonded body on the wall `z = 0` (docs/dem.md §6).
 //!
 //! Set-up: the sample is rotated about its centre of mass by a rotation drawn uniformly on
 //! SO(3) (a uniform unit quaternion, Shoemake, *Graphics Gems III*, 1992:

@@ -1,4 +1,4 @@
-//! The single-impact sweep behind the energy phase diagram (DESIGN.md §4.8, §5): impacts over
+//! The single-impact sweep behind the energy phase diagram (docs/dem.md §8, docs/analysis.md §1): impacts over
 //! a log-spaced grid of `K_v` velocities × `K` orientations, and a bisection in `v0` per
 //! orientation for the onset of damage `v_a` (the smallest `v0` that breaks a beam).
 //!
@@ -109,7 +109,7 @@ impl Default for PhasesStudy {
     fn default() -> Self {
         Self {
             grid: PhasesParams::default(),
-            seed: 1,
+            seed: crate::DEFAULT_SEED,
             max_steps: ImpactParams::default().max_steps,
         }
     }

@@ -1,4 +1,4 @@
-//! Retiring the fragments of an impact that have flown off (DESIGN.md §4.6, "model no more
+//! Retiring the fragments of an impact that have flown off (docs/dem.md §6, "model no more
 //! than a scene needs").
 //!
 //! After a fragmenting impact most of the mass flies off within a few thousand steps, but the

@@ -1,4 +1,4 @@
-//! The stop criterion of an impact (DESIGN.md §4.6; the rule is documented in
+//! The stop criterion of an impact (docs/dem.md §6; the rule is documented in
 //! [`crate::dem::impact`]): what it sees at one check ([`StopCheck`]), which branch holds
 //! ([`StopReason`]), and which fragments are done.
 

@@ -1,4 +1,4 @@
-//! Impact sequences (DESIGN.md §4.7; Pál, Domokos, Kun 2021): a body hit again and again at
+//! Impact sequences (docs/dem.md §7; Pál, Domokos, Kun 2021): a body hit again and again at
 //! the same speed, its largest fragment carried on.
 //!
 //! Impact `k = 1, 2, …` hits the current residue (impact 1: the whole sample) at `v0` in an
@@ -57,7 +57,9 @@ pub struct SequenceParams {
 
 impl Default for SequenceParams {
     fn default() -> Self {
-        Self { impacts: 400 }
+        Self {
+            impacts: crate::paper::MAX_IMPACTS,
+        }
     }
 }
 
@@ -71,7 +73,7 @@ impl SequenceParams {
     }
 }
 
-/// One row of `sequence.csv` / `sequences.csv`: the residue after impact `impact` (DESIGN §6
+/// One row of `sequence.csv` / `sequences.csv`: the residue after impact `impact` (docs/contracts.md
 /// columns first, then more).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 pub struct SequenceRow {

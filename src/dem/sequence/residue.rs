@@ -1,11 +1,11 @@
-//! The shape descriptors of DESIGN.md §1 for a DEM residue (the largest fragment of a body hit
-//! again and again, DESIGN §4.7), evaluated in its **reference configuration**: the residue is
+//! The shape descriptors of docs/shape.md for a DEM residue (the largest fragment of a body hit
+//! again and again, docs/dem.md §7), evaluated in its **reference configuration**: the residue is
 //! a subset of the initial sample's particles at their initial positions, so its frame is the
 //! initial cuboid's (`a0 ≥ b0 ≥ c0` along x, y, z) and always defined.
 //!
 //! * `m_r = M_residue / M_0`, `μ = 1 − m_r`.
 //! * `a ≥ b ≥ c`: the extents of the **bounding box of the union of spheres along the body
-//!   axes** x, y, z, sorted (the paper: "computed from the bounding box"; DESIGN §1). The
+//!   axes** x, y, z, sorted (the paper: "computed from the bounding box"; docs/shape.md). The
 //!   other reading, the extents of the union of spheres along its **principal axes** (the
 //!   eigenvectors of the centres' second-moment tensor), is recorded beside it
 //!   (`c_over_a_pca`, `b_over_a_pca`) so the two can be compared on every row; they agree on
@@ -45,7 +45,7 @@ impl Reference {
     }
 }
 
-/// The descriptors of one residue (DESIGN §1, DEM).
+/// The descriptors of one residue (docs/shape.md, DEM).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ResidueShape {
     /// Residual mass fraction `M_residue / M_0`.

@@ -90,7 +90,7 @@ impl Default for SweepParams {
             },
             sequences: 4,
             impacts: SequenceParams::default().impacts,
-            seed: 1,
+            seed: crate::DEFAULT_SEED,
             max_steps: ImpactParams::default().max_steps,
         }
     }

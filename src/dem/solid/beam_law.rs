@@ -1,5 +1,5 @@
 //! The beam law: forces and torques of a co-rotational Euler–Bernoulli beam between two
-//! particles, and its load ratio (DESIGN.md §4.3).
+//! particles, and its load ratio (docs/dem.md §3).
 //!
 //! Geometry. Chord `c = x_j − x_i`, length `l`, direction `n = c/l`, axial strain
 //! `ε = (l − l0)/l0`. Each particle carries the beam's initial direction in its body frame;
@@ -22,9 +22,14 @@
 //! the forces are its gradient to first order in the angles (co-rotational small-strain beam:
 //! a rigid motion leaves `ε`, `θ`, `τ` at exactly zero).
 //!
-//! Load ratio (the paper's breaking rule; by default the axial term counts stretching only,
-//! `max(ε, 0)`; `beam.compression_breaks = true` counts the signed strain, as literally written):
-//! `ρ = (max(ε, 0)/ε_th)² + max(Θ_i, Θ_j)/Θ_th`; the beam breaks when `ρ ≥ 1` (bookkeeping in
+//! Load ratio (the paper's breaking rule, [`BeamMaterial::ratio`]): while a beam is stretched
+//! (`ε ≥ 0`), `ρ = (ε/ε_th)² + max(Θ_i, Θ_j)/Θ_th`; while it is shortened, by default (the
+//! `offset` rule of today's model, [`CompressedBending::Offset`]) `ρ = max(0, Θ/Θ_th +
+//! ε/ε_th)`: axial compression offsets the bending fibre tension. The other readings of a
+//! shortened beam are named in [`crate::dem::params::BeamParams::compressed_bending`]
+//! (`breaks`, the model before issue 22: `ρ = Θ/Θ_th`, stretching only in the axial term;
+//! `never`; `threshold`), and `beam.compression_breaks = true` counts the signed strain, as
+//! literally written. The beam breaks when `ρ ≥ 1` (bookkeeping in
 //! [`crate::dem::solid::bond::BondSet::break_bond`], after LAMMPS BPM's `elastic_forces` returning a
 //! ratio and `process_broken`; Wang, *Granular Matter* 11, 2009).
 

@@ -2,7 +2,7 @@
 //!
 //! The sample is the contract between packing/bonding (which make it) and the mechanics (which
 //! consume it). Frame: the cuboid `[0, a0] × [0, b0] × [0, c0]` with `a0 ≥ b0 ≥ c0` along
-//! x, y, z (DESIGN.md §1).
+//! x, y, z (docs/shape.md).
 //!
 //! **Sample file** (`sample.json`, written by `attrition dem pack`, read by [`Sample::read`]):
 //! one compact JSON object with the fields of [`Sample`] —
@@ -53,7 +53,7 @@ pub struct Sample {
     pub outer: Vec<bool>,
     /// Indices into `beams` of the beams already broken (sorted, no repeats): a residue cut
     /// out of a body hit before ([`Sample::residue`]) keeps its formerly bonded pairs, whose
-    /// contact overlap is measured from `min(r_i + r_j, l0)` (DESIGN.md §4.4), so the residue
+    /// contact overlap is measured from `min(r_i + r_j, l0)` (docs/dem.md §4), so the residue
     /// at its reference positions holds no elastic energy. Empty for a packed sample (and
     /// left out of its file).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -61,7 +61,7 @@ pub struct Sample {
 }
 
 impl Sample {
-    /// The residue of this body (DESIGN.md §4.7): the particles `keep` (indices, ascending)
+    /// The residue of this body (docs/dem.md §7): the particles `keep` (indices, ascending)
     /// at their reference positions, with the beams between two kept particles, and of those
     /// the ones broken in `broken` (one flag per beam of `self`, e.g. the state after an
     /// impact) marked broken. Beams with an end outside `keep` are dropped; the outer-layer

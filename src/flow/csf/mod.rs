@@ -1,4 +1,4 @@
-//! Curve-shortening flow `V = κ` on polygons (DESIGN.md §2).
+//! Curve-shortening flow `V = κ` on polygons (docs/csf.md).
 //!
 //! A simple closed curve moves inward with normal speed equal to its curvature. Exact laws
 //! (used by the tests): `dA/dt = −2π` for every simple closed curve (the turning number is 1);

@@ -1,5 +1,5 @@
 //! The recorded row of a curve-shortening-flow run and the descriptors it carries
-//! (DESIGN.md §1, 2D column): `μ = 1 − A/A0`, `R = 4πA/P²` of the curve itself, `b/a` of the
+//! (docs/shape.md, 2D column): `μ = 1 − A/A0`, `R = 4πA/P²` of the curve itself, `b/a` of the
 //! body-frame (x, y) extents, and the flat fraction of the initial sides within `δ`.
 
 use crate::math::Vec2;

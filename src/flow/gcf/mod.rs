@@ -1,4 +1,4 @@
-//! Gauss curvature flow `V = K` of a cuboid (DESIGN.md §3): the normal speed of the surface is
+//! Gauss curvature flow `V = K` of a cuboid (docs/gcf.md): the normal speed of the surface is
 //! its Gauss curvature. Gauss–Bonnet gives `dV/dt = −∫K dA = −4π` for every convex body, so the
 //! lifetime is `V0/(4π)` and a sphere obeys `r³ = r0³ − 3t`. Flat faces have `K = 0` and stay in
 //! their planes for a finite time (Hamilton, "Worn stones with flat sides", 1994); convex bodies

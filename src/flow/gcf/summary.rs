@@ -1,5 +1,5 @@
 //! The summary of a run (`gcf_summary.json`): volume rate and lifetime against Gauss–Bonnet,
-//! face-pair extinctions, and the two `μ*` of DESIGN.md §5.
+//! face-pair extinctions, and the two `μ*` of docs/analysis.md §4.
 //!
 //! * `volume_rate`: least-squares slope of `V(t)` (exact: `−4π`); `lifetime = V0 / |rate|`
 //!   (exact: `V0/(4π)`).

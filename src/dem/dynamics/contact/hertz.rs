@@ -34,7 +34,7 @@
 //!
 //! Lever arms are `r_i' = r_i d/(r_i + r_j)` (they add up to the centre distance, so the pair
 //! conserves angular momentum exactly). For a formerly bonded pair the overlap is measured
-//! from `reach = min(r_i + r_j, l0)` (DESIGN.md §4.4).
+//! from `reach = min(r_i + r_j, l0)` (docs/dem.md §4).
 //!
 //! Undamped head-on collision (Johnson §11.4): largest overlap
 //! `δ_max = (15 m* v² / (16 E* √R*))^{2/5}` and duration `t_c = 2.9432 δ_max / v`

@@ -1,4 +1,4 @@
-//! The tangential force of a contact (DESIGN.md §4.4): viscous (no spring, today's default)
+//! The tangential force of a contact (docs/dem.md §4): viscous (no spring, today's default)
 //! or a Cundall–Strack spring with the Coulomb cap, so that the friction coefficient acts.
 //!
 //! **Viscous:** `F_t = −min(c_t |v_t|, μ F_n) t̂`. The force vanishes with the sliding

@@ -1,5 +1,5 @@
 //! The DEM world: particles, beams, contacts and the wall, advanced by one velocity-Verlet
-//! step at a time (DESIGN.md §4.3–4.5).
+//! step at a time (docs/dem.md §3–5).
 //!
 //! One [`DemWorld::step`]:
 //! 1. [`verlet::half_kick_drift`] (kick, drift, rotate);

@@ -1,4 +1,4 @@
-//! Beams along the Delaunay edges of the centres (DESIGN.md §4.2).
+//! Beams along the Delaunay edges of the centres (docs/dem.md §2).
 //!
 //! Every edge `(i, j)` of the Delaunay tetrahedralisation becomes a beam unless it is longer
 //! than `λ (r_i + r_j)` (`λ` = `beam_cutoff`, default 2): such edges belong to slivers — long,

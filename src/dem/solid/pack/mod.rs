@@ -1,4 +1,4 @@
-//! Random dense packing of spheres in a cuboid, bonded along Delaunay edges (DESIGN.md §4.1–4.2).
+//! Random dense packing of spheres in a cuboid, bonded along Delaunay edges (docs/dem.md §1–2).
 //!
 //! **Why not random sequential addition.** Adding non-overlapping spheres one by one jams near
 //! `φ ≈ 0.38` (the RSA limit), far below the target 0.65, which lies above random close
@@ -37,6 +37,7 @@ use crate::dem::solid::morton;
 use crate::dem::solid::sample::{Sample, SAMPLE_FORMAT_VERSION};
 use crate::error::{require_positive, InputError};
 use crate::math::Vec3;
+use crate::paper::table1;
 use crate::shape::intact::outer_layer;
 use fire::{relax, FireParams};
 use rand::{RngExt, SeedableRng};
@@ -86,12 +87,12 @@ impl Default for PackParams {
     fn default() -> Self {
         Self {
             particles: 12_000,
-            seed: 1,
+            seed: crate::DEFAULT_SEED,
             sides: [1.4, 1.2, 1.0],
-            solid_fraction: 0.65,
-            mean_diameter: 0.5e-3,
-            spread: 0.05,
-            density: 3000.0,
+            solid_fraction: table1::SOLID_FRACTION,
+            mean_diameter: table1::MEAN_DIAMETER,
+            spread: table1::DIAMETER_SPREAD,
+            density: table1::DENSITY,
             beam_cutoff: 2.0,
             extra_beam_reach: 0.0,
             overlap_exponent: 4.0,
@@ -99,15 +100,36 @@ impl Default for PackParams {
     }
 }
 
+/// The body sizes every command accepts, in spheres (`--particles`, [`PackParams::particles`]).
+pub const PARTICLES: std::ops::RangeInclusive<i64> = 4..=10_000_000;
+
+/// The one check of a body size `n` (spheres) given as `--particles`: `n` as a count, or the
+/// error that names the flag, the value and [`PARTICLES`].
+pub fn check_particles(n: i64) -> Result<usize, InputError> {
+    if PARTICLES.contains(&n) {
+        Ok(n as usize)
+    } else {
+        Err(particles_error(n))
+    }
+}
+
+fn particles_error(n: impl std::fmt::Display) -> InputError {
+    InputError::new(
+        "--particles",
+        n,
+        format!(
+            "must be an integer from {} to {}",
+            PARTICLES.start(),
+            PARTICLES.end()
+        ),
+    )
+}
+
 impl PackParams {
     /// Checks every field; the error names the flag, the value and what is allowed.
     pub fn validate(&self) -> Result<(), InputError> {
-        if !(4..=10_000_000).contains(&self.particles) {
-            return Err(InputError::new(
-                "--particles",
-                self.particles,
-                "must be an integer from 4 to 10000000",
-            ));
+        if !i64::try_from(self.particles).is_ok_and(|n| PARTICLES.contains(&n)) {
+            return Err(particles_error(self.particles));
         }
         let s = self.sides;
         let text = format!("{},{},{}", s[0], s[1], s[2]);
