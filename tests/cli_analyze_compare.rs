@@ -35,22 +35,71 @@ fn analyze_and_compare_write_their_contracts() {
     small_sweep(d);
     let o = run_in(d, &["analyze", "sw", "--bootstrap", "20", "--out", "an"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("paper 2.1 ± 0.15"), "{}", stdout(&o));
+    // The paper's values beside ours, every one from `attrition::paper`.
+    let printed = stdout(&o);
+    for paper in [
+        "paper 2.1 ± 0.15",
+        "paper 4.2 ± 0.2",
+        "paper 3.0 ± 0.07",
+        "paper 0.224 ± 0.005",
+        "paper 0.865, 0.925",
+    ] {
+        assert!(printed.contains(paper), "no '{paper}' in {printed}");
+    }
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.join("an/scaling.json")).unwrap()).unwrap();
-    for k in [
-        "v_c",
-        "vc_over_vf",
-        "alpha",
-        "beta",
-        "gamma",
-        "saturated_c_over_a",
-        "saturated_b_over_a",
-    ] {
+    // Every key of the contract is there, and is a `{value, err}` of finite numbers (err ≥ 0)
+    // or null; which ones are null is pinned: without --phases there is no v_f, so no v_c/v_f.
+    let estimate = |k: &str| -> (f64, f64) {
+        let e = &s[k];
+        let (v, err) = (e["value"].as_f64(), e["err"].as_f64());
+        match (v, err) {
+            (Some(v), Some(err)) if v.is_finite() && err.is_finite() && err >= 0.0 => (v, err),
+            _ => panic!("scaling.json {k} is not a {{value, err}}: {e}"),
+        }
+    };
+    for k in ["vc_over_vf", "alpha", "beta", "gamma"] {
         assert!(s.get(k).is_some(), "scaling.json lacks {k}: {s}");
     }
-    assert_eq!(s["m_r_asymptotic"].as_array().unwrap().len(), 3);
-    assert_eq!(s["paper"]["alpha"][0], 2.1);
+    assert!(s["vc_over_vf"].is_null(), "no --phases, no v_f: {s}");
+    for k in ["alpha", "beta", "gamma"] {
+        estimate(k);
+    }
+    // v_c: the power-law fit runs to its bracket's end here (120 m/s is the fastest speed and
+    // does not level off), so it is flagged as a bound, inside its bracket.
+    let (v_c, _) = estimate("v_c");
+    assert_eq!(s["v_c_at_bound"], true, "{s}");
+    let bracket: Vec<f64> = s["v_c_bracket"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert!(
+        bracket[0] <= v_c && v_c <= bracket[1],
+        "{v_c} outside {bracket:?}"
+    );
+    // The saturated ratios are ratios of sorted extents: c/a < b/a < 1, and not below the
+    // cuboid's initial 1/1.4 and 1.2/1.4 by more than their errors.
+    let (ca, ca_err) = estimate("saturated_c_over_a");
+    let (ba, ba_err) = estimate("saturated_b_over_a");
+    assert!(ca < ba && ba < 1.0, "c/a {ca}, b/a {ba}");
+    assert!(
+        ca + ca_err >= 1.0 / 1.4 && ba + ba_err >= 1.2 / 1.4,
+        "c/a {ca}, b/a {ba}"
+    );
+    // One asymptote per speed, each a mass fraction, falling with the speed.
+    let m: Vec<f64> = s["m_r_asymptotic"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["value"].as_f64().unwrap())
+        .collect();
+    assert_eq!(m.len(), 3);
+    assert!(m.iter().all(|x| (0.0..=1.0).contains(x)), "{m:?}");
+    assert!(m[0] >= m[1] && m[1] >= m[2], "{m:?}");
+    assert_eq!(s["paper"]["alpha"][0], attrition::paper::ALPHA);
+    assert_eq!(s["paper"]["vc_over_vf"][0], attrition::paper::VC_OVER_VF);
     for f in [
         "mass_curves.csv",
         "scaling_mass.png",

@@ -34,15 +34,27 @@ fn small_compression_test_writes_csv_json_png_and_params() {
         &std::fs::read_to_string(dir.path().join("o/compress_summary.json")).unwrap(),
     )
     .unwrap();
+    // The jittered lattice is deterministic: its E is pinned (6.886 GPa measured, issue 33) to
+    // 1 %. Under today's `offset` rule the block does not fail within 5 % strain: the
+    // strength is a lower bound, far above Table 1's 110 MPa (measured 348.5 MPa; the open
+    // conflict of docs/dem.md §3).
     let e = s["youngs_modulus_gpa"].as_f64().unwrap();
-    assert!(e > 1.0 && e < 50.0, "E = {e} GPa");
-    assert!(s["strength_mpa"].as_f64().unwrap() > 0.0);
+    assert!((e / 6.886 - 1.0).abs() < 0.01, "E = {e} GPa");
+    assert_eq!(
+        s["paper_youngs_modulus_gpa"],
+        attrition::paper::table1::YOUNGS_MODULUS / 1e9
+    );
+    assert_eq!(s["strength_is_lower_bound"], true, "{s}");
+    let strength = s["strength_mpa"].as_f64().unwrap();
+    assert!(strength > 300.0, "strength {strength} MPa");
     // Linear elasticity of the beam network: at a fixed geometry and beam Poisson ratio every
     // beam stiffness is proportional to the beam modulus E_b, so doubling E_b doubles the
     // sample's E and leaves its Poisson ratio unchanged (the Hertz contacts carry nothing at
     // these small strains); a Poisson ratio of a stable isotropic solid lies in (0, 0.5).
     let nu = s["poisson_ratio"].as_f64().unwrap();
     assert!(nu > 0.0 && nu < 0.5, "nu = {nu}");
+    // Pinned as E is (measured 0.2191).
+    assert!((nu - 0.219).abs() < 0.005, "nu = {nu}");
     std::fs::write(dir.path().join("stiff.toml"), "[beam]\nmodulus = 21.6e9\n").unwrap();
     let o = run_in(
         dir.path(),

@@ -29,7 +29,22 @@ fn every_committed_figure_is_redrawn_identically_from_the_committed_data() {
         .filter(|n| n.ends_with(".png"))
         .collect();
     committed.sort();
-    assert!(committed.len() >= 26, "{committed:?}");
+    // Every figure `attrition figures --list` names is committed, and nothing else: all 31
+    // (the README's gallery).
+    let l = run_in(out.path(), &["figures", "--list"]);
+    assert!(l.status.success(), "{}", stderr(&l));
+    let mut listed: Vec<String> = String::from_utf8(l.stdout)
+        .unwrap()
+        .lines()
+        .filter(|line| !line.starts_with(' '))
+        .flat_map(|line| line.split(", ").map(str::to_string))
+        .collect::<Vec<_>>();
+    listed.sort();
+    assert_eq!(
+        committed, listed,
+        "figures/ against `attrition figures --list`"
+    );
+    assert_eq!(committed.len(), 31, "{committed:?}");
     let mut differ = Vec::new();
     for name in &committed {
         let new = out.path().join(name);

@@ -275,7 +275,15 @@ fn run_refuses_its_dem_flags_up_front() {
             &["run", "--particles", "2", "--out", "o"],
             &["--particles", "2"],
         ),
-        (&["run", "--samples", "0", "--out", "o"], &["--samples"]),
+        // `--sequences` is the count's name; the old `--samples` still reaches the same check.
+        (
+            &["run", "--sequences", "0", "--out", "o"],
+            &["--sequences", "0"],
+        ),
+        (
+            &["run", "--samples", "0", "--out", "o"],
+            &["--sequences", "0"],
+        ),
         (&["run", "--v0", "30,-1", "--out", "o"], &["--v0 = -1"]),
     ] {
         assert_refused(dir.path(), args, needles, Some(&out));

@@ -12,7 +12,8 @@ mod util;
 
 use util::{run_in, stderr};
 
-/// `μ*` of the pooled abrasion sequences of the committed sweep (compare defaults: grid 0.01,
+/// `μ*` of the pooled abrasion sequences of the committed sweep of the model before issue 22
+/// (`validation/dem/sequences/n2000`, `stock.toml`; compare defaults: grid 0.01,
 /// window [0, 0.5] with its end moved by ± 0.1, 200 bootstrap resamplings, seed 1), and errors.
 const DEM_INTACT: (f64, f64) = (0.760, 0.015);
 const DEM_BILINEAR: (f64, f64) = (0.406, 0.018);
@@ -33,7 +34,7 @@ fn value(s: &serde_json::Value, model: &str, how: &str) -> (f64, f64) {
 }
 
 #[test]
-fn the_committed_sweep_gives_the_validated_mu_star_and_the_gcf_its_lifetime() {
+fn the_committed_sweep_gives_the_validated_mu_star_and_the_gcf_its_lifetime_old_model() {
     let dir = tempfile::tempdir().unwrap();
     let sweep =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("validation/dem/sequences/n2000/run");
@@ -356,4 +357,75 @@ fn the_default_models_abrasion_phase_keeps_its_shape_and_its_fastest_abrading_sp
         (0.28..=0.40).contains(&v) && (v - 0.34).abs() <= 2.0 * e,
         "{v} ± {e}"
     );
+    // μ* (A) of the pooled abrasion sequences, as committed in
+    // validation/compare/n2000_offset_healed/compare_summary.json (README): S/S0 = 0 and 0.05.
+    for (level, (want, tol)) in [("0", DEFAULT_DEM_INTACT), ("0.05", DEFAULT_DEM_INTACT_05)] {
+        let m = &dem["intact_levels"][level];
+        let (v, e) = (m["value"].as_f64().unwrap(), m["err"].as_f64().unwrap());
+        assert!(
+            (v - want).abs() <= tol && e <= 2.0 * tol,
+            "μ* (A) at S/S0 = {level}: {v} ± {e}"
+        );
+    }
+}
+
+/// `μ*` (A) of the default model's pooled 2,000-particle abrasion sequences (value, tolerance =
+/// its error): S/S0 = 0 and S/S0 = 0.05 (validation/compare/RESULTS.md §6).
+const DEFAULT_DEM_INTACT: (f64, f64) = (0.836, 0.025);
+const DEFAULT_DEM_INTACT_05: (f64, f64) = (0.693, 0.013);
+
+/// The default model at 12,000 particles (validation/dem/sequences/n12000_offset_healed, 3
+/// speeds × 2 sequences × 400 impacts; validation/compare/RESULTS.md §7): μ* (A) 0.846 ± 0.013,
+/// the b/a onset at 48.4 m/s 0.492 ± 0.006, and no bilinear break on the pooled sequences.
+const DEFAULT_N12000_INTACT: (f64, f64) = (0.846, 0.013);
+const DEFAULT_N12000_ONSET_48: (f64, f64) = (0.492, 0.006);
+
+#[test]
+fn the_default_model_at_12000_particles_gives_its_committed_mu_star() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let sweep = root.join("validation/dem/sequences/n12000_offset_healed/run");
+    let flows = root.join("validation/compare/n2000");
+    let o = run_in(
+        dir.path(),
+        &[
+            "compare",
+            "--dem",
+            sweep.to_str().unwrap(),
+            "--csf",
+            flows.join("csf").to_str().unwrap(),
+            "--gcf",
+            flows.join("gcf").to_str().unwrap(),
+            "--out",
+            "c",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&dir.path().join("c"));
+    let dem = &s["mu_star"]["dem"];
+    assert!(dem["bilinear"].is_null(), "{dem}");
+    let (v, e) = value(&s, "dem", "intact");
+    assert!(
+        (v - DEFAULT_N12000_INTACT.0).abs() <= DEFAULT_N12000_INTACT.1
+            && e <= 2.0 * DEFAULT_N12000_INTACT.1,
+        "μ* (A) {v} ± {e}"
+    );
+    let speed = s["mu_star_dem_speeds"]
+        .as_object()
+        .unwrap()
+        .iter()
+        .find(|(k, _)| k.starts_with("v0=48.3"))
+        .map(|(_, m)| m["onset"].clone())
+        .unwrap_or_else(|| panic!("no 48.4 m/s speed: {}", s["mu_star_dem_speeds"]));
+    let (v, e) = (
+        speed["value"].as_f64().unwrap(),
+        speed["err"].as_f64().unwrap(),
+    );
+    assert!(
+        (v - DEFAULT_N12000_ONSET_48.0).abs() <= DEFAULT_N12000_ONSET_48.1
+            && e <= 2.0 * DEFAULT_N12000_ONSET_48.1,
+        "b/a onset at 48.4 m/s: {v} ± {e}"
+    );
+    // Later than the paper's 0.34 and the GCF's onset, by more than its error.
+    assert!(v - attrition::paper::MU_STAR > 10.0 * e, "{v} ± {e}");
 }

@@ -30,8 +30,18 @@ mod dem_common;
 use attrition::dem::params::DemParams;
 use attrition::dem::solid::sample::Sample;
 
+/// Today's model without any dissipation, at `dt_fraction` of the critical step.
 fn conservative(dt_fraction: f64) -> DemParams {
-    let mut p = dem_common::stock();
+    without_dissipation(DemParams::default(), dt_fraction)
+}
+
+/// The model before issue 22 (`stock.toml`) without any dissipation: the breaking scenes below
+/// (40 m/s on 300 spheres) were measured with it; today's `offset` rule breaks nothing there.
+fn conservative_old_model(dt_fraction: f64) -> DemParams {
+    without_dissipation(dem_common::stock(), dt_fraction)
+}
+
+fn without_dissipation(mut p: DemParams, dt_fraction: f64) -> DemParams {
     p.contact.damping_normal = 0.0;
     p.contact.damping_tangential = 0.0;
     p.contact.friction = 0.0;
@@ -84,19 +94,19 @@ fn energy_balance_closes_without_dissipation_or_breaking() {
 
 /// With breaking, the balance stays within the bound at every step (see the module docs).
 #[test]
-fn breaking_residual_is_small() {
+fn breaking_residual_is_small_old_model() {
     let s = sample();
     let r: Vec<f64> = [0.25, 0.125, 0.0625]
         .iter()
         .map(|&f| {
-            let r = run(&s, &conservative(f), 40.0, 3);
+            let r = run(&s, &conservative_old_model(f), 40.0, 3);
             assert!(r.broken_beams > 0);
             residual(&r)
         })
         .collect();
     assert!(r.iter().all(|x| x.abs() < 3e-3), "{r:?}");
     // The default step, twice the first: second order allows 4× the bound.
-    let d = run(&s, &conservative(0.5), 40.0, 3);
+    let d = run(&s, &conservative_old_model(0.5), 40.0, 3);
     assert!(d.broken_beams > 0);
     assert!(
         residual(&d).abs() < 4.0 * 3e-3,
@@ -106,12 +116,12 @@ fn breaking_residual_is_small() {
 }
 
 #[test]
-fn breaking_balance_closes_and_converges() {
+fn breaking_balance_closes_and_converges_old_model() {
     let s = sample();
     let r: Vec<f64> = [0.25, 0.125]
         .iter()
         .map(|&f| {
-            let r = run(&s, &conservative(f), 40.0, 3);
+            let r = run(&s, &conservative_old_model(f), 40.0, 3);
             assert!(r.broken_beams > 0);
             let e = &r.energies;
             assert_eq!(e.dissipated_damping + e.dissipated_friction, 0.0);

@@ -51,10 +51,21 @@ fn run(v0: f64, seed: u64, p: &DemParams) -> ImpactResult {
 /// 5 m/s, balance error −3.2e-7 (f64) and −7.7e-7 (mixed) of E_0, nothing broken; 40 m/s,
 /// 4.7738e-3 and 4.7737e-3, 22 beams broken in both, the same m_1st to the last digit.
 #[test]
+fn impact_energy_balance_as_in_f64_old_model() {
+    balance_as_in_f64(&dem_common::stock(), &[(5.0, 2e-6), (40.0, 1.6e-2)]);
+}
+
+/// The same on today's model (`offset` + `healed`), whose first crack on this body is near
+/// 70 m/s: the damaging impact runs at 150 m/s.
+#[test]
 fn impact_energy_balance_as_in_f64() {
-    for (v0, bound) in [(5.0, 2e-6), (40.0, 1.6e-2)] {
-        let a = run(v0, 3, &dem_common::stock());
-        let b = run(v0, 3, &mixed(dem_common::stock()));
+    balance_as_in_f64(&DemParams::default(), &[(5.0, 2e-6), (150.0, 1.6e-2)]);
+}
+
+fn balance_as_in_f64(p: &DemParams, cases: &[(f64, f64)]) {
+    for &(v0, bound) in cases {
+        let a = run(v0, 3, p);
+        let b = run(v0, 3, &mixed(p.clone()));
         let (ea, eb) = (&a.energies, &b.energies);
         assert!(
             eb.balance_error_relative.abs() < bound,

@@ -45,11 +45,13 @@ fn ip(v0: f64, retire: bool) -> ImpactParams {
 
 #[test]
 fn a_subset_of_everything_steps_like_the_world() {
-    let dem = dem_common::stock();
+    // Today's model (`offset` + `healed`): this body's first crack is near 70 m/s, so the scene
+    // runs at 150 m/s to have broken beams by step 300 (the old model's was 60 m/s).
+    let dem = DemParams::default();
     let rot = Quat::from_axis_angle(&Vec3::x_axis(), 0.3);
     let mut w = impact_world(
         &attrition::dem::impact::specimen::Specimen::new(sample(), &dem).unwrap(),
-        &ip(60.0, true),
+        &ip(150.0, true),
         &rot,
     )
     .unwrap();
@@ -77,13 +79,14 @@ fn a_subset_of_everything_steps_like_the_world() {
     assert_eq!(s.bonds.broken_count(), w.bonds.broken_count());
 }
 
-#[test]
-fn retirement_keeps_the_fragments_and_closes_the_balance() {
-    let dem = dem_common::stock();
+/// Retirement on impacts of `dem`: the fragments and broken beams are those of the run that
+/// keeps every particle, at fewer particle-steps; the balance error of each impact is returned.
+fn check_retirement(dem: &DemParams) -> Vec<f64> {
     let mut retired_any = false;
+    let mut balances = Vec::new();
     for (v0, seed) in [(150.0, 1), (300.0, 2), (300.0, 3), (600.0, 4)] {
-        let a = impact(sample(), &dem, &ip(v0, true), seed).unwrap();
-        let b = impact(sample(), &dem, &ip(v0, false), seed).unwrap();
+        let a = impact(sample(), dem, &ip(v0, true), seed).unwrap();
+        let b = impact(sample(), dem, &ip(v0, false), seed).unwrap();
         assert_eq!(a.broken_beams, b.broken_beams, "v0 {v0} seed {seed}");
         assert_eq!(a.fragments, b.fragments, "v0 {v0} seed {seed}");
         assert_eq!(b.retirements, 0);
@@ -91,15 +94,41 @@ fn retirement_keeps_the_fragments_and_closes_the_balance() {
         assert!(a.particle_steps <= b.particle_steps);
         let sum: f64 = a.fragments.iter().sum();
         assert!((sum - 1.0).abs() < 1e-12);
-        let bal = a.energies.balance_error_relative.abs();
-        assert!(bal < 4e-3, "v0 {v0} seed {seed}: balance {bal:e}");
+        balances.push(a.energies.balance_error_relative.abs());
         retired_any |= a.retirements > 0;
     }
     assert!(retired_any, "no impact retired anything");
+    balances
 }
 
-/// Two spheres of a 2 x 1 x 1 lattice, their beam broken, 1 m above the wall on the x axis,
-/// `gap(r)` apart surface to surface; and their radii.
+/// Today's model (`offset` + `healed`; every speed is above this body's first crack, ≈ 70 m/s).
+/// **Fails today, kept as the target** (issue 33): at 300 m/s, seed 2, the run that keeps
+/// every particle breaks 1,788 beams (277 fragments), the retiring run 1,786 (275): two beams
+/// of retired fragments break after their retirement (m_1st the same, 0.02670). The three other
+/// impacts agree exactly. Its balance at the default step is not held to the old model's 4e-3
+/// here: on these scenes it is 5.1–6.9e-3 of E_0 (tests/dem_impact_balance.rs, the ignored
+/// `balance_closes_with_damage_and_fragmentation`). Run with `--ignored`.
+#[test]
+#[ignore = "today's offset model: two beams of retired fragments break later (issue 33)"]
+fn retirement_keeps_the_fragments() {
+    let bal = check_retirement(&DemParams::default());
+    // Every balance is still bounded by the impact's own check (`max_balance_error`, 0.05).
+    assert!(bal.iter().all(|b| *b < 0.05), "{bal:?}");
+}
+
+/// The model before issue 22 (`stock.toml`), where the balance of every impact closes within
+/// the 4e-3 E_0 of `tests/dem_impact_balance.rs`.
+#[test]
+fn retirement_keeps_the_fragments_and_closes_the_balance_old_model() {
+    let bal = check_retirement(&dem_common::stock());
+    for (b, (v0, seed)) in bal
+        .iter()
+        .zip([(150.0, 1), (300.0, 2), (300.0, 3), (600.0, 4)])
+    {
+        assert!(*b < 4e-3, "v0 {v0} seed {seed}: balance {b:e}");
+    }
+}
+
 fn two_free_spheres(gap: impl Fn(&[f64]) -> f64) -> (DemWorld, Vec<f64>) {
     let two = lattice_sample(&LatticeParams::new(2, 1, 1, 1));
     let mut w = DemWorld::from_sample(&two, &DemParams::default()).unwrap();

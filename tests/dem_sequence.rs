@@ -123,7 +123,9 @@ fn the_residue_keeps_exactly_its_intact_beams_and_rests_without_energy() {
 }
 
 #[test]
-fn mass_and_intact_surface_never_increase_and_mu_is_one_minus_m_r() {
+fn mass_and_intact_surface_never_increase_and_mu_is_one_minus_m_r_old_model() {
+    // The model before issue 22 (`stock.toml`): its damaged residue abrades at 60 m/s, where
+    // today's healed `offset` body (first crack near 70 m/s) keeps its mass.
     let sample = dem_common::packed(300, 2);
     let dem = dem_common::stock();
     let spec = Specimen::new(&sample, &dem).unwrap();

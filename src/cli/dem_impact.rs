@@ -66,9 +66,10 @@ pub struct DemParamsSource {
     /// file. Earlier names: calibrated = paper, table1 = table1-beams.
     #[arg(long, value_name = "NAME")]
     pub preset: Option<String>,
-    /// DEM parameters (TOML with tables material, beam, contact, wall, time; SI units). The
-    /// file overrides exactly the fields it names on top of the preset (--preset, else its
-    /// own top-level preset = "…", else paper); naming two different presets is refused.
+    /// DEM parameters (TOML with tables material, beam, contact, wall, time, sequence; SI
+    /// units). The file overrides exactly the fields it names on top of the preset (--preset,
+    /// else its own top-level preset = "…", else paper); naming two different presets is
+    /// refused.
     /// DIR/params.toml records the resolved values and the preset name.
     #[arg(long)]
     pub params: Option<PathBuf>,

@@ -730,13 +730,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn defaults_are_the_paper_solid_stretching_rule_and_valid() {
+    fn defaults_are_the_paper_solid_offset_rule_healed_residue_and_valid() {
         let p = DemParams::default();
         p.validate().unwrap();
         assert_eq!(p.preset, Preset::Paper);
         assert_eq!(p.beam.modulus, 10.8e9);
         assert_eq!(p.beam.radius_factor, 0.62);
         assert!(!p.beam.compression_breaks);
+        assert_eq!(p.beam.compressed_bending, CompressedBending::Offset);
+        assert_eq!(p.sequence.residue, ResidueBeams::Healed);
         assert_eq!(p.beam.strain_threshold, 0.02);
         assert_eq!(p.beam.bending_threshold_deg, 3.0);
         assert_eq!(p.material.modulus, 3e9);
