@@ -104,8 +104,9 @@ fn body_mass(s: &Summary) -> f64 {
             return (0..sample.len()).map(|i| sample.mass(i)).sum();
         }
     }
-    // dem pack defaults: <d> = 0.5 mm, 3000 kg/m³.
-    s.particles as f64 * 3000.0 * 4.0 / 3.0 * std::f64::consts::PI * 2.5e-4f64.powi(3)
+    // dem pack defaults: Table 1's <d> = 0.5 mm, 3000 kg/m³.
+    use attrition::paper::table1::{DENSITY, MEAN_DIAMETER};
+    s.particles as f64 * DENSITY * 4.0 / 3.0 * std::f64::consts::PI * (MEAN_DIAMETER / 2.0).powi(3)
 }
 
 fn commit() -> String {

@@ -198,18 +198,26 @@ pub fn draw_stress_strain(dir: &Path, png: &Path) -> Drawn {
         }
     }
     let black = 20;
+    use crate::paper::table1::{POISSON_RATIO, STRENGTH, YOUNGS_MODULUS};
     stress.push(
         Series::line(
-            "Table 1: E = 7.4 GPa to 110 MPa (black dashed)",
-            vec![(0.0, 0.0), (100.0 * 110e6 / 7.4e9, 110.0)],
+            format!(
+                "Table 1: E = {} GPa to {} MPa (black dashed)",
+                YOUNGS_MODULUS / 1e9,
+                STRENGTH / 1e6
+            ),
+            vec![
+                (0.0, 0.0),
+                (100.0 * STRENGTH / YOUNGS_MODULUS, STRENGTH / 1e6),
+            ],
             black,
         )
         .with_mark(Mark::Dashed),
     );
     lateral.push(
         Series::line(
-            "Table 1: ν = 0.2 (black dashed)",
-            vec![(0.0, 0.0), (eps_max, 0.2 * eps_max)],
+            format!("Table 1: ν = {POISSON_RATIO} (black dashed)"),
+            vec![(0.0, 0.0), (eps_max, POISSON_RATIO * eps_max)],
             black,
         )
         .with_mark(Mark::Dashed),

@@ -117,7 +117,8 @@ pub fn summary_md(out: &Path, wall: f64, phases: &BodyPhases, chosen: bool) -> R
     if c["mu_star"]["dem"]["bilinear"].is_null() && c["mu_star"]["dem"]["intact"].is_null() {
         let _ = writeln!(
             m,
-            "\nThe DEM's μ* is not reached at these speeds: in the default model's abrasion phase the residue levels off after losing a few per cent of its mass (a finite residue, the paper's abrasion phase; validation/dem/variants/RESULTS.md), far from μ ≈ 0.34. Speeds near or above v_c (`--v0`, or `--full`) reach larger μ."
+            "\nThe DEM's μ* is not reached at these speeds: in the default model's abrasion phase the residue levels off after losing a few per cent of its mass (a finite residue, the paper's abrasion phase; validation/dem/variants/RESULTS.md), far from μ ≈ {}. Speeds near or above v_c (`--v0`, or `--full`) reach larger μ.",
+            PAPER_MU_STAR
         );
     }
     let _ = writeln!(

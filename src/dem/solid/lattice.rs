@@ -35,10 +35,10 @@ impl LatticeParams {
     pub fn new(nx: usize, ny: usize, nz: usize, seed: u64) -> Self {
         Self {
             counts: [nx, ny, nz],
-            radius: 2.5e-4,
-            spread: 0.05,
+            radius: crate::paper::table1::MEAN_DIAMETER / 2.0,
+            spread: crate::paper::table1::DIAMETER_SPREAD,
             jitter: 0.02,
-            density: 3000.0,
+            density: crate::paper::table1::DENSITY,
             seed,
         }
     }
