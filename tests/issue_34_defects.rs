@@ -427,7 +427,7 @@ fn defect_7_onset_refuses_runs_and_sequences_of_other_variants() {
             "--out",
             "o",
         ],
-        &["--sequences", "another model variant"],
+        &["--sweep", "another model variant"],
         None,
     );
     assert!(!d.join("o").exists());
@@ -664,7 +664,7 @@ fn weak_onset_names_its_flags_and_refuses_a_screen_it_cannot_read() {
                 "--out",
                 "o",
             ],
-            &["--sequences", needle],
+            &["--sweep", needle],
             None,
         );
     }

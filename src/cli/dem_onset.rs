@@ -5,7 +5,7 @@
 //! `va_over_vf` per size (`n300`, …; first broken beam), `va_readings` per size (every
 //! reading, `{v, over_vf}`), `va_paper_reading` (the reading argued to be the paper's, at the
 //! largest size), `v_f`, the first-crack energy `½ M v_a²` per size and reading, and, with
-//! `--sequences`, the mean residual mass of a sequence screen after 50, 100, 150, 200 impacts.
+//! `--sweep`, the mean residual mass of a sequence screen after 50, 100, 150, 200 impacts.
 
 use super::dem_phases::{read_summary, va_readings, Summary, VaReading};
 use anyhow::{bail, Context, Result};
@@ -38,9 +38,10 @@ pub struct OnsetArgs {
     #[arg(long, default_value = "loss_0.3pct")]
     pub paper_reading: String,
     /// A sequence sweep directory (`dem sweep`) of the same variant: its mean m_r after 50,
-    /// 100, 150, 200 impacts per speed is added to the summary.
-    #[arg(long)]
-    pub sequences: Option<PathBuf>,
+    /// 100, 150, 200 impacts per speed is added to the summary. (The old name --sequences
+    /// still works; `--sequences` is a count in every other command.)
+    #[arg(long, visible_alias = "sequences", value_name = "SWEEP_DIR")]
+    pub sweep: Option<PathBuf>,
     /// Output directory (created if missing): DIR/onset_summary.json.
     #[arg(long, default_value = "out/dem_onset")]
     pub out: PathBuf,
@@ -103,8 +104,11 @@ struct OnsetSummary {
 /// run's: where it was run from), else the `dem pack` defaults' for `particles`, said on
 /// standard error and in the record (a sample file that is gone was replaced without a word).
 fn body_mass(s: &Summary, dir: &Path) -> (f64, String) {
-    let defaults =
-        s.particles as f64 * 3000.0 * 4.0 / 3.0 * std::f64::consts::PI * 2.5e-4f64.powi(3);
+    // dem pack defaults: Table 1's <d> = 0.5 mm, 3000 kg/m³.
+    use attrition::paper::table1::{DENSITY, MEAN_DIAMETER};
+    let defaults = s.particles as f64 * DENSITY * 4.0 / 3.0
+        * std::f64::consts::PI
+        * (MEAN_DIAMETER / 2.0).powi(3);
     let Some(path) = s.sample.strip_prefix("file ") else {
         // dem pack defaults: <d> = 0.5 mm, 3000 kg/m³.
         return (defaults, "dem pack defaults (packed on the fly)".into());
@@ -189,8 +193,8 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
     for dir in &a.runs {
         same_variant("--runs", dir)?;
     }
-    if let Some(d) = &a.sequences {
-        same_variant("--sequences", d)?;
+    if let Some(d) = &a.sweep {
+        same_variant("--sweep", d)?;
     }
     for dir in &a.runs {
         let s = read_summary(dir)?;
@@ -250,10 +254,10 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
             particles: largest.particles,
             value: r.over_vf.value,
             err: r.over_vf.err,
-            paper: 0.124,
-            paper_err: 0.004,
+            paper: attrition::paper::VA_OVER_VF,
+            paper_err: attrition::paper::VA_OVER_VF_ERR,
         });
-    let sequence_screen = match &a.sequences {
+    let sequence_screen = match &a.sweep {
         None => Vec::new(),
         Some(d) => screen(d)?,
     };
@@ -324,14 +328,14 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
 /// The sequence screen of a sweep directory: mean `m_r` after 50, 100, 150, 200 impacts.
 fn screen(dir: &Path) -> Result<Vec<ScreenRow>> {
     let rows: Vec<SequenceRow> = read_csv(&dir.join("sequences.csv"))
-        .with_context(|| format!("invalid --sequences {}", dir.display()))?;
+        .with_context(|| format!("invalid --sweep {}", dir.display()))?;
     attrition::dem::sequence::check_rows(&rows, None).map_err(|why| {
-        anyhow::anyhow!("invalid --sequences {}: sequences.csv {why}", dir.display())
+        anyhow::anyhow!("invalid --sweep {}: sequences.csv {why}", dir.display())
     })?;
     let longest = rows.iter().map(|r| r.impact).max().unwrap_or(0);
     if longest < 50 {
         bail!(InputError::new(
-            "--sequences",
+            "--sweep",
             dir.display(),
             format!(
                 "holds {} rows, the longest sequence {longest} impacts: the screen reads the mean \
