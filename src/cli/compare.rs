@@ -1,6 +1,6 @@
 //! `attrition compare`: the curvature flows and the DEM sequences side by side on the relative
-//! abraded mass `μ`. The comparison is the library's ([`attrition::compare::study`], DESIGN.md
-//! §1, §5, §6); this file maps the flags to a [`CompareParams`], runs a flow that is not given
+//! abraded mass `μ`. The comparison is the library's ([`attrition::compare::study`], docs/shape.md,
+//! docs/analysis.md §4, docs/contracts.md); this file maps the flags to a [`CompareParams`], runs a flow that is not given
 //! on its default scene into `OUT/csf` or `OUT/gcf` (seconds), and prints the summary.
 //!
 //! Writes into `--out`: `compare.csv`, `compare_summary.json`, `compare.png`, `params.toml`;
@@ -53,16 +53,16 @@ pub struct CompareArgs {
     pub fit: bool,
     /// The powers P at which the flow runs for --fit (comma-separated, increasing, each in
     /// [0.1, 5], at least two); between them the descriptors are interpolated linearly in P.
-    #[arg(long, default_value_t = list_text(&CompareParams::default().fit_powers), allow_hyphen_values = true)]
+    #[arg(long, requires = "fit", default_value_t = list_text(&CompareParams::default().fit_powers), allow_hyphen_values = true)]
     pub fit_powers: String,
     /// The error floor of --fit, added in quadrature to every DEM standard error (absolute, in
     /// [0, 0.1]): the flows' resolution and the DEM's particle granularity, which the
     /// standard errors do not hold.
-    #[arg(long, default_value_t = CompareParams::default().fit_floor, allow_hyphen_values = true)]
+    #[arg(long, requires = "fit", default_value_t = CompareParams::default().fit_floor, allow_hyphen_values = true)]
     pub fit_floor: f64,
     /// Base normals of the --fit flow runs (the polytope's --normals; with the default caps
     /// 250 gives about 1,900 normals), in [26, 1000000].
-    #[arg(long, allow_hyphen_values = true, default_value_t = CompareParams::default().fit_normals)]
+    #[arg(long, requires = "fit", allow_hyphen_values = true, default_value_t = CompareParams::default().fit_normals)]
     pub fit_normals: usize,
     /// Bootstrap resamplings of the DEM sequences, >= 2.
     #[arg(long, allow_hyphen_values = true, default_value_t = CompareParams::default().bootstrap)]

@@ -5,7 +5,7 @@
 //! `va_over_vf` per size (`n300`, …; first broken beam), `va_readings` per size (every
 //! reading, `{v, over_vf}`), `va_paper_reading` (the reading argued to be the paper's, at the
 //! largest size), `v_f`, the first-crack energy `½ M v_a²` per size and reading, and, with
-//! `--sequences`, the mean residual mass of a sequence screen after 50, 100, 150, 200 impacts.
+//! `--sweep`, the mean residual mass of a sequence screen after 50, 100, 150, 200 impacts.
 
 use super::dem_phases::{read_summary, va_readings, Summary, VaReading};
 use anyhow::{bail, Context, Result};
@@ -38,9 +38,10 @@ pub struct OnsetArgs {
     #[arg(long, default_value = "loss_0.3pct")]
     pub paper_reading: String,
     /// A sequence sweep directory (`dem sweep`) of the same variant: its mean m_r after 50,
-    /// 100, 150, 200 impacts per speed is added to the summary.
-    #[arg(long)]
-    pub sequences: Option<PathBuf>,
+    /// 100, 150, 200 impacts per speed is added to the summary. (The old name --sequences
+    /// still works; `--sequences` is a count in every other command.)
+    #[arg(long, visible_alias = "sequences", value_name = "SWEEP_DIR")]
+    pub sweep: Option<PathBuf>,
     /// Output directory (created if missing): DIR/onset_summary.json.
     #[arg(long, default_value = "out/dem_onset")]
     pub out: PathBuf,
@@ -53,6 +54,8 @@ struct SizeRow {
     particles: usize,
     /// Total mass of the body \[kg\] (from its sample file, else N × the nominal sphere).
     mass: f64,
+    /// Where `mass` came from: the sample file, or the `dem pack` defaults (and why).
+    mass_from: String,
     v_f: Estimate,
     readings: BTreeMap<String, VaReading>,
     /// `½ M v²` of every reading \[J\].
@@ -96,25 +99,56 @@ struct OnsetSummary {
     sequence_screen: Vec<ScreenRow>,
 }
 
-/// The mass of the body a phase diagram ran on.
-fn body_mass(s: &Summary) -> f64 {
-    if let Some(path) = s.sample.strip_prefix("file ") {
-        if let Ok(sample) = Sample::read(Path::new(path)) {
-            return (0..sample.len()).map(|i| sample.mass(i)).sum();
+/// The mass of the body a phase diagram ran on (the run `dir`) and where it came from: its
+/// sample file's (a relative path is looked up from here, then from every directory above the
+/// run's: where it was run from), else the `dem pack` defaults' for `particles`, said on
+/// standard error and in the record (a sample file that is gone was replaced without a word).
+fn body_mass(s: &Summary, dir: &Path) -> (f64, String) {
+    // dem pack defaults: Table 1's <d> = 0.5 mm, 3000 kg/m³.
+    use attrition::paper::table1::{DENSITY, MEAN_DIAMETER};
+    let defaults = s.particles as f64 * DENSITY * 4.0 / 3.0
+        * std::f64::consts::PI
+        * (MEAN_DIAMETER / 2.0).powi(3);
+    let Some(path) = s.sample.strip_prefix("file ") else {
+        // dem pack defaults: <d> = 0.5 mm, 3000 kg/m³.
+        return (defaults, "dem pack defaults (packed on the fly)".into());
+    };
+    let given = Path::new(path);
+    let found = if given.is_absolute() || given.exists() {
+        Some(given.to_path_buf())
+    } else {
+        std::fs::canonicalize(dir)
+            .ok()
+            .and_then(|d| d.ancestors().map(|a| a.join(given)).find(|p| p.exists()))
+    };
+    match found.as_deref().map(Sample::read) {
+        Some(Ok(sample)) => (
+            (0..sample.len()).map(|i| sample.mass(i)).sum(),
+            format!("sample file {}", found.unwrap_or_default().display()),
+        ),
+        other => {
+            let why = match other {
+                Some(Err(e)) => e.to_string(),
+                _ => "no such file".into(),
+            };
+            eprintln!(
+                "warning: --runs {}: cannot read its sample file {path} ({why}); the first-crack \
+                 energy uses the dem pack defaults' mass for {} particles",
+                dir.display(),
+                s.particles
+            );
+            (
+                defaults,
+                format!("dem pack defaults (the sample file {path} cannot be read: {why})"),
+            )
         }
     }
-    // dem pack defaults: <d> = 0.5 mm, 3000 kg/m³.
-    s.particles as f64 * 3000.0 * 4.0 / 3.0 * std::f64::consts::PI * 2.5e-4f64.powi(3)
 }
 
+/// The commit the binary was built from (`build.rs`), not the current directory's (issue 34
+/// defect 9: another repository's HEAD when run inside one, `unknown` from `/`).
 fn commit() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "--short=12", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".into())
+    attrition::BUILD_COMMIT.to_string()
 }
 
 /// Runs `attrition dem onset`.
@@ -127,11 +161,46 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
         ));
     }
     let mut sizes = Vec::new();
+    // One model variant: every run's resolved DEM parameters (`[dem]` of its params.toml,
+    // the residue rule included) are the first run's, and the --sequences sweep's too
+    // (issue 34 defect 7: a `compressed_bending = "never"` body was fitted with default
+    // ones, and a sweep of another residue rule accepted).
+    let mut first_dem: Option<(PathBuf, toml::Value)> = None;
+    let mut same_variant = |flag: &str, dir: &Path| -> Result<()> {
+        let Some(dem) = super::study_record(dir).and_then(|r| r.get("dem").cloned()) else {
+            return Ok(());
+        };
+        match &first_dem {
+            None => first_dem = Some((dir.to_path_buf(), dem)),
+            Some((d0, dem0)) => {
+                let diff = super::record_diff(dem0, &dem);
+                if !diff.is_empty() {
+                    bail!(InputError::new(
+                        flag,
+                        dir.display(),
+                        format!(
+                            "is another model variant than {} (dem.{}): `dem onset` reads one \
+                             variant; run it once per variant",
+                            d0.display(),
+                            diff.join("; dem.")
+                        )
+                    ));
+                }
+            }
+        }
+        Ok(())
+    };
+    for dir in &a.runs {
+        same_variant("--runs", dir)?;
+    }
+    if let Some(d) = &a.sweep {
+        same_variant("--sweep", d)?;
+    }
     for dir in &a.runs {
         let s = read_summary(dir)?;
         let rows: Vec<ImpactRow> = read_csv(&dir.join("phases.csv"))?;
         let readings = va_readings(&rows, &s.onset, s.v_a, s.v_f);
-        let mass = body_mass(&s);
+        let (mass, mass_from) = body_mass(&s, dir);
         let energy = readings
             .iter()
             .map(|(k, r)| {
@@ -148,6 +217,7 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
             run: dir.display().to_string(),
             particles: s.particles,
             mass,
+            mass_from,
             v_f: s.v_f,
             readings,
             energy,
@@ -184,10 +254,10 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
             particles: largest.particles,
             value: r.over_vf.value,
             err: r.over_vf.err,
-            paper: 0.124,
-            paper_err: 0.004,
+            paper: attrition::paper::VA_OVER_VF,
+            paper_err: attrition::paper::VA_OVER_VF_ERR,
         });
-    let sequence_screen = match &a.sequences {
+    let sequence_screen = match &a.sweep {
         None => Vec::new(),
         Some(d) => screen(d)?,
     };
@@ -217,7 +287,12 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
         sizes,
         sequence_screen,
     };
-    std::fs::create_dir_all(&a.out)?;
+    std::fs::create_dir_all(&a.out).with_context(|| {
+        format!(
+            "invalid --out = {}: cannot create the directory",
+            a.out.display()
+        )
+    })?;
     write_json(&a.out.join("onset_summary.json"), &summary)?;
     println!(
         "{}: kappa (first beam) = {}",
@@ -253,7 +328,23 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
 /// The sequence screen of a sweep directory: mean `m_r` after 50, 100, 150, 200 impacts.
 fn screen(dir: &Path) -> Result<Vec<ScreenRow>> {
     let rows: Vec<SequenceRow> = read_csv(&dir.join("sequences.csv"))
-        .with_context(|| format!("invalid --sequences {}", dir.display()))?;
+        .with_context(|| format!("invalid --sweep {}", dir.display()))?;
+    attrition::dem::sequence::check_rows(&rows, None).map_err(|why| {
+        anyhow::anyhow!("invalid --sweep {}: sequences.csv {why}", dir.display())
+    })?;
+    let longest = rows.iter().map(|r| r.impact).max().unwrap_or(0);
+    if longest < 50 {
+        bail!(InputError::new(
+            "--sweep",
+            dir.display(),
+            format!(
+                "holds {} rows, the longest sequence {longest} impacts: the screen reads the mean \
+                 m_r after 50, 100, 150 and 200 impacts, so it needs sequences of 50 impacts or \
+                 more",
+                rows.len()
+            )
+        ));
+    }
     let mut speeds: Vec<f64> = rows.iter().map(|r| r.v0).collect();
     speeds.sort_by(f64::total_cmp);
     speeds.dedup();

@@ -1,5 +1,5 @@
 //! `attrition dem phases`: single impacts over a log-spaced `v0` grid × `K` orientations and
-//! the energy phase diagram (DESIGN.md §4.8, §5).
+//! the energy phase diagram (docs/dem.md §8, docs/analysis.md §1).
 //!
 //! A resumable, shardable sweep ([`attrition::sweep`]): every impact writes
 //! `DIR/tasks/<key>.json` atomically; a rerun with the same flags skips finished impacts. Once
@@ -41,6 +41,7 @@ use attrition::dem::impact::specimen::Specimen;
 use attrition::dem::impact::ImpactParams;
 use attrition::dem::params::DemParams;
 use attrition::io::{write_csv, write_json, write_toml};
+use attrition::paper::{VA_OVER_VF, VA_OVER_VF_ERR};
 use attrition::sweep::{self, task_path, Shard, ShardArg, Task};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -324,6 +325,9 @@ pub fn run_study(
 ) -> Result<()> {
     study.grid.validate()?;
     let pp = study.grid.clone();
+    // Every refusal before anything is written (issue 34 defect 8: a refused grid left a
+    // params.toml that then blocked every later phase diagram in that directory).
+    attrition::sweep::check_distinct_speeds("--v0-min/--v0-max/--velocities", &pp.grid())?;
     let shard_arg: ShardArg = shard.parse()?;
     let (shard, merge) = match shard_arg {
         ShardArg::Run(s) => (s, false),
@@ -381,7 +385,6 @@ pub fn run_study(
     }
 
     let grid = pp.grid();
-    attrition::sweep::check_distinct_speeds("--v0-min/--v0-max/--velocities", &grid)?;
     let t0 = std::time::Instant::now();
     let c0 = cpu_seconds();
     let Some((grid_impacts, ran)) = run_grid(a, &spec, &ip, &pp, shard, &resolved)? else {
@@ -432,8 +435,8 @@ pub fn run_study(
         v1pct_over_vf: v_1pct.map(|v| ratio_with_error(v, v_f)),
         v_1pct_unbracketed,
         va_readings: va_readings(&rows, &onset, v_a, v_f),
-        paper_va_over_vf: 0.124,
-        paper_va_over_vf_err: 0.004,
+        paper_va_over_vf: attrition::paper::VA_OVER_VF,
+        paper_va_over_vf_err: attrition::paper::VA_OVER_VF_ERR,
         onset,
         onset_unbracketed: unbracketed,
         impacts: rows.len(),
@@ -657,7 +660,7 @@ fn print_summary(summary: &Summary, step: &TimeStep, out: &Path) {
             .unwrap_or_else(|| "n/a (no bracket)".into())
     };
     println!(
-        "v_f = {:.3} ± {:.3} m/s, v_a = {} m/s, v_a/v_f = {} (paper 0.124 ± 0.004), v(1 %) = {} \
+        "v_f = {:.3} ± {:.3} m/s, v_a = {} m/s, v_a/v_f = {} (paper {VA_OVER_VF} ± {VA_OVER_VF_ERR}), v(1 %) = {} \
          m/s, v(1 %)/v_f = {}; {} orientations; dt = {:.3e} s ({:.2} of the critical {:.3e} s{}); \
          {} impacts + {} in bisections; {:.1} s wall now, {:.1} s of impacts in all{} -> {}",
         v_f.value,
@@ -812,16 +815,24 @@ pub(super) fn read_summary(dir: &Path) -> Result<Summary> {
 /// Runs `attrition dem pool`.
 pub fn run_pool(a: &PoolArgs) -> Result<()> {
     let mut rows = Vec::new();
-    let mut seen: Vec<(PathBuf, String, String)> = Vec::new();
+    let mut seen: Vec<(PathBuf, String, String, Option<String>)> = Vec::new();
+    let mut first_dem: Option<(PathBuf, toml::Value)> = None;
     for dir in &a.runs {
         let s = read_summary(dir)?;
+        let record = super::study_record(dir);
         // One packing counted twice would shrink the error by √2 (issue 24): the same
-        // directory, or two directories of the same sample, are refused.
+        // directory, or two directories of the same sample, are refused; the same sample is
+        // its fingerprint, not its path (a copy of the sample file elsewhere is the same
+        // packing: issue 34 defect 6).
+        let fingerprint = record
+            .as_ref()
+            .and_then(|r| r.get("sample_fingerprint"))
+            .and_then(toml::Value::as_str)
+            .map(str::to_string);
         let canon = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.clone());
-        if let Some((_, first, _)) = seen
-            .iter()
-            .find(|(c, _, smp)| *c == canon || *smp == s.sample)
-        {
+        if let Some((_, first, _, _)) = seen.iter().find(|(c, _, smp, fp)| {
+            *c == canon || *smp == s.sample || (fp.is_some() && *fp == fingerprint)
+        }) {
             bail!(attrition::error::InputError::new(
                 "--runs",
                 dir.display(),
@@ -834,7 +845,38 @@ pub fn run_pool(a: &PoolArgs) -> Result<()> {
                 )
             ));
         }
-        seen.push((canon, dir.display().to_string(), s.sample.clone()));
+        seen.push((
+            canon,
+            dir.display().to_string(),
+            s.sample.clone(),
+            fingerprint,
+        ));
+        // Packings of one material and model only: the resolved DEM parameters of every
+        // run's params.toml are the first run's (issue 34 defect 6: `paper` and
+        // `table1-beams` solids were pooled together).
+        if let Some(dem) = record.as_ref().and_then(|r| r.get("dem")) {
+            match &first_dem {
+                None => first_dem = Some((dir.clone(), dem.clone())),
+                Some((d0, dem0)) => {
+                    let diff = super::record_diff(dem0, dem);
+                    if !diff.is_empty() {
+                        bail!(attrition::error::InputError::new(
+                            "--runs",
+                            dir.display(),
+                            format!(
+                                "pools packings of one material and model: its DEM parameters \
+                                 differ from {}'s ({}); pool each parameter set on its own",
+                                d0.display(),
+                                diff.iter()
+                                    .map(|d| format!("dem.{d}"))
+                                    .collect::<Vec<_>>()
+                                    .join("; ")
+                            )
+                        ));
+                    }
+                }
+            }
+        }
         rows.push(PackingRow {
             run: dir.display().to_string(),
             particles: s.particles,
@@ -869,8 +911,8 @@ pub fn run_pool(a: &PoolArgs) -> Result<()> {
         va_over_vf: all(|r| r.va_over_vf),
         v_1pct: all(|r| r.v_1pct),
         v1pct_over_vf: all(|r| r.v1pct_over_vf),
-        paper_va_over_vf: 0.124,
-        paper_va_over_vf_err: 0.004,
+        paper_va_over_vf: attrition::paper::VA_OVER_VF,
+        paper_va_over_vf_err: attrition::paper::VA_OVER_VF_ERR,
         method: "mean over packings; err = sqrt(max(s^2, <err_i^2>)/P), s the standard deviation between packings",
         packings: rows,
     };
@@ -886,7 +928,7 @@ pub fn run_pool(a: &PoolArgs) -> Result<()> {
         .unwrap_or_else(|| "n/a (missing in some packing)".into())
     };
     println!(
-        "{} packings: v_f = {} m/s; v_a = {} m/s; v_a/v_f = {} (paper 0.124 ± 0.004); v(1 %) = {} \
+        "{} packings: v_f = {} m/s; v_a = {} m/s; v_a/v_f = {} (paper {VA_OVER_VF} ± {VA_OVER_VF_ERR}); v(1 %) = {} \
          m/s; v(1 %)/v_f = {} -> {}",
         summary.n_packings,
         f(summary.v_f),

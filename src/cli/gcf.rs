@@ -1,4 +1,4 @@
-//! `attrition gcf`: the Gauss curvature flow `V = K` of a cuboid (DESIGN.md §3, §6).
+//! `attrition gcf`: the Gauss curvature flow `V = K` of a cuboid (docs/gcf.md, docs/contracts.md).
 //!
 //! Writes `gcf.csv` (columns `t,mu,volume,area,a,b,c,c_over_a,b_over_a,R,S_over_S0,S_a,S_b,S_c`),
 //! `gcf_summary.json`, `params.toml` (the resolved parameters) and `gcf.png` into `--out`.
@@ -407,6 +407,7 @@ pub fn run_default(out: &Path) -> Result<()> {
 pub fn run(args: &GcfArgs) -> Result<()> {
     let p = params(args)?;
     let out = &args.out;
+    super::refuse_other_study(out, "gcf")?;
     // Refuse an unusable --out before a run of many seconds, not after it.
     std::fs::create_dir_all(out).with_context(|| {
         format!(

@@ -180,7 +180,7 @@ pub fn refuse_other_study(out: &std::path::Path, command: &str) -> Result<()> {
 /// Value parser of every `--seed` (and `--pack-seed`): an integer from 0 to 2^64 − 1. Use it
 /// with `allow_hyphen_values = true`, so that `--seed -1` reaches it and is refused by name
 /// instead of clap's "unexpected argument '-1'":
-/// `#[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = parse_seed)]`.
+/// `#[arg(long, default_value_t = attrition::DEFAULT_SEED, allow_hyphen_values = true, value_parser = parse_seed)]`.
 pub fn parse_seed(text: &str) -> Result<u64, String> {
     text.trim().parse::<u64>().map_err(|_| {
         let negative = text.trim().parse::<i128>().is_ok_and(|v| v < 0);
@@ -249,6 +249,24 @@ fn flag_name<A: Args>(field: &str) -> String {
     } else {
         field.to_string()
     }
+}
+
+/// The parameter record (`params.toml`) of the study in `dir`, if there and readable.
+pub fn study_record(dir: &std::path::Path) -> Option<toml::Value> {
+    toml::from_str(&std::fs::read_to_string(dir.join("params.toml")).ok()?).ok()
+}
+
+/// Where two recorded tables (e.g. two studies' `[dem]`) differ, as
+/// [`attrition::sweep::param_diff`] says from `a` to `b`: the keys it finds both ways (a key
+/// one record lacks because it is older, with the value older records imply, is found one
+/// way only and is no difference).
+pub fn record_diff(a: &toml::Value, b: &toml::Value) -> Vec<String> {
+    let key = |d: &String| d.split(':').next().unwrap_or("").to_string();
+    let back: Vec<String> = attrition::sweep::param_diff(b, a).iter().map(key).collect();
+    attrition::sweep::param_diff(a, b)
+        .into_iter()
+        .filter(|d| back.contains(&key(d)))
+        .collect()
 }
 
 /// Refuses to resume into `out` when its `params.toml` was written with other resolved

@@ -36,11 +36,14 @@ pub fn plot_fit(
             let best: Vec<(f64, f64)> = g
                 .iter()
                 .filter_map(|&mu| {
-                    crate::fit::family_value(members, q, mu, r.p.value).map(|y| (mu, y))
+                    crate::fit::family_value(members, q, mu, r.best_on_range).map(|y| (mu, y))
                 })
                 .collect();
             series.push(Series::line(
-                format!("V = K^P, best P = {:.2} ± {:.2}", r.p.value, r.p.err),
+                match r.p.estimate() {
+                    Some(e) => format!("V = K^P, best P = {:.2} ± {:.2}", e.value, e.err),
+                    None => format!("V = K^P, P not determined ({:.2} drawn)", r.best_on_range),
+                },
                 best,
                 3,
             ));
@@ -151,7 +154,7 @@ pub fn plot(
                 vlines.push((f[1], format!("gcf b faces {:.2}", f[1])));
             }
         }
-        // The four descriptors of DESIGN.md §1 have their own titles and ranges; any other
+        // The four descriptors of docs/shape.md have their own titles and ranges; any other
         // gets a plain panel.
         let (title, y_range, legend) = if q == Quantity::SOverS0 {
             (

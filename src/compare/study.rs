@@ -99,7 +99,7 @@ impl Default for CompareParams {
             fit_floor: 0.005,
             fit_normals: 250,
             bootstrap: 200,
-            seed: 1,
+            seed: crate::DEFAULT_SEED,
         }
     }
 }
@@ -401,9 +401,14 @@ const READINGS: [Reading; 3] = [
     ("first_layer", |r| r.s_over_s0_first_layer),
 ];
 
-/// The key of a level in `intact_levels`: its shortest decimal form (`0`, `0.01`).
-fn level_key(level: f64) -> String {
-    format!("{level}")
+/// The key of a level in `intact_levels`: its shortest decimal form (`0`, `0.01`), in
+/// exponent form below 1e-4 (`1e-300`, not a key of 300 digits: issue 34).
+pub fn level_key(level: f64) -> String {
+    if level != 0.0 && level.abs() < 1e-4 {
+        format!("{level:e}")
+    } else {
+        format!("{level}")
+    }
 }
 
 /// μ* (A) of the pooled sequences by every reading of `S/S0` ([`READINGS`]), at level 0 and
@@ -940,7 +945,11 @@ impl FitOutcome {
             ),
             FitOutcome::None(why) => write_json(
                 &out.join("fit.json"),
-                &serde_json::json!({"family": "gcf_power", "p": null, "none": why}),
+                &serde_json::json!({
+                    "family": "gcf_power",
+                    "p": crate::analysis::determined::Determined::undetermined(why.clone()),
+                    "none": why
+                }),
             ),
         }
     }
@@ -968,11 +977,10 @@ impl FitOutcome {
             return String::new();
         };
         let mut text = format!(
-            "fit of V = K^P to the DEM (c/a, b/a, R, S/S0; floor {}): P = {:.3} ± {:.3}{}, chi2/dof = {:.1} over {} points; rms residuals: {}",
+            "fit of V = K^P to the DEM (c/a, b/a, R, S/S0; floor {}): P = {} (χ² least at {:.3} on the range), chi2/dof = {:.1} over {} points; rms residuals: {}",
             r.floor,
-            r.p.value,
-            r.p.err,
-            if r.at_bound { " (at the end of the family's range: a bound)" } else { "" },
+            r.p.display(3),
+            r.best_on_range,
             r.chi2_per_dof,
             r.points,
             r.residual
@@ -983,10 +991,9 @@ impl FitOutcome {
         );
         if let Some(s) = shape_only {
             text.push_str(&format!(
-                "\nthe same on c/a, b/a, R alone: P = {:.3} ± {:.3}{}, chi2/dof = {:.1}",
-                s.p.value,
-                s.p.err,
-                if s.at_bound { " (a bound)" } else { "" },
+                "\nthe same on c/a, b/a, R alone: P = {} (χ² least at {:.3}), chi2/dof = {:.1}",
+                s.p.display(3),
+                s.best_on_range,
                 s.chi2_per_dof
             ));
         }

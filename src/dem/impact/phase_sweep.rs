@@ -1,4 +1,4 @@
-//! The single-impact sweep behind the energy phase diagram (DESIGN.md §4.8, §5): impacts over
+//! The single-impact sweep behind the energy phase diagram (docs/dem.md §8, docs/analysis.md §1): impacts over
 //! a log-spaced grid of `K_v` velocities × `K` orientations, and a bisection in `v0` per
 //! orientation for the onset of damage `v_a` (the smallest `v0` that breaks a beam).
 //!
@@ -75,6 +75,13 @@ impl PhasesParams {
                 "must be >= 1 orientation per velocity",
             ));
         }
+        // The grid impacts and one bisection per orientation.
+        crate::sweep::check_task_count(
+            "--velocities/--orientations (the grid and one onset bisection per orientation: (velocities + 1) x orientations)",
+            self.velocities.saturating_add(1),
+            self.samples,
+            "impacts",
+        )?;
         if !(self.va_tolerance > 0.0 && self.va_tolerance < 1.0) {
             return Err(InputError::new(
                 "--va-tolerance",
@@ -111,7 +118,7 @@ impl Default for PhasesStudy {
     fn default() -> Self {
         Self {
             grid: PhasesParams::default(),
-            seed: 1,
+            seed: crate::DEFAULT_SEED,
             max_steps: ImpactParams::default().max_steps,
             end: crate::dem::impact::ImpactEnd::Rebound,
         }

@@ -92,7 +92,7 @@ impl Default for SweepParams {
             },
             sequences: 4,
             impacts: SequenceParams::default().impacts,
-            seed: 1,
+            seed: crate::DEFAULT_SEED,
             max_steps: ImpactParams::default().max_steps,
             end: ImpactEnd::Rebound,
         }
@@ -185,6 +185,7 @@ impl SweepParams {
                 SEQUENCES_ALLOWED,
             ));
         }
+        crate::sweep::check_task_count("--sequences", speeds.len(), self.sequences, "sequences")?;
         self.sequence()?;
         let ip = self.impact();
         for &v0 in &speeds {
