@@ -490,15 +490,18 @@ fn a_closed_pipe_ends_the_output_quietly() {
     // `attrition figures --list | head -0`: the reader is gone before the first line. The
     // program must end as a Unix tool does (SIGPIPE), not panic in `println!` with a
     // backtrace on stderr.
+    // The reader is closed before the program starts, so the first write always meets a
+    // closed pipe (closing it after the spawn raced the program: under load it could write
+    // its whole list into the pipe's buffer first and exit 0, about one run in four).
     use std::process::{Command, Stdio};
-    let mut child = Command::new(util::bin())
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let o = Command::new(util::bin())
         .args(["figures", "--list"])
-        .stdout(Stdio::piped())
+        .stdout(writer)
         .stderr(Stdio::piped())
-        .spawn()
+        .output()
         .unwrap();
-    drop(child.stdout.take());
-    let o = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!err.contains("panicked"), "{err}");
     #[cfg(unix)]
