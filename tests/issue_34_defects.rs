@@ -725,3 +725,47 @@ fn weak_summary_md_says_when_the_body_has_no_abrasion_phase_and_states_no_vanish
         check_determined(&json(&d.join("out").join(f)), f, &mut reasons);
     }
 }
+
+#[test]
+fn defect_4_compare_fit_on_a_body_that_did_not_abrade_reports_no_power() {
+    // DEM data at μ = 0 only (speeds that break nothing): before, `P = 0.752 ± 0.000 (… a
+    // bound)` and fit.json's err 2.3e-16.
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    sweep(d, "flat", "150", "1,1.5", "3", "4", "1");
+    ok(run_in(d, &["analyze", "flat", "--bootstrap", "20"]));
+    let cmp = repo("validation/compare/n2000");
+    let o = ok(run_in(
+        d,
+        &[
+            "compare",
+            "--dem",
+            "flat",
+            "--gcf",
+            cmp.join("gcf").to_str().unwrap(),
+            "--csf",
+            cmp.join("csf").to_str().unwrap(),
+            "--bootstrap",
+            "20",
+            "--fit",
+            "--fit-powers",
+            "0.75,1.5",
+            "--fit-normals",
+            "100",
+            "--out",
+            "c",
+        ],
+    ));
+    assert!(stdout(&o).contains("P = not determined"), "{}", stdout(&o));
+    let f = json(&d.join("c/fit.json"));
+    assert!(f["p"]["value"].is_null(), "{f}");
+    assert!(
+        f["p"]["reason"]
+            .as_str()
+            .unwrap()
+            .contains("not distinguished on the μ the data cover"),
+        "{f}"
+    );
+    let mut reasons = Vec::new();
+    check_determined(&f, "fit.json", &mut reasons);
+}

@@ -6,10 +6,14 @@
 //! `--out` (default `SWEEP_DIR`):
 //!
 //! * `scaling.json` — `v_c`, `vc_over_vf`, `alpha`, `beta`, `gamma`, `saturated_c_over_a`,
-//!   `saturated_b_over_a` (each `{value, err}`, `null` when the data do not determine it),
+//!   `saturated_b_over_a` (each `{value, err}`, or `{value: null, err: null, reason}` where
+//!   the data do not determine it: `attrition::analysis::determined`, the rules `compare
+//!   --fit` and `run`'s summary.md use too; older records' `null` still reads),
 //!   `v_c_plateau`, `vc_plateau_over_vf` and `plateau` (`v_c` where the residue stops
 //!   levelling off: `late_loss` per speed, the bracket, the threshold),
-//!   `m_r_asymptotic` per speed (`v0`, `value`, `err`, `n_c`, `reached`), `alpha_lifetime`
+//!   `m_r_asymptotic` per speed (`v0`, `value` (the fit's, drawn), `err` (`null` with a
+//!   `reason` where `m_r^a` is not determined), `n_c`, `reached`), `speeds_left_out` (of a
+//!   `--partial` analysis: fewer than two finished sequences), `alpha_lifetime`
 //!   (`N_c ∝ v0^−α`), `gamma_pca`, the collapse dispersions, the abrasion-phase speeds, the
 //!   paper's values beside them; `v_c_amplitude`, the `A` of the power law, so that
 //!   `--replot` redraws the figures from this record alone;

@@ -14,14 +14,15 @@ use std::path::Path;
 fn est(v: &serde_json::Value) -> String {
     match (v["value"].as_f64(), v["err"].as_f64()) {
         (Some(x), Some(e)) => {
-            // The rules of `analyze` and `compare --fit`: an error that vanishes (data that
-            // do not vary) is no measurement.
+            // The rules of `analyze` and `compare --fit`: an error of a few ulps (a bootstrap
+            // on data that do not vary) is no measurement. (An error of exactly 0 is a flow's:
+            // a deterministic model, its μ read on its own samples.)
             let d = Determined::of(x, e);
             match d.estimate() {
+                None if e != 0.0 => d.display(3),
                 // An error below the third decimal (a flow's recorded μ step) keeps one digit.
-                Some(_) if e < 5e-4 => format!("{x:.4} ± {e:.0e}"),
-                Some(_) => format!("{x:.3} ± {e:.3}"),
-                None => d.display(3),
+                _ if e < 5e-4 => format!("{x:.4} ± {e:.0e}"),
+                _ => format!("{x:.3} ± {e:.3}"),
             }
         }
         _ => match v["reason"].as_str() {
