@@ -769,3 +769,28 @@ fn defect_4_compare_fit_on_a_body_that_did_not_abrade_reports_no_power() {
     let mut reasons = Vec::new();
     check_determined(&f, "fit.json", &mut reasons);
 }
+
+#[test]
+fn weak_an_impact_without_the_wall_is_refused_by_name() {
+    // Before: 500,000 steps (30-44 s), then a step-cap message that named no parameter.
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    std::fs::write(d.join("p.toml"), "[wall]\nenabled = false\n").unwrap();
+    assert_refused(
+        d,
+        &[
+            "dem",
+            "impact",
+            "--v0",
+            "30",
+            "--particles",
+            "20",
+            "--params",
+            "p.toml",
+            "--out",
+            "i",
+        ],
+        &["wall.enabled", "must be true for an impact"],
+        None,
+    );
+}

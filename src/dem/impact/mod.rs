@@ -464,6 +464,16 @@ fn impact_on_pool(
     seed: u64,
     mut observe: impl FnMut(&DemWorld),
 ) -> Result<(ImpactResult, DemWorld), ImpactError> {
+    // An impact is the body hitting the wall: without it the body falls for max_steps steps
+    // and the run ends in a step-cap message that named no parameter (issue 34).
+    if !spec.dem.wall.enabled {
+        return Err(ImpactError::Input(InputError::new(
+            "wall.enabled",
+            false,
+            "must be true for an impact (the body hits the wall z = 0; without it nothing is \
+             hit and the impact never ends)",
+        )));
+    }
     // `impact_world` validates `ip`.
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let rot = uniform_rotation(&mut rng);
