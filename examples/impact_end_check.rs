@@ -27,7 +27,10 @@ fn main() {
     let sample = Sample::read(std::path::Path::new(&a[1])).expect("a sample file");
     let v0: f64 = a[2].parse().expect("V0 in m/s");
     let master: u64 = a[3].parse().expect("a seed");
-    let list: Vec<usize> = a[4].split(',').map(|s| s.parse().expect("an index")).collect();
+    let list: Vec<usize> = a[4]
+        .split(',')
+        .map(|s| s.parse().expect("an index"))
+        .collect();
     let dem = match a.get(5) {
         Some(p) => DemParams::from_toml_str(&std::fs::read_to_string(p).expect("params"))
             .expect("valid params"),

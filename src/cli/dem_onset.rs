@@ -329,9 +329,8 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
 fn screen(dir: &Path) -> Result<Vec<ScreenRow>> {
     let rows: Vec<SequenceRow> = read_csv(&dir.join("sequences.csv"))
         .with_context(|| format!("invalid --sweep {}", dir.display()))?;
-    attrition::dem::sequence::check_rows(&rows, None).map_err(|why| {
-        anyhow::anyhow!("invalid --sweep {}: sequences.csv {why}", dir.display())
-    })?;
+    attrition::dem::sequence::check_rows(&rows, None)
+        .map_err(|why| anyhow::anyhow!("invalid --sweep {}: sequences.csv {why}", dir.display()))?;
     let longest = rows.iter().map(|r| r.impact).max().unwrap_or(0);
     if longest < 50 {
         bail!(InputError::new(
