@@ -58,27 +58,31 @@ fn analyze_and_compare_write_their_contracts() {
             _ => panic!("scaling.json {k} is not a {{value, err}}: {e}"),
         }
     };
-    for k in ["vc_over_vf", "alpha", "beta", "gamma"] {
+    for k in ["vc_over_vf", "alpha", "beta", "gamma", "v_c"] {
         assert!(s.get(k).is_some(), "scaling.json lacks {k}: {s}");
     }
-    assert!(s["vc_over_vf"].is_null(), "no --phases, no v_f: {s}");
-    for k in ["alpha", "beta", "gamma"] {
-        estimate(k);
-    }
+    // What the data cannot determine is `{value: null, err: null, reason}`, the reason
+    // starting with its rule (attrition::analysis::determined).
+    let undetermined = |k: &str, rule: &str| {
+        let e = &s[k];
+        let reason = e["reason"].as_str().unwrap_or_default();
+        assert!(
+            e["value"].is_null() && e["err"].is_null() && reason.starts_with(rule),
+            "scaling.json {k} should be undetermined ({rule}…): {e}"
+        );
+    };
+    // Without --phases there is no v_f, so no v_c/v_f.
+    undetermined("vc_over_vf", "at the fit's bound");
+    assert_eq!(s["v_f"]["reason"], "no --phases given", "{s}");
     // v_c: the power-law fit runs to its bracket's end here (120 m/s is the fastest speed and
-    // does not level off), so it is flagged as a bound, inside its bracket.
-    let (v_c, _) = estimate("v_c");
+    // does not level off): only a bound, so v_c and β are not determined.
     assert_eq!(s["v_c_at_bound"], true, "{s}");
-    let bracket: Vec<f64> = s["v_c_bracket"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
-    assert!(
-        bracket[0] <= v_c && v_c <= bracket[1],
-        "{v_c} outside {bracket:?}"
-    );
+    undetermined("v_c", "at the fit's bound");
+    undetermined("beta", "at the fit's bound");
+    // α: twelve impacts at three speeds; the mass curves collapse best unscaled (α at the
+    // lower end of [0, 8]), which gives no exponent.
+    undetermined("alpha", "no collapse");
+    estimate("gamma");
     // The saturated ratios are ratios of sorted extents: c/a < b/a < 1, and not below the
     // cuboid's initial 1/1.4 and 1.2/1.4 by more than their errors.
     let (ca, ca_err) = estimate("saturated_c_over_a");

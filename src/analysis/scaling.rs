@@ -494,9 +494,10 @@ pub fn best_collapse(families: &[Vec<(f64, Curve)>], lo: f64, hi: f64) -> Option
         return None;
     }
     let i = (0..=k).min_by(|&a, &b| grid[a].1.total_cmp(&grid[b].1))?;
-    // The best exponent at the end of the range: the dispersion still falls there, so the
-    // data give only a bound (e.g. shapes that barely change), not an exponent.
-    if i == k {
+    // The best exponent at an end of the range: at the upper end the dispersion still falls
+    // there, so the data give only a bound (e.g. shapes that barely change); at the lower end
+    // (0) scaling the curves makes them no closer, so there is no exponent either.
+    if i == 0 || i == k {
         return None;
     }
     let a = golden_section(d, grid[i.saturating_sub(1)].0, grid[(i + 1).min(k)].0, 50);
