@@ -135,10 +135,12 @@ fn analyze_and_compare_write_their_contracts() {
         );
     }
     // A record written before v_c_amplitude existed cannot redraw the power law: refused
-    // with what to do (the small sweep locates a v_c: 120 m/s).
-    assert!(s["v_c"]["value"].is_f64(), "{s}");
+    // with what to do. (The small sweep's v_c is only a bound, so the old record is given
+    // a located one, as the records of that time had.)
     {
         let mut old = s.clone();
+        old["v_c"] = serde_json::json!({"value": 120.0, "err": 5.0});
+        old["beta"] = serde_json::json!({"value": 4.0, "err": 0.5});
         old.as_object_mut().unwrap().remove("v_c_amplitude");
         std::fs::create_dir_all(d.join("old")).unwrap();
         std::fs::write(d.join("old/scaling.json"), old.to_string()).unwrap();
