@@ -31,7 +31,10 @@ fn every_committed_figure_is_redrawn_identically_from_the_committed_data() {
     committed.sort();
     // Every figure `attrition figures --list` names is committed, and nothing else: all 31
     // (the README's gallery).
-    let l = run_in(out.path(), &["figures", "--list"]);
+    let l = run_in(
+        out.path(),
+        &["figures", "--list", "--root", root.to_str().unwrap()],
+    );
     assert!(l.status.success(), "{}", stderr(&l));
     let mut listed: Vec<String> = String::from_utf8(l.stdout)
         .unwrap()

@@ -558,6 +558,11 @@ fn allowed_names(table: &toml::Table, field: &str) -> Option<String> {
     );
     let e = DemParams::deserialize(t).err()?;
     let m = e.message().to_string();
+    // Only a field that takes a name refuses the probe as an unknown variant (a number field
+    // says "invalid type: string, expected f64": not a list of names).
+    if !m.starts_with("unknown variant") {
+        return None;
+    }
     let i = m.find("expected")?;
     Some(m[i..].replace('\n', " "))
 }
