@@ -650,7 +650,7 @@ fn impact_on_pool(
                 break r;
             }
             if partition {
-                if partition_quiet(&w, &frag, ip) {
+                if partition_quiet(&w, &frag, &m, ip) {
                     let since = *quiet_since.get_or_insert(w.step);
                     if w.step - since >= ip.partition_quiet_steps {
                         break StopReason::Partition;
@@ -706,25 +706,22 @@ fn impact_on_pool(
 /// body's momentum points away from the wall, every intact beam is below
 /// `partition_load_ratio` (at the last force evaluation), and no particle moves toward the
 /// wall faster than `partition_approach · v0` among the fragments `f` of at least
-/// `partition_min_particles` particles.
+/// `partition_min_particles` particles (their sizes from the check's motions `m`).
 fn partition_quiet(
     w: &DemWorld,
     f: &crate::dem::impact::fragments::Fragments,
+    m: &[crate::dem::impact::fragments::FragmentMotion],
     ip: &ImpactParams,
 ) -> bool {
     if w.max_load_ratio() >= ip.partition_load_ratio {
         return false;
     }
     let p = &w.particles;
-    let mut size = vec![0usize; f.count()];
-    for &l in &f.label {
-        size[l as usize] += 1;
-    }
     let limit = -ip.partition_approach * ip.v0;
     let mut pz = 0.0;
     for i in 0..p.len() {
         let vz = p.velocity[i].z;
-        if vz < limit && size[f.label[i] as usize] >= ip.partition_min_particles {
+        if vz < limit && m[f.label[i] as usize].particles >= ip.partition_min_particles {
             return false;
         }
         pz += p.mass[i] * vz;
