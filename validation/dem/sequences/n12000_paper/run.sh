@@ -8,10 +8,13 @@
 #          (seed 2, independent of the committed grid's seed 1) around the peak of m_2nd found
 #          by the committed grid (validation/dem/onset/offset/phases/n12000: 207 ± 49 m/s);
 #          --end partition (validation/perf/RESULTS.md §10).
+#   repro  the committed n12000_offset_healed sequences at 22.4 and 29.0 m/s (2 x 400, seed 1:
+#          the same task indices, hence the same orientations) rerun with study_fast.toml, to
+#          check that the speed knobs reproduce their m_r(N) (issue 32 item 1).
 #   seq    the sequences (speeds from v_f; see RESULTS.md here), 8 per speed, 800 impacts.
 #
 # Every stage is resumable: rerun it after a kill (finished tasks are kept in DIR/tasks).
-# Usage: validation/dem/sequences/n12000_paper/run.sh vf|seq [BIN]
+# Usage: validation/dem/sequences/n12000_paper/run.sh vf|repro|seq [BIN]
 set -euo pipefail
 STAGE=${1:-vf}
 BIN=${2:-target/release/attrition}
@@ -25,11 +28,16 @@ case "$STAGE" in
       --v0-min 150 --v0-max 300 --velocities 7 --orientations 12 --seed 2 --end partition \
       --threads 2 --out "$D/vf" > "$D/vf_log.txt" 2>&1
     ;;
+  repro)
+    /usr/bin/time -a -v -o "$D/repro_time.txt" "$BIN" dem sweep --sample "$S/sample.json" --params "$P" \
+      --v0 22.43635875231176,28.98043719415294 --sequences 2 --impacts 400 --seed 1 --threads 2 \
+      --out "$D/repro" >> "$D/repro_log.txt" 2>&1
+    ;;
   seq)
     SPEEDS=$(cat "$D/speeds.txt")
-    /usr/bin/time -v -o "$D/seq_time.txt" "$BIN" dem sweep --sample "$S/sample.json" --params "$P" \
+    /usr/bin/time -a -v -o "$D/seq_time.txt" "$BIN" dem sweep --sample "$S/sample.json" --params "$P" \
       --v0 "$SPEEDS" --sequences 8 --impacts 800 --seed 1 --threads 2 --out "$D/run" \
-      > "$D/seq_log.txt" 2>&1
+      >> "$D/seq_log.txt" 2>&1
     ;;
-  *) echo "unknown stage $STAGE (vf|seq)" >&2; exit 2 ;;
+  *) echo "unknown stage $STAGE (vf|repro|seq)" >&2; exit 2 ;;
 esac
