@@ -164,6 +164,23 @@ impl Shard {
 pub trait Task: Sync {
     /// Stable file stem of the task's result (e.g. `v0_12.5_s003`); unique within a sweep.
     fn key(&self) -> String;
+    /// Rank in the order tasks are started (smaller first, ties by index; default 0, i.e. index
+    /// order). Only the order changes: a task's key, seed and result do not depend on it.
+    fn start_rank(&self) -> u64 {
+        0
+    }
+}
+
+/// The order [`run`] starts the unfinished tasks `todo` of `tasks` in: the ones with a
+/// checkpoint (`DIR/tasks/KEY.checkpoint`) first, so that an interrupted run finishes what it
+/// began before it starts anything new; then by [`Task::start_rank`], then by index.
+pub fn start_order<T: Task>(dir: &Path, tasks: &[T], todo: &mut [usize]) {
+    let begun = |i: usize| {
+        dir.join("tasks")
+            .join(format!("{}.checkpoint", tasks[i].key()))
+            .exists()
+    };
+    todo.sort_by_key(|&i| (!begun(i), tasks[i].start_rank(), i));
 }
 
 /// What a sweep run did.
@@ -215,20 +232,40 @@ where
     E: std::error::Error + Send + 'static,
 {
     let owned: Vec<usize> = (0..tasks.len()).filter(|&i| shard.owns(i)).collect();
-    let todo: Vec<usize> = owned
+    let mut todo: Vec<usize> = owned
         .iter()
         .copied()
         .filter(|&i| !task_path(dir, &tasks[i].key()).exists())
         .collect();
+    start_order(dir, tasks, &mut todo);
     let done = AtomicUsize::new(0);
-    todo.par_iter().try_for_each(|&i| {
-        let t = &tasks[i];
-        let r = f(i, t, task_seed(master_seed, i as u64)).map_err(|source| SweepError::Task {
-            key: t.key(),
-            source,
-        })?;
-        write_json(&task_path(dir, &t.key()), &r)?;
-        progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+    // One worker per thread takes the next task in `start_order` (a parallel iterator would
+    // split the list in halves and start the second half at once).
+    let next = AtomicUsize::new(0);
+    let failed = std::sync::atomic::AtomicBool::new(false);
+    let workers = rayon::current_num_threads().min(todo.len()).max(1);
+    (0..workers).into_par_iter().try_for_each(|_| {
+        while !failed.load(Ordering::Relaxed) {
+            let Some(&i) = todo.get(next.fetch_add(1, Ordering::Relaxed)) else {
+                break;
+            };
+            let t = &tasks[i];
+            let run_one = || -> Result<(), SweepError<E>> {
+                let r = f(i, t, task_seed(master_seed, i as u64)).map_err(|source| {
+                    SweepError::Task {
+                        key: t.key(),
+                        source,
+                    }
+                })?;
+                write_json(&task_path(dir, &t.key()), &r)?;
+                Ok(())
+            };
+            if let Err(e) = run_one() {
+                failed.store(true, Ordering::Relaxed);
+                return Err(e);
+            }
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+        }
         Ok::<(), SweepError<E>>(())
     })?;
     Ok(SweepInfo {
@@ -711,6 +748,54 @@ mod tests {
     #[derive(Debug, thiserror::Error)]
     #[error("boom at {0}")]
     struct Boom(usize);
+
+    /// Sequence-major tasks: `(s, v)` with rank `s`, listed speed-major like `dem sweep`'s.
+    struct Seq(u32, u32);
+    impl Task for Seq {
+        fn key(&self) -> String {
+            format!("v{}_s{}", self.1, self.0)
+        }
+        fn start_rank(&self) -> u64 {
+            u64::from(self.0)
+        }
+    }
+
+    /// Begun tasks first, then by rank, then by index; one worker per thread takes them in
+    /// that order, so on one thread the run order is exactly the start order.
+    #[test]
+    fn tasks_start_begun_first_then_by_rank() {
+        let dir = tempfile::tempdir().unwrap();
+        let tasks: Vec<Seq> = (0..3)
+            .flat_map(|v| (0..2).map(move |s| Seq(s, v)))
+            .collect();
+        std::fs::create_dir_all(dir.path().join("tasks")).unwrap();
+        std::fs::write(dir.path().join("tasks").join("v2_s1.checkpoint"), b"x").unwrap();
+        let mut todo: Vec<usize> = (0..tasks.len()).collect();
+        start_order(dir.path(), &tasks, &mut todo);
+        let keys: Vec<String> = todo.iter().map(|&i| tasks[i].key()).collect();
+        assert_eq!(keys, ["v2_s1", "v0_s0", "v1_s0", "v2_s0", "v0_s1", "v1_s1"]);
+
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let order = std::sync::Mutex::new(Vec::new());
+        pool.install(|| {
+            run(
+                dir.path(),
+                &tasks,
+                1,
+                Shard::default(),
+                |i, _, _| {
+                    order.lock().unwrap().push(i);
+                    Ok::<usize, Boom>(i)
+                },
+                |_| {},
+            )
+        })
+        .unwrap();
+        assert_eq!(order.into_inner().unwrap(), todo);
+    }
 
     #[test]
     fn seeds_are_distinct_and_stable() {

@@ -122,6 +122,11 @@ impl Task for SeqTask {
     fn key(&self) -> String {
         format!("v0_{}_s{:03}", attrition::sweep::speed_key(self.v0), self.s)
     }
+    /// Sequence-major: every speed's sequence 0, then every speed's sequence 1, … so that a
+    /// study stopped part-way holds all its speeds.
+    fn start_rank(&self) -> u64 {
+        u64::from(self.s)
+    }
 }
 
 /// Seconds between two heartbeat lines of a sweep without a terminal.
