@@ -71,37 +71,57 @@ fn analyze_and_compare_write_their_contracts() {
             "scaling.json {k} should be undetermined ({rule}…): {e}"
         );
     };
-    // Without --phases there is no v_f, so no v_c/v_f.
-    undetermined("vc_over_vf", "at the fit's bound");
+    use attrition::analysis::determined::{DOES_NOT_RISE, NOT_LEVELLED, NO_DEGREES_OF_FREEDOM};
     assert_eq!(s["v_f"]["reason"], "no --phases given", "{s}");
-    // v_c: the power-law fit runs to its bracket's end here (120 m/s is the fastest speed and
-    // does not level off): only a bound, so v_c and β are not determined.
-    assert_eq!(s["v_c_at_bound"], true, "{s}");
-    undetermined("v_c", "at the fit's bound");
-    undetermined("beta", "at the fit's bound");
+    // v_c: twelve impacts level off only two residues (25 m/s never lost a particle, 120 m/s
+    // still loses 22 % of itself over the last quarter): two points for the three parameters
+    // of m_r^a = A (v_c − v0)^β, so v_c, β and v_c/v_f are not determined (issue 32 item 3).
+    undetermined("v_c", NO_DEGREES_OF_FREEDOM);
+    undetermined("beta", NO_DEGREES_OF_FREEDOM);
+    undetermined("vc_over_vf", NO_DEGREES_OF_FREEDOM);
+    assert!(s["v_c_at_bound"].is_null(), "{s}");
+    // The plateau reading brackets v_c between 60 m/s (levelled) and 120 m/s (not).
+    let (v, err) = estimate("v_c_plateau");
+    assert!(
+        (v - (60.0f64 * 120.0).sqrt()).abs() < 1e-9 && err > 0.0,
+        "{v} {err}"
+    );
     // α: twelve impacts at three speeds; the mass curves collapse best unscaled (α at the
     // lower end of [0, 8]), which gives no exponent.
     undetermined("alpha", "no collapse");
-    estimate("gamma");
-    // The saturated ratios are ratios of sorted extents: c/a < b/a < 1, and not below the
-    // cuboid's initial 1/1.4 and 1.2/1.4 by more than their errors.
-    let (ca, ca_err) = estimate("saturated_c_over_a");
-    let (ba, ba_err) = estimate("saturated_b_over_a");
-    assert!(ca < ba && ba < 1.0, "c/a {ca}, b/a {ba}");
-    assert!(
-        ca + ca_err >= 1.0 / 1.4 && ba + ba_err >= 1.2 / 1.4,
-        "c/a {ca}, b/a {ba}"
+    // No abrasion-phase ratio rose by 0.02: no γ; no speed levelled in mass and shape after
+    // a rise: no saturation value.
+    undetermined("gamma", DOES_NOT_RISE);
+    undetermined("gamma_pca", DOES_NOT_RISE);
+    undetermined("saturated_c_over_a", NOT_LEVELLED);
+    undetermined("saturated_b_over_a", NOT_LEVELLED);
+    assert_eq!(s["gamma_speeds"], serde_json::json!([]), "{s}");
+    assert_eq!(s["saturated_speeds"], serde_json::json!([]), "{s}");
+    // m_r^a per speed only from a reached plateau: 60 m/s; 25 m/s never leaves 1; 120 m/s
+    // has not levelled off, and its record keeps the residue after the last impact (a bound)
+    // and the exponential's asymptote beside the reason. Both fall with the speed.
+    let sp = s["m_r_asymptotic"].as_array().unwrap();
+    assert_eq!(sp.len(), 3);
+    let (v60, e60) = (
+        sp[1]["value"].as_f64().unwrap(),
+        sp[1]["err"].as_f64().unwrap(),
     );
-    // One asymptote per speed, each a mass fraction, falling with the speed.
-    let m: Vec<f64> = s["m_r_asymptotic"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| r["value"].as_f64().unwrap())
-        .collect();
-    assert_eq!(m.len(), 3);
-    assert!(m.iter().all(|x| (0.0..=1.0).contains(x)), "{m:?}");
-    assert!(m[0] >= m[1] && m[1] >= m[2], "{m:?}");
+    assert!((0.0..=1.0).contains(&v60) && e60 >= 0.0, "{}", sp[1]);
+    assert!((v60 - sp[1]["m_r_last"].as_f64().unwrap()).abs() < 1e-15);
+    for (k, rule) in [(0, "the curve never leaves"), (2, NOT_LEVELLED)] {
+        assert!(
+            sp[k]["value"].is_null()
+                && sp[k]["reason"]
+                    .as_str()
+                    .unwrap_or_default()
+                    .starts_with(rule),
+            "{}",
+            sp[k]
+        );
+    }
+    let last: Vec<f64> = sp.iter().map(|r| r["m_r_last"].as_f64().unwrap()).collect();
+    assert!(last[0] >= last[1] && last[1] >= last[2], "{last:?}");
+    assert!(sp[2]["late_loss"].as_f64().unwrap() > 0.01, "{}", sp[2]);
     assert_eq!(s["paper"]["alpha"][0], attrition::paper::ALPHA);
     assert_eq!(s["paper"]["vc_over_vf"][0], attrition::paper::VC_OVER_VF);
     for f in [
@@ -109,6 +129,7 @@ fn analyze_and_compare_write_their_contracts() {
         "scaling_mass.png",
         "scaling_asymptote.png",
         "scaling_shape.png",
+        "scaling_shape_mu.png",
     ] {
         assert!(d.join("an").join(f).exists(), "{f}");
     }
@@ -118,6 +139,7 @@ fn analyze_and_compare_write_their_contracts() {
         "scaling_mass.png",
         "scaling_asymptote.png",
         "scaling_shape.png",
+        "scaling_shape_mu.png",
     ];
     let drawn: Vec<Vec<u8>> = pngs
         .iter()

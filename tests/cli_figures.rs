@@ -29,7 +29,7 @@ fn every_committed_figure_is_redrawn_identically_from_the_committed_data() {
         .filter(|n| n.ends_with(".png"))
         .collect();
     committed.sort();
-    // Every figure `attrition figures --list` names is committed, and nothing else: all 31
+    // Every figure `attrition figures --list` names is committed, and nothing else: all 32
     // (the README's gallery).
     let l = run_in(
         out.path(),
@@ -47,7 +47,7 @@ fn every_committed_figure_is_redrawn_identically_from_the_committed_data() {
         committed, listed,
         "figures/ against `attrition figures --list`"
     );
-    assert_eq!(committed.len(), 31, "{committed:?}");
+    assert_eq!(committed.len(), 32, "{committed:?}");
     let mut differ = Vec::new();
     for name in &committed {
         let new = out.path().join(name);

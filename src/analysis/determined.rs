@@ -20,7 +20,9 @@
 //!   quantity, is undetermined ([`NOT_FINITE`], [`TOO_FEW_REPLICATES`]);
 //! * zero degrees of freedom is undetermined ([`NO_DEGREES_OF_FREEDOM`]);
 //! * a curve that never leaves its initial value gives no saturation value and no collapse
-//!   exponent ([`NEVER_LEAVES_INITIAL`]).
+//!   exponent ([`NEVER_LEAVES_INITIAL`]); a shape that does not rise gives no `γ`
+//!   ([`DOES_NOT_RISE`]); a level is read only where the curve levelled off
+//!   ([`NOT_LEVELLED`]).
 //!
 //! Reasons are plain text that starts with one of these constants (details may follow after a
 //! colon), so a reader can match on the constant.
@@ -40,6 +42,12 @@ pub const TOO_FEW_REPLICATES: &str = "fewer than two bootstrap replicates determ
 pub const NO_DEGREES_OF_FREEDOM: &str = "zero degrees of freedom";
 /// The reason of a curve that never leaves its initial value.
 pub const NEVER_LEAVES_INITIAL: &str = "the curve never leaves its initial value";
+/// The reason of a level read where the curve has not levelled off (a residue or a shape
+/// still changing at the end of the sequences).
+pub const NOT_LEVELLED: &str = "not levelled off";
+/// The reason of a shape law where the shape ratios did not rise (by `SHAPE_RISE` of
+/// `analysis::scaling`): flat curves collapse at any exponent.
+pub const DOES_NOT_RISE: &str = "the shape does not rise";
 
 /// An error at or below this fraction of its value (or absolute, for a value of 0) is no
 /// measurement: a bootstrap or fit on data that do not vary gives a few ulps (issue 34 found

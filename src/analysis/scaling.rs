@@ -9,10 +9,21 @@
 //!   is linear, so only `ln N_c` is searched (a scan of 200 values in `[ln 0.1, ln 10⁵]`, then
 //!   golden section). `m_a` is an extrapolation unless the sequence is several `N_c` long:
 //!   [`Asymptote::reached`] says whether `N_max ≥ 3 N_c`.
-//! * **`v_c`, `β`** ([`fit_critical`]): `m_a = A (v_c − v0)^β` on the speeds with
-//!   `m_a > M_FLOOR`; for a fixed `v_c`, `ln m_a` is linear in `ln(v_c − v0)`, so only `v_c` is
+//!   The fit is kept for the lifetimes `N_c`; `m_r^a` itself is read only from a *reached
+//!   plateau* ([`levels`], [`Levels::m_plateau`]): `⟨m_r⟩(N_max)` of a speed whose mean residue
+//!   lost less than [`PLATEAU_LOSS`] of itself over the last quarter, never an asymptote above
+//!   the data (issue 32 item 3: the fit's `m_a` lay above the measured `m_r(400)` at 7 of 11
+//!   speeds, all flagged `reached`).
+//! * **`v_c`, `β`** ([`fit_critical`]): `m_r^a = A (v_c − v0)^β` on the levelled speeds with
+//!   `m_r^a > M_FLOOR`, at least [`CRITICAL_MIN_POINTS`] of them (three parameters and one
+//!   degree of freedom); for a fixed `v_c`, `ln m_a` is linear in `ln(v_c − v0)`, so only `v_c` is
 //!   searched, between the fastest speed used and the first slower-than-floor speed above it
-//!   (else twice the fastest).
+//!   (else three times the fastest).
+//! * **Shape**: a speed's `c/a`, `b/a` *rise* when their late mean exceeds the initial value
+//!   by [`SHAPE_RISE`], and have *levelled off* when their late mean moved by less than
+//!   [`SHAPE_LEVEL`] since `3N/4` ([`Levels`]). `γ` is measured only on abrasion-phase speeds
+//!   whose shape rises; saturation values only on speeds whose mass and shape both levelled
+//!   off after a rise ([`Levels::saturated`]).
 //! * **`v_c` by the plateau** ([`plateau_reading`]), beside the fit: a speed's residue has
 //!   levelled off when its mean mass lost less than [`PLATEAU_LOSS`] of itself over the last
 //!   quarter of the sequences; `v_c` lies between the fastest speed below which every speed
@@ -56,6 +67,118 @@ pub const M_ZERO: f64 = 1e-3;
 /// the last quarter of the sequences (at this rate it would take more than 10⁴ impacts of a
 /// 400-impact study's quarter length to lose half of itself).
 pub const PLATEAU_LOSS: f64 = 0.01;
+
+/// A speed's shape *rises* when `⟨c/a⟩` or `⟨b/a⟩` over the last tenth of its sequences exceeds
+/// its initial value by at least this: the abrasion phase's rounding (the paper's rise is
+/// 0.716 → 0.865 in `c/a` from this project's initial body, 0.15). A shape that rose less
+/// determines neither `γ` nor a saturation value (issue 32 item 3).
+pub const SHAPE_RISE: f64 = 0.02;
+
+/// A speed's shape has *levelled off* when `⟨c/a⟩` and `⟨b/a⟩` over the last tenth of its
+/// sequences differ from their means over the tenth before `3N/4` by less than this.
+pub const SHAPE_LEVEL: f64 = 0.01;
+
+/// What one speed's mean curves reached ([`levels`]): whether its residue and its shape
+/// levelled off, the plateau of the residue, whether its shape rose.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Levels {
+    /// Impact speed \[m/s\].
+    pub v0: f64,
+    /// The mean residue after the last impact, `⟨m_r⟩(N_max)`.
+    pub m_last: f64,
+    /// `(m(3N/4) − m(N)) / m(3N/4)` of the mean residue ([`plateau_reading`]); `None` for
+    /// sequences shorter than 4 impacts.
+    pub late_loss: Option<f64>,
+    /// `late_loss < PLATEAU_LOSS`: the residue levelled off.
+    pub mass_levelled: bool,
+    /// `m_r^a` from the reached plateau: `⟨m_r⟩(N_max)` where the residue levelled off (it is
+    /// then within [`PLATEAU_LOSS`] of its level), `None` where it did not. Never above the
+    /// data, unlike an extrapolated asymptote.
+    pub m_plateau: Option<f64>,
+    /// `⟨c/a⟩` and `⟨b/a⟩` over the last tenth minus their initial values (the sequences
+    /// alive there); `None` where no sequence is.
+    pub rise: Option<[f64; 2]>,
+    /// Whether `c/a` or `b/a` rose by at least [`SHAPE_RISE`].
+    pub shape_rises: bool,
+    /// The larger change of `⟨c/a⟩`, `⟨b/a⟩` between the tenth before `3N/4` and the last
+    /// tenth.
+    pub shape_change: Option<f64>,
+    /// `shape_change < SHAPE_LEVEL`.
+    pub shape_levelled: bool,
+}
+
+impl Levels {
+    /// Mass and shape both levelled off, after a shape that rose, on a residue that is a body
+    /// (`m_r^a > M_FLOOR`): the speeds whose late ratios are saturation values.
+    pub fn saturated(&self) -> bool {
+        self.mass_levelled
+            && self.shape_rises
+            && self.shape_levelled
+            && self.m_plateau.is_some_and(|m| m > M_FLOOR)
+    }
+}
+
+/// The mean of the points of `c` with `lo ≤ N ≤ hi`.
+fn window_mean(c: &[(f64, f64)], lo: f64, hi: f64) -> Option<f64> {
+    let v: Vec<f64> = c
+        .iter()
+        .filter(|p| p.0 >= lo && p.0 <= hi)
+        .map(|p| p.1)
+        .collect();
+    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+}
+
+/// The [`Levels`] of one speed from its mean mass curve `mass` (carried past destruction) and
+/// its mean shape curves `c_over_a`, `b_over_a` (sequences alive), `N = 0 … n_max`.
+pub fn levels(
+    v0: f64,
+    mass: &[(f64, f64)],
+    c_over_a: &[(f64, f64)],
+    b_over_a: &[(f64, f64)],
+    n_max: usize,
+) -> Levels {
+    let n = n_max as f64;
+    let m_last = mass.last().map_or(1.0, |p| p.1);
+    let late_loss = (n_max >= 4)
+        .then(|| {
+            let m_q = mass.get((3 * n_max) / 4)?.1;
+            (m_q > 0.0).then(|| (m_q - m_last) / m_q)
+        })
+        .flatten();
+    let mass_levelled = late_loss.is_some_and(|l| l < PLATEAU_LOSS);
+    let late = |c: &[(f64, f64)]| window_mean(c, (0.9 * n).ceil(), n);
+    let before = |c: &[(f64, f64)]| window_mean(c, (0.65 * n).floor(), 0.75 * n);
+    let first = |c: &[(f64, f64)]| c.first().map(|p| p.1);
+    let rise = match (
+        late(c_over_a),
+        first(c_over_a),
+        late(b_over_a),
+        first(b_over_a),
+    ) {
+        (Some(lc), Some(fc), Some(lb), Some(fb)) => Some([lc - fc, lb - fb]),
+        _ => None,
+    };
+    let shape_change = match (
+        late(c_over_a),
+        before(c_over_a),
+        late(b_over_a),
+        before(b_over_a),
+    ) {
+        (Some(lc), Some(bc), Some(lb), Some(bb)) => Some((lc - bc).abs().max((lb - bb).abs())),
+        _ => None,
+    };
+    Levels {
+        v0,
+        m_last,
+        late_loss,
+        mass_levelled,
+        m_plateau: mass_levelled.then_some(m_last),
+        rise,
+        shape_rises: rise.is_some_and(|r| r[0] >= SHAPE_RISE || r[1] >= SHAPE_RISE),
+        shape_change,
+        shape_levelled: shape_change.is_some_and(|d| d < SHAPE_LEVEL),
+    }
+}
 
 /// The plateau reading of `v_c` ([`plateau_reading`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -289,13 +412,18 @@ fn regress(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
     (slope, icpt, sse)
 }
 
+/// Speeds the fit of `v_c`, `β` needs: three parameters (`v_c`, `β`, `A`) and at least one
+/// degree of freedom (issue 32 item 3; the paper's β = 4.2 ± 0.2 is fitted on more).
+pub const CRITICAL_MIN_POINTS: usize = 4;
+
 /// Fits `v_c` and `β` to `(v0, m_a)` pairs (ascending `v0`) on the speeds with
 /// `m_a > M_FLOOR`; `v_c` lies above the fastest speed that kept a residue (`m_a > M_ZERO`)
 /// and, if a faster speed destroyed it (`m_a ≤ M_ZERO`), at or below the first such speed
-/// (else below three times the fastest kept). `None` with fewer than three speeds to fit.
+/// (else below three times the fastest kept). `None` with fewer than
+/// [`CRITICAL_MIN_POINTS`] speeds to fit (zero degrees of freedom).
 pub fn fit_critical(points: &[(f64, f64)]) -> Option<Critical> {
     let used: Vec<(f64, f64)> = points.iter().copied().filter(|p| p.1 > M_FLOOR).collect();
-    if used.len() < 3 {
+    if used.len() < CRITICAL_MIN_POINTS {
         return None;
     }
     let v_kept = points
@@ -514,15 +642,24 @@ pub fn best_collapse(families: &[Vec<(f64, Curve)>], lo: f64, hi: f64) -> Option
 pub struct Laws {
     /// Impacts per sequence `N_max` (the longest sequence).
     pub n_max: usize,
-    /// The asymptote of every speed, ascending.
+    /// The exponential fit of every speed, ascending (its `m_a` an extrapolation; `m_r^a` is
+    /// [`Levels::m_plateau`]).
     pub asymptotes: Vec<(f64, Asymptote)>,
-    /// `v_c`, `β`.
+    /// What every speed's curves reached, ascending.
+    #[serde(default)]
+    pub levels: Vec<Levels>,
+    /// `v_c`, `β` from the reached plateaus `m_r^a` ([`Levels::m_plateau`]; at least
+    /// [`CRITICAL_MIN_POINTS`] above [`M_FLOOR`]).
     pub critical: Option<Critical>,
+    /// How many speeds' plateaus entered (or would enter) the fit of `v_c`: levelled, with
+    /// `m_r^a > M_FLOOR`.
+    #[serde(default)]
+    pub critical_points: usize,
     /// `v_c` by the plateau of the residue ([`plateau_reading`]).
     pub plateau: Option<Plateau>,
     /// The speeds of the abrasion phase: below `v_c` when the fit locates it (not
-    /// [`Critical::at_bound`]); else those whose mean residual mass after the last impact is at
-    /// least [`M_ABRASION`].
+    /// [`Critical::at_bound`]); else below the plateau reading's `v_c` when that is located;
+    /// else those whose mean residual mass after the last impact is at least [`M_ABRASION`].
     pub abrasion: Vec<f64>,
     /// `⟨c/a⟩`, `⟨b/a⟩` over the last tenth of the sequences of every speed (ascending), for
     /// the sequences still alive there: the mean over sequences of each one's mean, with its
@@ -533,13 +670,21 @@ pub struct Laws {
     /// `α` by the lifetimes `N_c ∝ v0^{−α}` of the speeds whose mean residual mass fell to 0.9
     /// or below (at least two).
     pub alpha_lifetime: Option<f64>,
-    /// `γ` by the collapse of `c/a` and `b/a` of the abrasion speeds (body-axis bounding box).
+    /// The abrasion-phase speeds whose shape rises ([`Levels::shape_rises`]): the only ones `γ`
+    /// is measured on (a ratio that never rose collapses at any `γ`).
+    #[serde(default)]
+    pub gamma_speeds: Vec<f64>,
+    /// `γ` by the collapse of `c/a` and `b/a` of the `gamma_speeds` (body-axis bounding box).
     pub gamma: Option<Collapse>,
     /// `γ` from the principal-axis ratios.
     pub gamma_pca: Option<Collapse>,
     /// The shape collapse with `γ := α` ([`GammaAtAlpha`]); `None` without `α` or `γ`.
     pub gamma_at_alpha: Option<GammaAtAlpha>,
-    /// `⟨c/a⟩` over the last tenth of the abrasion-phase sequences.
+    /// The speeds whose mass and shape both levelled off after a shape that rose
+    /// ([`Levels::saturated`]): the only ones whose late ratios are saturation values.
+    #[serde(default)]
+    pub saturated_speeds: Vec<f64>,
+    /// `⟨c/a⟩` over the last tenth of the sequences of the `saturated_speeds`.
     pub saturated_c_over_a: Option<f64>,
     /// `⟨b/a⟩` likewise.
     pub saturated_b_over_a: Option<f64>,
@@ -563,27 +708,49 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
         .collect();
     let asymptotes: Vec<(f64, Asymptote)> =
         mass.iter().map(|(v, c)| (*v, fit_asymptote(c))).collect();
-    let critical = fit_critical(
-        &asymptotes
-            .iter()
-            .map(|(v, a)| (*v, a.m_a))
-            .collect::<Vec<_>>(),
-    );
+    let shape_of =
+        |g: &SpeedGroup, get: fn(&SequenceRow) -> f64| mean_curve(&seqs(g), n_max, get, false);
+    let levels: Vec<Levels> = groups
+        .iter()
+        .zip(&mass)
+        .map(|(g, (v, c))| {
+            levels(
+                *v,
+                c,
+                &shape_of(g, |r| r.c_over_a()),
+                &shape_of(g, |r| r.b_over_a()),
+                n_max,
+            )
+        })
+        .collect();
+    // m_r^a from the reached plateaus only: a residue still falling has no m_r^a yet.
+    let plateaus: Vec<(f64, f64)> = levels
+        .iter()
+        .filter_map(|l| l.m_plateau.map(|m| (l.v0, m)))
+        .collect();
+    let critical_points = plateaus.iter().filter(|p| p.1 > M_FLOOR).count();
+    let critical = fit_critical(&plateaus);
     let plateau = plateau_reading(&mass);
+    let plateau_v_c = plateau.as_ref().and_then(|p| p.v_c).map(|e| e.value);
     let abrasion: Vec<f64> = mass
         .iter()
-        .filter(|(v, c)| match critical {
-            Some(cr) if !cr.at_bound => *v < cr.v_c,
+        .filter(|(v, c)| match (critical, plateau_v_c) {
+            (Some(cr), _) if !cr.at_bound => *v < cr.v_c,
+            (_, Some(v_c)) => *v < v_c,
             _ => c.last().is_some_and(|p| p.1 >= M_ABRASION),
         })
         .map(|p| p.0)
         .collect();
+    // The level each mass curve is normalised by: its plateau where it levelled off, else the
+    // fit's asymptote but never above the data.
     let normalised: Vec<(f64, Curve)> = mass
         .iter()
         .zip(&asymptotes)
-        .map(|((v, c), (_, a))| {
-            let s = (1.0 - a.m_a).max(1e-12);
-            (*v, c.iter().map(|&(n, m)| (n, (m - a.m_a) / s)).collect())
+        .zip(&levels)
+        .map(|(((v, c), (_, a)), l)| {
+            let m_a = l.m_plateau.unwrap_or(a.m_a.min(l.m_last));
+            let s = (1.0 - m_a).max(1e-12);
+            (*v, c.iter().map(|&(n, m)| (n, (m - m_a) / s)).collect())
         })
         .collect();
     let alpha = best_collapse(&[normalised], 0.0, 8.0);
@@ -597,7 +764,12 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
             .map(|((v, a), _)| (*v, a.n_c))
             .collect::<Vec<_>>(),
     );
-    let ab: Vec<&SpeedGroup> = groups.iter().filter(|g| abrasion.contains(&g.v0)).collect();
+    let rises = |v0: f64| levels.iter().any(|l| l.v0 == v0 && l.shape_rises);
+    let ab: Vec<&SpeedGroup> = groups
+        .iter()
+        .filter(|g| abrasion.contains(&g.v0) && rises(g.v0))
+        .collect();
+    let gamma_speeds: Vec<f64> = ab.iter().map(|g| g.v0).collect();
     let shape = |get: fn(&SequenceRow) -> f64| -> Vec<(f64, Curve)> {
         ab.iter()
             .map(|g| (g.v0, mean_curve(&seqs(g), n_max, get, false)))
@@ -637,7 +809,16 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
             .collect();
         mean_with_error(&per)
     };
-    let late = |get: fn(&SequenceRow) -> f64| late_of(&ab, get).map(|e| e.value);
+    let saturated_speeds: Vec<f64> = levels
+        .iter()
+        .filter(|l| l.saturated())
+        .map(|l| l.v0)
+        .collect();
+    let sat: Vec<&SpeedGroup> = groups
+        .iter()
+        .filter(|g| saturated_speeds.contains(&g.v0))
+        .collect();
+    let late = |get: fn(&SequenceRow) -> f64| late_of(&sat, get).map(|e| e.value);
     let late_ratios = groups
         .iter()
         .map(|g| {
@@ -651,15 +832,19 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
     Laws {
         n_max,
         asymptotes,
+        levels,
         critical,
+        critical_points,
         plateau,
         abrasion,
         late_ratios,
         alpha,
         alpha_lifetime,
+        gamma_speeds,
         gamma,
         gamma_pca,
         gamma_at_alpha,
+        saturated_speeds,
         saturated_c_over_a: late(|r| r.c_over_a()),
         saturated_b_over_a: late(|r| r.b_over_a()),
     }
@@ -901,6 +1086,135 @@ mod tests {
         // Every speed levelled: no upper end, no v_c.
         let p = plateau_reading(&mass[..2]).unwrap();
         assert_eq!((p.first_not_levelled, p.v_c), (None, None));
+    }
+
+    /// Sequences of one speed each whose mean mass follows `mass(v0, N)` and shape
+    /// `shape(v0, N)`, `N = 0 … 400`.
+    fn groups_of(
+        speeds: &[f64],
+        mass: &dyn Fn(f64, f64) -> f64,
+        shape: &dyn Fn(f64, f64) -> (f64, f64),
+    ) -> Vec<SpeedGroup> {
+        let mut gs = synthetic(|_, _| (0.7, 0.86));
+        let template = gs.remove(0).sequences.remove(0)[0].clone();
+        speeds
+            .iter()
+            .map(|&v0| SpeedGroup {
+                v0,
+                sequences: vec![(0..=400u32)
+                    .map(|n| {
+                        let m_r = mass(v0, n as f64);
+                        let (c, b) = shape(v0, n as f64);
+                        SequenceRow {
+                            v0,
+                            impact: n,
+                            m_r,
+                            mu: 1.0 - m_r,
+                            shape: crate::shape::Descriptors::new_solid(c, b, 0.8, m_r),
+                            b,
+                            c,
+                            c_over_a_pca: c,
+                            b_over_a_pca: b,
+                            ..template.clone()
+                        }
+                    })
+                    .collect()],
+            })
+            .collect()
+    }
+
+    /// `m_r^a` is the level a residue reached, never an asymptote above the data: a residue
+    /// still falling at the end has none, whatever its exponential fit says.
+    #[test]
+    fn m_r_a_is_read_from_a_reached_plateau_only() {
+        let gs = groups_of(
+            &[10.0, 20.0],
+            &|v0, n| {
+                if v0 < 15.0 {
+                    0.6 + 0.4 * (-n / 30.0).exp()
+                } else {
+                    // Falls by 3 % per hundred impacts to the end: its fit's m_a (~0) is an
+                    // extrapolation, and the mean after the last impact only a bound.
+                    1.0 - 0.03 * n / 100.0
+                }
+            },
+            &|_, _| (0.7, 0.86),
+        );
+        let laws = scaling_laws(&gs);
+        let (slow, fast) = (laws.levels[0], laws.levels[1]);
+        assert!(slow.mass_levelled && (slow.m_plateau.unwrap() - 0.6).abs() < 1e-4);
+        assert!(!fast.mass_levelled && fast.m_plateau.is_none(), "{fast:?}");
+        assert!((fast.late_loss.unwrap() - 0.03 / 0.91).abs() < 1e-12);
+        // Neither shape rose: no γ, no saturation value.
+        assert!(laws.gamma_speeds.is_empty() && laws.gamma.is_none());
+        assert!(laws.saturated_speeds.is_empty() && laws.saturated_c_over_a.is_none());
+    }
+
+    /// `v_c`, `β` need four levelled speeds above the floor (one degree of freedom): with
+    /// three there is no fit; with four the exact law is found.
+    #[test]
+    fn the_critical_fit_needs_a_degree_of_freedom() {
+        let law = |v0: f64| 2e-6 * (35.0f64 - v0).max(0.0).powf(4.2);
+        let mass = move |v0: f64, n: f64| {
+            let m_a = law(v0);
+            m_a + (1.0 - m_a) * (-n / 20.0).exp()
+        };
+        let flat = |_: f64, _: f64| (0.7, 0.86);
+        let laws = scaling_laws(&groups_of(&[10.0, 15.0, 20.0, 45.0], &mass, &flat));
+        assert_eq!(laws.critical_points, 3);
+        assert!(laws.critical.is_none());
+        // 30 m/s keeps m_r^a = 1.7e-3, below the floor: four points, one degree of freedom.
+        let laws = scaling_laws(&groups_of(
+            &[10.0, 15.0, 20.0, 25.0, 30.0, 45.0],
+            &mass,
+            &flat,
+        ));
+        assert_eq!(laws.critical_points, 4);
+        let c = laws.critical.unwrap();
+        assert!(
+            (c.v_c - 35.0).abs() < 1e-3 && (c.beta - 4.2).abs() < 1e-3,
+            "{c:?}"
+        );
+        assert_eq!(laws.abrasion, [10.0, 15.0, 20.0, 25.0, 30.0]);
+    }
+
+    /// `γ` only from speeds whose ratios rise; saturation values only where mass and shape
+    /// both levelled off after the rise.
+    #[test]
+    fn gamma_and_saturation_only_where_the_shape_rose_and_levelled() {
+        let mass = |v0: f64, n: f64| 0.4 + 0.6 * (-n * v0 * v0 / 4e4).exp();
+        // 10 m/s: flat; 20, 30, 40 m/s: c/a, b/a rise as one curve of N v0^3 towards 0.86 /
+        // 0.93, still rising at 20 m/s (lifetime 400 impacts), levelled at 30 and 40.
+        let shape = |v0: f64, n: f64| {
+            if v0 < 15.0 {
+                (0.7, 0.86)
+            } else {
+                let e = (-n * v0.powi(3) / 3.2e6).exp();
+                (0.86 - 0.16 * e, 0.93 - 0.07 * e)
+            }
+        };
+        let laws = scaling_laws(&groups_of(&[10.0, 20.0, 30.0, 40.0], &mass, &shape));
+        assert_eq!(laws.gamma_speeds, [20.0, 30.0, 40.0]);
+        let g = laws.gamma.unwrap().exponent;
+        assert!((g - 3.0).abs() < 0.05, "{g}");
+        assert_eq!(laws.saturated_speeds, [30.0, 40.0]);
+        // The mean over the two speeds' last tenths (30 m/s is 0.006 below its level there).
+        let late = |v0: f64, f: fn((f64, f64)) -> f64| {
+            (360..=400).map(|n| f(shape(v0, n as f64))).sum::<f64>() / 41.0
+        };
+        let want_c = (late(30.0, |s| s.0) + late(40.0, |s| s.0)) / 2.0;
+        let c = laws.saturated_c_over_a.unwrap();
+        assert!(
+            (c - want_c).abs() < 1e-12 && (c - 0.86).abs() < 0.01,
+            "{c} {want_c}"
+        );
+        let l = laws.levels[1];
+        assert!(
+            l.shape_rises && !l.shape_levelled && !l.saturated(),
+            "{l:?}"
+        );
+        let l = laws.levels[0];
+        assert!(!l.shape_rises && !l.saturated(), "{l:?}");
     }
 
     #[test]

@@ -103,17 +103,32 @@ impl AnalyzeRun {
 #[derive(Debug, Serialize)]
 struct SpeedOut {
     v0: f64,
-    /// The fit's `m_r^a` (drawn in the figures); a measurement only where `err` is a number.
-    value: f64,
+    /// `m_r^a` from the reached plateau (`analysis::scaling::Levels::m_plateau`: the mean
+    /// residue after the last impact, where it lost less than 1 % of itself over the last
+    /// quarter); `null` where the residue did not level off (`reason`).
+    value: Option<f64>,
     /// Its bootstrap error; `null` where the data do not determine `m_r^a` (`reason`).
     err: Option<f64>,
     /// Why `m_r^a` is not determined (`analysis::determined`); absent where it is.
     #[serde(skip_serializing_if = "Option::is_none")]
     reason: Option<String>,
+    /// The mean residue after the last impact.
+    m_r_last: f64,
+    /// `(m(3N/4) − m(N)) / m(3N/4)` of the mean residue.
+    late_loss: Option<f64>,
+    /// The asymptote `m_a` of the exponential fit m_a + (1 − m_a) e^(−N/N_c): an
+    /// extrapolation, kept for comparison (`m_r^a` is `value`).
+    fit_m_a: f64,
     n_c: Determined,
-    /// Whether the sequences reach the plateau (N_max >= 3 N_c, on a curve that left its
-    /// initial value); else m_r^a is extrapolated.
+    /// Whether the fit's plateau is reached (N_max >= 3 N_c, on a curve that left its
+    /// initial value).
     reached: bool,
+    /// Whether c/a or b/a rose by `SHAPE_RISE` (0.02) or more.
+    shape_rises: bool,
+    /// Whether c/a and b/a changed by less than `SHAPE_LEVEL` (0.01) since 3N/4.
+    shape_levelled: bool,
+    /// Mass and shape both levelled off after a rise: the late ratios are saturation values.
+    saturated: bool,
     /// Root-mean-square residual of the fit m_a + (1 − m_a) e^(−N/N_c) to <m_r>(N): how well
     /// the paper's f ≈ exp(−x) describes this speed.
     fit_rms: f64,
@@ -169,6 +184,10 @@ struct ScalingJson {
     gamma_at_alpha: Option<attrition::analysis::scaling::GammaAtAlpha>,
     gamma_at_alpha_ratio: Determined,
     m_r_asymptotic: Vec<SpeedOut>,
+    /// The speeds γ is measured on: abrasion-phase speeds whose shape rises.
+    gamma_speeds: Vec<f64>,
+    /// The speeds whose late ratios are the saturation values.
+    saturated_speeds: Vec<f64>,
     /// Speeds of a `--partial` analysis left out: fewer than two finished sequences (no
     /// bootstrap error), `[v0, sequences]`.
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -546,7 +565,15 @@ fn summarise(
         )
     });
     let at_bound = laws.critical.is_some_and(|c| c.at_bound);
-    let no_critical = "the fit of v_c needs three or more speeds with m_r^a > 0.02";
+    let no_critical = format!(
+        "{}: {} speed(s) whose residue levelled off with m_r^a > {}, for the three parameters \
+         of m_r^a = A (v_c - v0)^beta; at least {} needed",
+        determined::NO_DEGREES_OF_FREEDOM,
+        laws.critical_points,
+        attrition::analysis::scaling::M_FLOOR,
+        attrition::analysis::scaling::CRITICAL_MIN_POINTS
+    );
+    let no_critical = no_critical.as_str();
     let v_c = det(&|l| l.critical.map(|c| c.v_c), no_critical).at_bound(at_bound, &bracket);
     let beta = det(&|l| l.critical.map(|c| c.beta), no_critical).at_bound(at_bound, &bracket);
     // A standard error over sequences that vanishes (every sequence the same) is none.
@@ -558,26 +585,20 @@ fn summarise(
         .map(|(k, (v0, asy))| {
             let g = &groups[k];
             let never = format!("{}: m_r stays 1", determined::NEVER_LEAVES_INITIAL);
-            let m_a = Determined::from_bootstrap(
-                asy.m_a,
-                &rep(&|l| l.asymptotes.get(k).map(|p| p.1.m_a)),
-            )
-            .at_bound(
-                asy.at_bound && asy.n_c > 1.0,
-                "N_c at the top of its bracket: m_r^a is extrapolated",
-            )
-            .at_bound(
-                asy.m_a <= 0.0 || asy.m_a >= 1.0,
-                &format!(
-                    "m_r^a = {} at an end of [0, 1] (the residue after the last impact is {:.4})",
-                    asy.m_a,
-                    g.sequences
-                        .iter()
-                        .filter_map(|s| s.last().map(|r| r.m_r))
-                        .sum::<f64>()
-                        / g.sequences.len().max(1) as f64
+            let lv = laws.levels[k];
+            let m_a = match lv.m_plateau {
+                Some(m) => Determined::from_bootstrap(
+                    m,
+                    &rep(&|l| l.levels.get(k).and_then(|p| p.m_plateau)),
                 ),
-            )
+                None => Determined::undetermined(format!(
+                    "{}: the mean residue lost {} of itself over the last quarter (levelled \
+                     below {})",
+                    determined::NOT_LEVELLED,
+                    lv.late_loss.map_or("-".into(), |l| format!("{l:.4}")),
+                    attrition::analysis::scaling::PLATEAU_LOSS
+                )),
+            }
             .unless(asy.flat, never.clone());
             let n_c = Determined::from_bootstrap(
                 asy.n_c,
@@ -595,11 +616,17 @@ fn summarise(
             .unless(asy.flat, never);
             SpeedOut {
                 v0: *v0,
-                value: asy.m_a,
+                value: m_a.value(),
                 err: m_a.estimate().map(|e| e.err),
                 reason: m_a.reason().map(str::to_string),
+                m_r_last: lv.m_last,
+                late_loss: lv.late_loss,
+                fit_m_a: asy.m_a,
                 n_c,
                 reached: asy.reached,
+                shape_rises: lv.shape_rises,
+                shape_levelled: lv.shape_levelled,
+                saturated: lv.saturated(),
                 fit_rms: asy.rms,
                 sequences: g.sequences.len(),
                 destroyed: g
@@ -647,16 +674,27 @@ fn summarise(
         &|l| l.alpha_lifetime,
         "fewer than two speeds whose mean residual mass fell to 0.9 or below",
     );
+    // γ only from abrasion-phase speeds whose shape rises (issue 32 item 3): flat ratios
+    // collapse at any γ.
+    let rising = format!(
+        "{}: {} abrasion-phase speed(s) whose c/a or b/a rose by {} or more; a collapse needs 2",
+        determined::DOES_NOT_RISE,
+        laws.gamma_speeds.len(),
+        attrition::analysis::scaling::SHAPE_RISE
+    );
+    let few_rising = laws.gamma_speeds.len() < 2;
     let gamma = shape_law(
         det(&|l| l.gamma.map(|c| c.exponent), no_collapse),
         c_flat && b_flat,
         "c/a and b/a of every abrasion-phase speed",
-    );
+    )
+    .unless(few_rising, rising.clone());
     let gamma_pca = shape_law(
         det(&|l| l.gamma_pca.map(|c| c.exponent), no_collapse),
         c_pca_flat && b_pca_flat,
         "the principal-axis c/a and b/a of every abrasion-phase speed",
-    );
+    )
+    .unless(few_rising, rising.clone());
     let gamma_at_alpha_ratio = shape_law(
         det(
             &|l| l.gamma_at_alpha.map(|g| g.ratio),
@@ -671,17 +709,34 @@ fn summarise(
         (None, Some(r)) => Determined::undetermined(format!("alpha is not determined: {r}")),
         _ => gamma_at_alpha_ratio,
     };
-    let saturated = "no abrasion-phase speed with sequences in the last tenth";
-    let saturated_c_over_a = shape_law(
-        det(&|l| l.saturated_c_over_a, saturated),
-        c_flat,
-        "c/a of every abrasion-phase speed",
+    // Saturation values only where mass and shape both levelled off after a rise.
+    let per_speed: Vec<String> = laws
+        .levels
+        .iter()
+        .map(|l| {
+            format!(
+                "{:.2} m/s: mass {}, shape {}",
+                l.v0,
+                if l.mass_levelled {
+                    "levelled"
+                } else {
+                    "falling"
+                },
+                match (l.shape_rises, l.shape_levelled) {
+                    (false, _) => "did not rise",
+                    (true, true) => "rose and levelled",
+                    (true, false) => "still rising",
+                }
+            )
+        })
+        .collect();
+    let saturated = format!(
+        "{}: no speed whose mass and shape both levelled off after c/a or b/a rose ({})",
+        determined::NOT_LEVELLED,
+        per_speed.join("; ")
     );
-    let saturated_b_over_a = shape_law(
-        det(&|l| l.saturated_b_over_a, saturated),
-        b_flat,
-        "b/a of every abrasion-phase speed",
-    );
+    let saturated_c_over_a = det(&|l| l.saturated_c_over_a, &saturated);
+    let saturated_b_over_a = det(&|l| l.saturated_b_over_a, &saturated);
     ScalingJson {
         vc_over_vf: v_c.ratio(&v_f),
         v_c,
@@ -705,6 +760,8 @@ fn summarise(
         gamma_at_alpha: laws.gamma_at_alpha,
         gamma_at_alpha_ratio,
         m_r_asymptotic,
+        gamma_speeds: laws.gamma_speeds.clone(),
+        saturated_speeds: laws.saturated_speeds.clone(),
         speeds_left_out,
         saturated_c_over_a,
         saturated_b_over_a,
@@ -768,12 +825,13 @@ fn with_unit(e: &Determined, unit: &str) -> String {
 
 fn print(j: &ScalingJson, out: &Path) {
     for s in &j.m_r_asymptotic {
-        let m_a = match (s.err, &s.reason) {
-            (Some(e), _) => format!("{:.4} ± {:.4}", s.value, e),
-            (None, r) => format!(
-                "{:.4} (not determined: {})",
-                s.value,
-                r.as_deref().unwrap_or("")
+        let m_a = match (s.value, s.err, &s.reason) {
+            (Some(v), Some(e), _) => format!("{v:.4} ± {e:.4}"),
+            (_, _, r) => format!(
+                "not determined ({}; after the last impact {:.4}, the fit's asymptote {:.4})",
+                r.as_deref().unwrap_or(""),
+                s.m_r_last,
+                s.fit_m_a
             ),
         };
         let n_c = match s.n_c.estimate() {
@@ -783,7 +841,7 @@ fn print(j: &ScalingJson, out: &Path) {
         println!(
             "v0 = {:>7.2} m/s: m_r^a = {m_a}, N_c = {n_c}{} ({} sequences, {} destroyed); late c/a = {}, b/a = {}",
             s.v0,
-            if s.reached { "" } else { " (plateau not reached: extrapolated)" },
+            if s.reached { "" } else { " (the fit's plateau not reached)" },
             s.sequences,
             s.destroyed,
             s.late_c_over_a.map_or("-".into(), |v| format!("{v:.3}")),
@@ -791,6 +849,10 @@ fn print(j: &ScalingJson, out: &Path) {
         );
     }
     println!("abrasion-phase speeds: {:?} m/s", j.abrasion_speeds);
+    println!(
+        "speeds whose shape rises (gamma): {:?} m/s; whose mass and shape levelled (saturation): {:?} m/s",
+        j.gamma_speeds, j.saturated_speeds
+    );
     println!(
         "v_c = {}, v_c/v_f = {} (paper {VC_OVER_VF} ± {VC_OVER_VF_ERR})",
         with_unit(&j.v_c, "m/s"),
@@ -849,17 +911,21 @@ pub struct ScalingPngs {
     pub mass: PathBuf,
     /// `c/a`, `b/a` against `N`, raw and collapsed.
     pub shape: PathBuf,
-    /// `m_r^a` against `v0` with the power law.
+    /// `m_r^a` against `v0` with the power law, and its log–log inset.
     pub asymptote: PathBuf,
+    /// `c/a`, `b/a`, `R`, `S/S0` against `N` and against `μ`, every speed.
+    pub shape_mu: PathBuf,
 }
 
 impl ScalingPngs {
-    /// `scaling_mass.png`, `scaling_shape.png`, `scaling_asymptote.png` in `dir`.
+    /// `scaling_mass.png`, `scaling_shape.png`, `scaling_asymptote.png`,
+    /// `scaling_shape_mu.png` in `dir`.
     pub fn in_dir(dir: &Path) -> Self {
         Self {
             mass: dir.join("scaling_mass.png"),
             shape: dir.join("scaling_shape.png"),
             asymptote: dir.join("scaling_asymptote.png"),
+            shape_mu: dir.join("scaling_shape_mu.png"),
         }
     }
 }
@@ -871,8 +937,10 @@ struct Drawn {
     n_max: usize,
     /// Sequences analysed.
     sequences: usize,
-    /// `(v0, m_r^a)` per speed.
-    asymptotes: Vec<(f64, f64)>,
+    /// Per speed ascending: `v0`, `m_r^a` from the reached plateau (`None` where the residue
+    /// did not level off), the level its mass curve is normalised by in the collapse (that
+    /// plateau, else the fit's asymptote but never above the data), the fit's asymptote.
+    asymptotes: Vec<DrawnSpeed>,
     alpha: Option<f64>,
     gamma: Option<f64>,
     abrasion: Vec<f64>,
@@ -898,7 +966,48 @@ struct Recorded {
 #[derive(Deserialize)]
 struct RecordedSpeed {
     v0: f64,
-    value: f64,
+    /// `m_r^a`: the plateau's (null where not levelled); in records written before issue 32
+    /// item 3, the fit's asymptote.
+    value: Option<f64>,
+    /// The fit's asymptote (records before issue 32 item 3: absent, `value` is it).
+    #[serde(default)]
+    fit_m_a: Option<f64>,
+    #[serde(default)]
+    m_r_last: Option<f64>,
+}
+
+/// One speed of [`Drawn`].
+#[derive(Debug, Clone, Copy)]
+struct DrawnSpeed {
+    v0: f64,
+    plateau: Option<f64>,
+    norm: f64,
+    /// The mean residue after the last impact (an upper bound of `m_r^a` where the residue
+    /// is still falling).
+    last: f64,
+}
+
+impl RecordedSpeed {
+    fn drawn(&self) -> DrawnSpeed {
+        match self.fit_m_a {
+            Some(fit) => DrawnSpeed {
+                v0: self.v0,
+                plateau: self.value,
+                norm: self.value.unwrap_or(fit.min(self.m_r_last.unwrap_or(fit))),
+                last: self.m_r_last.unwrap_or(fit),
+            },
+            // An older record: its value is the fit's asymptote, drawn as before.
+            None => {
+                let v = self.value.unwrap_or(0.0);
+                DrawnSpeed {
+                    v0: self.v0,
+                    plateau: Some(v),
+                    norm: v,
+                    last: v,
+                }
+            }
+        }
+    }
 }
 
 impl Drawn {
@@ -935,7 +1044,7 @@ impl Drawn {
         Ok(Self {
             n_max: r.n_max,
             sequences: r.sequences,
-            asymptotes: r.m_r_asymptotic.iter().map(|s| (s.v0, s.value)).collect(),
+            asymptotes: r.m_r_asymptotic.iter().map(RecordedSpeed::drawn).collect(),
             alpha: r.alpha.value(),
             gamma: r.gamma.value(),
             abrasion: r.abrasion_speeds,
@@ -964,8 +1073,8 @@ impl Drawn {
                     let m_a = laws
                         .asymptotes
                         .iter()
-                        .find(|p| p.0 == g.v0)
-                        .map_or(0.0, |p| p.1);
+                        .find(|p| p.v0 == g.v0)
+                        .map_or(0.0, |p| p.norm);
                     let pts = curve(g, get, carry)
                         .into_iter()
                         .filter(|p| expo.is_none() || p.0 >= 1.0)
@@ -1040,16 +1149,41 @@ impl Drawn {
             });
         }
         Figure::new(panels, 2).write_png(&png.shape)?;
-        Ok(())
+        plot_shape_mu(groups, n_max, &png.shape_mu)
     }
 
+    /// `m_r^a` against `v0` with the power law, and the paper's inset: `m_r^a` against
+    /// `v_c − v0` on log–log axes, where the law is a line of slope `β`.
     fn plot_asymptote(&self, path: &Path) -> Result<()> {
         let laws = self;
-        let pts: Vec<(f64, f64)> = laws.asymptotes.clone();
-        let mut series = vec![Series::points("m_r^a (fit)", pts.clone(), 0)];
+        let plateau: Vec<(f64, f64)> = laws
+            .asymptotes
+            .iter()
+            .filter_map(|s| s.plateau.map(|m| (s.v0, m)))
+            .collect();
+        let falling: Vec<(f64, f64)> = laws
+            .asymptotes
+            .iter()
+            .filter(|s| s.plateau.is_none())
+            .map(|s| (s.v0, s.last))
+            .collect();
+        let mut series = Vec::new();
+        if !falling.is_empty() {
+            series.push(Series::points(
+                "not levelled: m_r after the last impact (an upper bound)",
+                falling,
+                2,
+            ));
+        }
+        series.push(Series::points(
+            "m_r^a (reached plateau)",
+            plateau.clone(),
+            0,
+        ));
         let mut vlines = Vec::new();
+        let mut panels = Vec::new();
         if let Some((v_c, beta, a)) = laws.critical {
-            let lo = pts.first().map_or(0.0, |p| p.0);
+            let lo = laws.asymptotes.first().map_or(0.0, |p| p.v0);
             let line: Vec<(f64, f64)> = (0..=100)
                 .map(|k| lo + (v_c - lo) * k as f64 / 100.0)
                 .map(|v| (v, a * (v_c - v).max(0.0).powf(beta)))
@@ -1060,19 +1194,107 @@ impl Drawn {
                 1,
             ));
             vlines.push((v_c, format!("v_c = {v_c:.1}")));
+            let below: Vec<(f64, f64)> = plateau
+                .iter()
+                .filter(|p| p.0 < v_c && p.1 > attrition::analysis::scaling::M_FLOOR)
+                .map(|p| (v_c - p.0, p.1))
+                .collect();
+            let (x_lo, x_hi) = below.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
+                (a.min(p.0), b.max(p.0))
+            });
+            let law: Vec<(f64, f64)> = (0..=50)
+                .map(|k| x_lo * (x_hi / x_lo).powf(k as f64 / 50.0))
+                .map(|x| (x, a * x.powf(beta)))
+                .collect();
+            panels.push(Panel {
+                title: "inset: log-log, slope beta".into(),
+                x_label: "v_c - v0 [m/s]".into(),
+                y_label: "m_r^a".into(),
+                series: vec![
+                    Series::points("m_r^a (reached plateau)", below, 0),
+                    Series::line(format!("beta = {beta:.2}"), law, 1),
+                ],
+                log_x: true,
+                log_y: true,
+                ..Panel::default()
+            });
         }
-        let panel = Panel {
-            title: "asymptotic residual mass".into(),
-            x_label: "impact speed v0 [m/s]".into(),
-            y_label: "m_r^a".into(),
-            series,
-            vlines,
-            y_range: Some((0.0, 1.05)),
-            ..Panel::default()
-        };
-        Figure::new(vec![panel], 1).write_png(path)?;
+        let (v_lo, v_hi) = laws
+            .asymptotes
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, b), p| {
+                (a.min(p.v0), b.max(p.v0))
+            });
+        let v_hi = laws.critical.map_or(v_hi, |c| v_hi.max(c.0));
+        panels.insert(
+            0,
+            Panel {
+                title: "asymptotic residual mass".into(),
+                x_label: "impact speed v0 [m/s]".into(),
+                y_label: "m_r^a".into(),
+                series,
+                vlines,
+                x_range: (v_lo < v_hi).then(|| (0.0, 1.05 * v_hi)),
+                y_range: Some((-0.02, 1.05)),
+                legend: attrition::io::plot::LegendAt::LowerLeft,
+                ..Panel::default()
+            },
+        );
+        let columns = panels.len();
+        Figure::new(panels, columns).write_png(path)?;
         Ok(())
     }
+}
+
+/// The four descriptors of every speed against `N` (left) and against `μ = 1 − m_r` (right):
+/// means over the sequences alive at each impact (a destroyed body has no shape).
+fn plot_shape_mu(groups: &[SpeedGroup], n_max: usize, path: &Path) -> Result<()> {
+    let descriptors: [(&str, fn(&SequenceRow) -> f64, (f64, f64)); 4] = [
+        ("c/a", |r| r.c_over_a(), (0.5, 1.0)),
+        ("b/a", |r| r.b_over_a(), (0.6, 1.0)),
+        ("R = 4 pi A / P^2", |r| r.shape.r, (0.6, 1.0)),
+        ("S/S0", |r| r.shape.s_over_s0, (0.0, 1.05)),
+    ];
+    let mut panels = Vec::new();
+    for (name, get, y_range) in descriptors {
+        let mut by_n = Vec::new();
+        let mut by_mu = Vec::new();
+        for (k, g) in groups.iter().enumerate() {
+            let refs: Vec<&[SequenceRow]> = g.sequences.iter().map(|x| x.as_slice()).collect();
+            let y = mean_curve(&refs, n_max, get, false);
+            let mu = mean_curve(&refs, n_max, |r| r.mu, false);
+            let label = format!("v0 = {:.1} m/s", g.v0);
+            by_mu.push(
+                Series::line(
+                    label.clone(),
+                    mu.iter().zip(&y).map(|(m, y)| (m.1, y.1)).collect(),
+                    k,
+                )
+                .with_mark(Mark::Line),
+            );
+            by_n.push(Series::line(label, y, k).with_mark(Mark::Line));
+        }
+        panels.push(Panel {
+            title: format!("{name} against impacts"),
+            x_label: "impact number N".into(),
+            y_label: name.into(),
+            series: by_n,
+            y_range: Some(y_range),
+            ..Panel::default()
+        });
+        panels.push(Panel {
+            title: format!("{name} against abraded mass"),
+            x_label: "mu = 1 - m_r".into(),
+            y_label: name.into(),
+            series: by_mu,
+            x_range: Some((0.0, 1.0)),
+            y_range: Some(y_range),
+            vlines: vec![(attrition::paper::MU_STAR, "paper's mu*".into())],
+            ..Panel::default()
+        });
+    }
+    Figure::new(panels, 2).write_png(path)?;
+    Ok(())
 }
 
 /// Draws the figures of the analysed sweep `sweep` from its records (its `sequences.csv` and
@@ -1092,7 +1314,7 @@ pub fn draw_recorded(sweep: &Path, scaling: &Path, png: &ScalingPngs) -> Result<
     // The record must be the analysis of these rows: the same speeds and sequences (rows
     // merged again after the analysis would be drawn against stale laws).
     let speeds: Vec<f64> = groups.iter().map(|g| g.v0).collect();
-    let recorded: Vec<f64> = drawn.asymptotes.iter().map(|p| p.0).collect();
+    let recorded: Vec<f64> = drawn.asymptotes.iter().map(|p| p.v0).collect();
     let sequences: usize = groups.iter().map(|g| g.sequences.len()).sum();
     if speeds != recorded || sequences != drawn.sequences {
         bail!(attrition::error::InputError::new(

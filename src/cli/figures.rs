@@ -94,10 +94,11 @@ fn analyze_n2000(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
         mass: fig.join("dem_scaling_mass_n2000.png"),
         shape: fig.join("dem_scaling_shape_n2000.png"),
         asymptote: fig.join("dem_scaling_asymptote_n2000.png"),
+        shape_mu: fig.join("dem_scaling_shape_mu_n2000.png"),
     };
     let sweep = root.join(SWEEP_N2000);
     super::analyze::draw_recorded(&sweep, &sweep.join("scaling.json"), &png)?;
-    Ok(vec![png.mass, png.shape, png.asymptote])
+    Ok(vec![png.mass, png.shape, png.asymptote, png.shape_mu])
 }
 
 fn sequences(
@@ -364,6 +365,7 @@ const JOBS: &[Job] = &[
             "dem_scaling_mass_n2000.png",
             "dem_scaling_shape_n2000.png",
             "dem_scaling_asymptote_n2000.png",
+            "dem_scaling_shape_mu_n2000.png",
         ],
         data: "validation/dem/sequences/n2000_offset_healed/run/{sequences.csv,scaling.json}",
         study: "validation/dem/sequences/run.sh n2000_offset_healed (then attrition analyze)",
