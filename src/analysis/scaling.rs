@@ -1096,7 +1096,7 @@ mod tests {
         shape: &dyn Fn(f64, f64) -> (f64, f64),
     ) -> Vec<SpeedGroup> {
         let mut gs = synthetic(|_, _| (0.7, 0.86));
-        let template = gs.remove(0).sequences.remove(0)[0].clone();
+        let template = gs.remove(0).sequences.remove(0)[0];
         speeds
             .iter()
             .map(|&v0| SpeedGroup {
@@ -1115,7 +1115,7 @@ mod tests {
                             c,
                             c_over_a_pca: c,
                             b_over_a_pca: b,
-                            ..template.clone()
+                            ..template
                         }
                     })
                     .collect()],

@@ -1234,7 +1234,7 @@ impl Drawn {
                 y_label: "m_r^a".into(),
                 series,
                 vlines,
-                x_range: (v_lo < v_hi).then(|| (0.0, 1.05 * v_hi)),
+                x_range: (v_lo < v_hi).then_some((0.0, 1.05 * v_hi)),
                 y_range: Some((-0.02, 1.05)),
                 legend: attrition::io::plot::LegendAt::LowerLeft,
                 ..Panel::default()
@@ -1249,7 +1249,8 @@ impl Drawn {
 /// The four descriptors of every speed against `N` (left) and against `μ = 1 − m_r` (right):
 /// means over the sequences alive at each impact (a destroyed body has no shape).
 fn plot_shape_mu(groups: &[SpeedGroup], n_max: usize, path: &Path) -> Result<()> {
-    let descriptors: [(&str, fn(&SequenceRow) -> f64, (f64, f64)); 4] = [
+    type Descriptor = (&'static str, fn(&SequenceRow) -> f64, (f64, f64));
+    let descriptors: [Descriptor; 4] = [
         ("c/a", |r| r.c_over_a(), (0.5, 1.0)),
         ("b/a", |r| r.b_over_a(), (0.6, 1.0)),
         ("R = 4 pi A / P^2", |r| r.shape.r, (0.6, 1.0)),
