@@ -26,7 +26,6 @@ pub mod compare;
 pub mod dem;
 pub mod error;
 pub mod figures;
-pub mod fit;
 pub mod flow;
 pub mod io;
 pub mod math;

@@ -281,7 +281,7 @@ fn defect_3_counts_whose_product_is_too_large_are_refused_before_any_allocation(
 
 #[test]
 fn defect_4_a_fit_the_data_cannot_distinguish_gives_no_power() {
-    use attrition::fit::{fit, Member, FIT_QUANTITIES};
+    use attrition::compare::fit::{fit, Member, FIT_QUANTITIES};
     use attrition::series::{ShapeRow, ShapeSeries};
     use attrition::shape::Descriptors;
     // A family whose members differ only beyond μ = 0.1, and DEM data at μ = 0 only (a body

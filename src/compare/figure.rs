@@ -2,7 +2,7 @@
 //! `compare.png` ([`plot`]) and, with the fit, `compare_fit.png` ([`plot_fit`]).
 
 use super::{Point, Quantity, Summary, PAPER_MU_STAR};
-use crate::fit::{FitResult, Member};
+use crate::compare::fit::{FitResult, Member};
 use crate::io::plot::{Figure, LegendAt, Mark, Panel, Series};
 use crate::io::OutputError;
 use std::path::Path;
@@ -16,7 +16,7 @@ pub fn plot_fit(
     r: &FitResult,
     g: &[f64],
 ) -> Result<(), OutputError> {
-    let panels = crate::fit::FIT_QUANTITIES
+    let panels = crate::compare::fit::FIT_QUANTITIES
         .iter()
         .map(|&q| {
             let dem = curve(points, "dem", "abrasion", q);
@@ -36,7 +36,8 @@ pub fn plot_fit(
             let best: Vec<(f64, f64)> = g
                 .iter()
                 .filter_map(|&mu| {
-                    crate::fit::family_value(members, q, mu, r.best_on_range).map(|y| (mu, y))
+                    crate::compare::fit::family_value(members, q, mu, r.best_on_range)
+                        .map(|y| (mu, y))
                 })
                 .collect();
             series.push(Series::line(

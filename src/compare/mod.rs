@@ -4,22 +4,26 @@
 //! * [`align`] — the common grid, a series read on it, ensembles of DEM sequences, and the
 //!   readings of `μ*`: (A) where `S/S0` vanishes or falls to a level, (B) the bilinear break of
 //!   `b/a` or its onset;
+//! * [`params`] — [`CompareParams`] (the flags' defaults and checks) and [`CompareError`];
 //! * [`study`] — the whole comparison: [`CompareParams`] in, a [`Comparison`] out (the rows
-//!   of `compare.csv`, the summary `compare_summary.json`, `params.toml`), the fit of
-//!   `V = K^P` to the DEM ([`fit`]);
+//!   of `compare.csv`, the summary `compare_summary.json`, `params.toml`);
+//! * [`fit`] — the fit of a flow family's power to the DEM descriptors (χ² over the grid);
+//! * [`flow_fit`] — the comparison's fit of `V = K^P` to the DEM: its flow runs and `fit.json`;
 //! * [`figure`] — `compare.png` and `compare_fit.png`, drawn from the rows and the summary.
 //!
-//! May import `series`, `analysis`, `flow` (the fit's runs), `fit`, `io`; never `cli`.
+//! May import `series`, `analysis`, `flow` (the fit's runs), `io`; never `cli`.
 
 pub mod align;
 pub mod figure;
+pub mod fit;
+pub mod flow_fit;
+pub mod params;
 pub mod study;
 
 pub use align::*;
-pub use study::{
-    compare, fit, list_text, parse_levels, parse_powers, BothWays, CompareError, CompareParams,
-    Comparison, FitOutcome, Resolved, Summary, WINDOW_MOVE,
-};
+pub use flow_fit::{fit, FitOutcome};
+pub use params::{list_text, parse_levels, parse_powers, CompareError, CompareParams, WINDOW_MOVE};
+pub use study::{compare, BothWays, Comparison, Resolved, Summary};
 
 /// The paper's transition between the two geometric phases, `μ* ≈ 0.34` (Pál, Domokos, Kun,
 /// *Sci. Rep.* 11, 2021): the reference every model's `μ*` is set against.

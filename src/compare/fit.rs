@@ -24,9 +24,9 @@
 //! * **Residuals** per descriptor: the root-mean-square of `y_DEM − y_P` at the best `P` and its
 //!   share of `χ²`.
 
+use super::{ensemble, value_at, Quantity};
 use crate::analysis::determined::Determined;
 use crate::analysis::golden::golden_section;
-use crate::compare::{ensemble, value_at, Quantity};
 use crate::series::ShapeSeries;
 use serde::Serialize;
 use std::collections::BTreeMap;
