@@ -45,7 +45,7 @@ pub enum DemCommand {
     /// Pool the phase diagrams of independent packings (directories written by `dem
     /// phases`): v_f, v_a, v_a/v_f and v(1 %) as means over the packings, with errors that
     /// cover the spread between them; writes DIR/phases_pooled.json.
-    Pool(super::dem_phases::PoolArgs),
+    Pool(super::dem_pool::PoolArgs),
     /// The onset of damage across body sizes: reads `dem phases` directories of one model
     /// variant at several N, reads v_a every way (first broken beam, first lost particle,
     /// 0.1 %, 0.3 %, 1 % mass loss), fits v_a ~ N^-kappa; writes DIR/onset_summary.json.
@@ -194,7 +194,7 @@ pub fn run(args: &DemArgs) -> Result<()> {
         DemCommand::Compress(a) => super::dem_compress::run(a),
         DemCommand::Impact(a) => super::dem_impact::run(a),
         DemCommand::Phases(a) => super::dem_phases::run(a),
-        DemCommand::Pool(a) => super::dem_phases::run_pool(a),
+        DemCommand::Pool(a) => super::dem_pool::run_pool(a),
         DemCommand::Onset(a) => super::dem_onset::run(a),
         DemCommand::Sequence(a) => super::dem_sequence::run(a),
         DemCommand::Sweep(a) => super::dem_sweep::run(a),

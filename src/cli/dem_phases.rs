@@ -29,8 +29,7 @@
 use super::dem_impact::{cpu_seconds, SampleSource};
 use anyhow::{bail, Context, Result};
 use attrition::analysis::phase_diagram::{
-    fragmentation_velocity, log_histogram, loss_onset, mean_with_error, pool, ratio_with_error,
-    Estimate, Pooled,
+    fragmentation_velocity, log_histogram, loss_onset, mean_with_error, ratio_with_error, Estimate,
 };
 use attrition::dem::dynamics::step::{StepLimit, TimeStep};
 use attrition::dem::impact::phase_sweep::{
@@ -152,68 +151,68 @@ pub(super) struct Summary {
     /// Whether the maximum of <m_2nd> lies at an end of the grid (then v_f is only a bound:
     /// widen the range).
     #[serde(default)]
-    v_f_at_grid_edge: bool,
-    va_over_vf: Option<Estimate>,
+    pub(super) v_f_at_grid_edge: bool,
+    pub(super) va_over_vf: Option<Estimate>,
     /// `v(1 %)`: the speed at which one impact abrades 1 % of the mass (`1 − m_1st = 0.01`),
     /// interpolated in ln v0 on the grid per orientation; mean ± standard error.
     #[serde(default)]
-    v_1pct: Option<Estimate>,
+    pub(super) v_1pct: Option<Estimate>,
     /// `v(1 %) / v_f`.
     #[serde(default)]
-    v1pct_over_vf: Option<Estimate>,
+    pub(super) v1pct_over_vf: Option<Estimate>,
     /// Orientations whose grid does not bracket 1 % loss.
     #[serde(default)]
-    v_1pct_unbracketed: Vec<u32>,
+    pub(super) v_1pct_unbracketed: Vec<u32>,
     /// Every reading of the onset (`attrition::analysis::onset`): `first_beam` (= `v_a`),
     /// `first_particle`, `loss_0.1pct`, `loss_0.3pct`, `loss_1pct`, each `{v, over_vf}`
     /// (mean ± standard error over orientations; absent where no orientation brackets it).
     #[serde(default)]
     pub(super) va_readings: std::collections::BTreeMap<String, VaReading>,
-    paper_va_over_vf: f64,
-    paper_va_over_vf_err: f64,
+    pub(super) paper_va_over_vf: f64,
+    pub(super) paper_va_over_vf_err: f64,
     /// Orientations whose onset was bracketed and bisected.
     pub(super) onset: Vec<OnsetRow>,
     /// Orientations whose grid did not bracket the onset (all broken or none broken).
-    onset_unbracketed: Vec<u32>,
-    impacts: usize,
-    onset_impacts: usize,
+    pub(super) onset_unbracketed: Vec<u32>,
+    pub(super) impacts: usize,
+    pub(super) onset_impacts: usize,
     /// Orientations per speed.
     #[serde(default)]
-    n_orientations: usize,
+    pub(super) n_orientations: usize,
     /// Independent packings (one sample file per sweep).
     #[serde(default)]
-    n_packings: usize,
+    pub(super) n_packings: usize,
     pub(super) particles: usize,
-    beams: usize,
+    pub(super) beams: usize,
     /// The step of the sample's beam network \[s\] (`[step] dt` of `params.toml`): what an
     /// impact runs with unless its contacts need a shorter one (`dt_by_speed`).
-    dt: f64,
+    pub(super) dt: f64,
     /// The critical step of the sample \[s\] (absent without an intact beam).
     #[serde(default)]
-    dt_critical: Option<f64>,
+    pub(super) dt_critical: Option<f64>,
     /// The step the impacts of every grid speed ran with, slowest first (the record of
     /// `impact.json`: the beams' and the contacts' critical steps and which one set it); a
     /// bisection impact runs by the same rule at its own speed. Absent in summaries written
     /// before it was recorded.
     #[serde(default)]
-    dt_by_speed: Vec<TimeStep>,
-    mean_steps: f64,
+    pub(super) dt_by_speed: Vec<TimeStep>,
+    pub(super) mean_steps: f64,
     /// Wall time of the impacts run by this invocation (resumed ones excluded) \[s\].
-    wall_seconds: f64,
+    pub(super) wall_seconds: f64,
     /// CPU time (all threads) of this invocation \[s\].
-    cpu_seconds: Option<f64>,
+    pub(super) cpu_seconds: Option<f64>,
     /// Sum of the wall times recorded in the task files (grid impacts and bisections),
     /// whichever invocation ran them \[s\]: the study's cost when it was resumed. Tasks run
     /// in parallel, one per thread, so this is close to the CPU time of the whole study.
     #[serde(default)]
-    impact_seconds_total: f64,
+    pub(super) impact_seconds_total: f64,
     /// Task files without a recorded wall time (written before it was recorded): their cost is
     /// missing from `impact_seconds_total`.
     #[serde(default)]
-    tasks_untimed: usize,
-    impacts_run: usize,
-    impacts_per_hour: Option<f64>,
-    threads: usize,
+    pub(super) tasks_untimed: usize,
+    pub(super) impacts_run: usize,
+    pub(super) impacts_per_hour: Option<f64>,
+    pub(super) threads: usize,
     pub(super) sample: String,
 }
 
@@ -749,50 +748,6 @@ fn write_fragments(dir: &Path, grid: &[GridImpact], v_f: f64, particles: usize) 
     Ok(())
 }
 
-/// Options of `attrition dem pool`.
-#[derive(Debug, Args)]
-pub struct PoolArgs {
-    /// Phase-diagram directories of independent packings (written by `dem phases`), comma
-    /// separated; each must hold a complete phases_summary.json.
-    #[arg(long, value_delimiter = ',', required = true, num_args = 1..)]
-    pub runs: Vec<PathBuf>,
-    /// Output directory (created if missing): DIR/phases_pooled.json.
-    #[arg(long, default_value = "out/dem_pool")]
-    pub out: PathBuf,
-}
-
-/// One packing's estimates in `phases_pooled.json`.
-#[derive(Debug, Serialize)]
-struct PackingRow {
-    run: String,
-    particles: usize,
-    beams: usize,
-    n_orientations: usize,
-    v_f: Estimate,
-    v_a: Option<Estimate>,
-    va_over_vf: Option<Estimate>,
-    v_1pct: Option<Estimate>,
-    v1pct_over_vf: Option<Estimate>,
-}
-
-/// `phases_pooled.json`.
-#[derive(Debug, Serialize)]
-struct PooledSummary {
-    n_packings: usize,
-    /// Orientations per speed in each packing.
-    n_orientations: Vec<usize>,
-    v_f: Option<Pooled>,
-    v_a: Option<Pooled>,
-    va_over_vf: Option<Pooled>,
-    v_1pct: Option<Pooled>,
-    v1pct_over_vf: Option<Pooled>,
-    paper_va_over_vf: f64,
-    paper_va_over_vf_err: f64,
-    /// How `err` is formed (see `attrition::analysis::phase_diagram::Pooled`).
-    method: &'static str,
-    packings: Vec<PackingRow>,
-}
-
 /// The `phases_summary.json` of a finished `dem phases` directory given to `--runs`.
 pub(super) fn read_summary(dir: &Path) -> Result<Summary> {
     let sp = dir.join("phases_summary.json");
@@ -810,133 +765,4 @@ pub(super) fn read_summary(dir: &Path) -> Result<Summary> {
             sp.display()
         )
     })
-}
-
-/// Runs `attrition dem pool`.
-pub fn run_pool(a: &PoolArgs) -> Result<()> {
-    let mut rows = Vec::new();
-    let mut seen: Vec<(PathBuf, String, String, Option<String>)> = Vec::new();
-    let mut first_dem: Option<(PathBuf, toml::Value)> = None;
-    for dir in &a.runs {
-        let s = read_summary(dir)?;
-        let record = super::study_record(dir);
-        // One packing counted twice would shrink the error by √2 (issue 24): the same
-        // directory, or two directories of the same sample, are refused; the same sample is
-        // its fingerprint, not its path (a copy of the sample file elsewhere is the same
-        // packing: issue 34 defect 6).
-        let fingerprint = record
-            .as_ref()
-            .and_then(|r| r.get("sample_fingerprint"))
-            .and_then(toml::Value::as_str)
-            .map(str::to_string);
-        let canon = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.clone());
-        if let Some((_, first, _, _)) = seen.iter().find(|(c, _, smp, fp)| {
-            *c == canon || *smp == s.sample || (fp.is_some() && *fp == fingerprint)
-        }) {
-            bail!(attrition::error::InputError::new(
-                "--runs",
-                dir.display(),
-                format!(
-                    "pools independent packings: {} and {} are the same packing ({}); give each \
-                     packing once",
-                    first,
-                    dir.display(),
-                    s.sample
-                )
-            ));
-        }
-        seen.push((
-            canon,
-            dir.display().to_string(),
-            s.sample.clone(),
-            fingerprint,
-        ));
-        // Packings of one material and model only: the resolved DEM parameters of every
-        // run's params.toml are the first run's (issue 34 defect 6: `paper` and
-        // `table1-beams` solids were pooled together).
-        if let Some(dem) = record.as_ref().and_then(|r| r.get("dem")) {
-            match &first_dem {
-                None => first_dem = Some((dir.clone(), dem.clone())),
-                Some((d0, dem0)) => {
-                    let diff = super::record_diff(dem0, dem);
-                    if !diff.is_empty() {
-                        bail!(attrition::error::InputError::new(
-                            "--runs",
-                            dir.display(),
-                            format!(
-                                "pools packings of one material and model: its DEM parameters \
-                                 differ from {}'s ({}); pool each parameter set on its own",
-                                d0.display(),
-                                diff.iter()
-                                    .map(|d| format!("dem.{d}"))
-                                    .collect::<Vec<_>>()
-                                    .join("; ")
-                            )
-                        ));
-                    }
-                }
-            }
-        }
-        rows.push(PackingRow {
-            run: dir.display().to_string(),
-            particles: s.particles,
-            beams: s.beams,
-            n_orientations: s.n_orientations,
-            v_f: s.v_f,
-            v_a: s.v_a,
-            va_over_vf: s.va_over_vf,
-            v_1pct: s.v_1pct,
-            v1pct_over_vf: s.v1pct_over_vf,
-        });
-    }
-    if let Some(r) = rows.iter().find(|r| r.particles != rows[0].particles) {
-        bail!(attrition::error::InputError::new(
-            "--runs",
-            &r.run,
-            format!(
-                "phase diagrams of samples of one size ({} has {} particles, {} has {})",
-                rows[0].run, rows[0].particles, r.run, r.particles
-            )
-        ));
-    }
-    let all = |f: fn(&PackingRow) -> Option<Estimate>| -> Option<Pooled> {
-        let v: Option<Vec<Estimate>> = rows.iter().map(f).collect();
-        v.and_then(|v| pool(&v))
-    };
-    let summary = PooledSummary {
-        n_packings: rows.len(),
-        n_orientations: rows.iter().map(|r| r.n_orientations).collect(),
-        v_f: all(|r| Some(r.v_f)),
-        v_a: all(|r| r.v_a),
-        va_over_vf: all(|r| r.va_over_vf),
-        v_1pct: all(|r| r.v_1pct),
-        v1pct_over_vf: all(|r| r.v1pct_over_vf),
-        paper_va_over_vf: attrition::paper::VA_OVER_VF,
-        paper_va_over_vf_err: attrition::paper::VA_OVER_VF_ERR,
-        method: "mean over packings; err = sqrt(max(s^2, <err_i^2>)/P), s the standard deviation between packings",
-        packings: rows,
-    };
-    let _lock = attrition::io::OutLock::acquire(&a.out)?;
-    write_json(&a.out.join("phases_pooled.json"), &summary)?;
-    let f = |p: Option<Pooled>| {
-        p.map(|p| {
-            format!(
-                "{:.4} ± {:.4} (between packings ± {:.4}, within ± {:.4})",
-                p.value, p.err, p.err_between, p.err_within
-            )
-        })
-        .unwrap_or_else(|| "n/a (missing in some packing)".into())
-    };
-    println!(
-        "{} packings: v_f = {} m/s; v_a = {} m/s; v_a/v_f = {} (paper {VA_OVER_VF} ± {VA_OVER_VF_ERR}); v(1 %) = {} \
-         m/s; v(1 %)/v_f = {} -> {}",
-        summary.n_packings,
-        f(summary.v_f),
-        f(summary.v_a),
-        f(summary.va_over_vf),
-        f(summary.v_1pct),
-        f(summary.v1pct_over_vf),
-        a.out.join("phases_pooled.json").display()
-    );
-    Ok(())
 }

@@ -9,6 +9,7 @@ mod dem_compress;
 mod dem_impact;
 mod dem_onset;
 mod dem_phases;
+mod dem_pool;
 mod dem_sequence;
 mod dem_sweep;
 mod figures;

@@ -1,4 +1,4 @@
-//! The beam law of [`super::beam_law::beam_forces_chunk`] in mixed precision (issue 25,
+//! The beam law of [`super::beam_chunk::beam_forces_chunk`] in mixed precision (issue 25,
 //! `[time] precision = "mixed"`): the relative quantities that cancel are formed in f64, the
 //! law itself runs in f32, eight beams per 256-bit register instead of four.
 //!
@@ -25,7 +25,8 @@
 //! The tolerances this gives on whole scenes (energy balance, breaking, rebound, phases,
 //! sequences) are stated and tested in `tests/dem_mixed_precision.rs`.
 
-use super::beam_law::{BeamChunk, BeamMaterial, ChunkLoads, EndLanes, Lanes, LANES};
+use super::beam_chunk::{BeamChunk, ChunkLoads, EndLanes};
+use super::beam_law::{BeamMaterial, Lanes, LANES};
 
 /// Eight f32 lanes.
 type M = [f32; LANES];
@@ -180,7 +181,7 @@ pub fn narrow(b: &BeamChunk, ei: &EndLanes, ej: &EndLanes) -> (MixedIn, Lanes) {
     (inp, dl)
 }
 
-/// The law in f32 (same equations as [`super::beam_law::beam_forces_chunk`], on the
+/// The law in f32 (same equations as [`super::beam_chunk::beam_forces_chunk`], on the
 /// departures of [`MixedIn`]).
 #[inline(always)]
 pub fn law(x: &MixedIn) -> MixedOut {
@@ -273,7 +274,7 @@ pub fn widen(o: &MixedOut, dl: &Lanes, b: &BeamChunk, mat: &BeamMaterial) -> Chu
     }
 }
 
-/// The undamped beam law for [`LANES`] beams, as [`super::beam_law::beam_forces_chunk`] (same
+/// The undamped beam law for [`LANES`] beams, as [`super::beam_chunk::beam_forces_chunk`] (same
 /// inputs, same outputs, the same `ok` flags for the lanes the scalar law must redo), in
 /// mixed precision (module doc): [`narrow`], [`law`], [`widen`].
 #[inline(always)]
@@ -468,7 +469,8 @@ pub unsafe fn law_avx2(x: &MixedIn) -> MixedOut {
 mod tests {
     use super::*;
     use crate::dem::params::BeamParams;
-    use crate::dem::solid::beam_law::{beam_forces_chunk, tests::random_chunk_turned};
+    use crate::dem::solid::beam_chunk::beam_forces_chunk;
+    use crate::dem::solid::beam_law::tests::random_chunk_turned;
     use crate::math::Vec3;
 
     /// Worst relative error of the forces, torques and ratios of the mixed law against the

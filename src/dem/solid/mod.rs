@@ -8,10 +8,12 @@
 //!   benches;
 //! * [`particle`], [`bond`]: the owning sets (structure of arrays) and the breaking
 //!   bookkeeping; [`beam_law`]: the beam law and its breaking rule (pure functions);
-//!   [`beam_law_mixed`]: its SIMD chunk law in mixed precision;
+//!   [`beam_chunk`]: the same law on [`beam_law::LANES`] beams at once (SIMD);
+//!   [`beam_law_mixed`]: the chunk law in mixed precision;
 //! * [`cells`]: the cell list; [`morton`]: the Morton (Z-order) code and the orders it gives;
 //!   [`csr`]: compressed-row tables (the per-particle adjacencies).
 
+pub mod beam_chunk;
 pub mod beam_law;
 pub mod beam_law_mixed;
 pub mod bond;

@@ -4,7 +4,7 @@
 //! One [`DemWorld::step`]:
 //! 1. [`verlet::half_kick_drift`] (kick, drift, rotate);
 //! 2. rebuild the neighbour list if some particle moved more than half the skin;
-//! 3. forces: every beam ([`crate::dem::solid::beam_law::beam_forces_chunk`], 8 beams per SIMD chunk,
+//! 3. forces: every beam ([`crate::dem::solid::beam_chunk::beam_forces_chunk`], 8 beams per SIMD chunk,
 //!    which also returns the load ratios; broken beams are masked lanes), every candidate
 //!    pair without an intact beam (the contact law, [`crate::dem::dynamics::contact`]; Hertz, overlap from
 //!    `min(r_i + r_j, l0)` for a formerly bonded pair), the wall `z = 0`
@@ -40,9 +40,10 @@ use crate::dem::dynamics::timestep::{
 };
 use crate::dem::dynamics::verlet;
 use crate::dem::params::DemParams;
+use crate::dem::solid::beam_chunk::{beam_forces_chunk, BeamChunk, ChunkLoads, EndLanes};
 use crate::dem::solid::beam_law::{
-    beam_energy, beam_forces_chunk, beam_forces_with, beam_strain, BeamChunk, BeamEnd, BeamLoad,
-    BeamMaterial, BeamRest, BeamStiffness, BeamStrain, ChunkLoads, EndLanes, Lanes, LANES,
+    beam_energy, beam_forces_with, beam_strain, BeamEnd, BeamLoad, BeamMaterial, BeamRest,
+    BeamStiffness, BeamStrain, Lanes, LANES,
 };
 use crate::dem::solid::bond::{BondId, BondSet};
 use crate::dem::solid::particle::{Frame, ParticleSet};
