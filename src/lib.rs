@@ -26,6 +26,7 @@ pub mod compare;
 pub mod dem;
 pub mod error;
 pub mod figures;
+pub mod fitting;
 pub mod flow;
 pub mod io;
 pub mod math;
@@ -33,6 +34,7 @@ pub mod paper;
 pub mod series;
 pub mod shape;
 pub mod sweep;
+pub mod tasks;
 
 /// The master seed every seeded command and parameter set starts from unless told otherwise
 /// (`--seed`; packings, orientations, sequences, bootstraps).

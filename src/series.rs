@@ -2,20 +2,19 @@
 //! a [`ShapeSeries`] of [`ShapeRow`]s, the shape descriptors of §1 against the relative
 //! abraded mass `μ`, whatever produced them.
 //!
-//! * `csf` (2D): [`ShapeSeries::from_csf`] from the [`CsfRow`]s of a run; there is no third
+//! * `csf` (2D): [`ShapeSeries::from_csf`] from the [`CsfRow`](crate::flow::csf::CsfRow)s of a run; there is no third
 //!   axis, so `c_over_a` is `None`, and the intact surface is the flat fraction of the sides.
-//! * `gcf` (3D): [`ShapeSeries::from_gcf`] from the [`GcfRow`]s of a run.
-//! * `dem`: [`ShapeSeries::from_sequence`] from the [`SequenceRow`]s of one impact sequence
+//! * `gcf` (3D): [`ShapeSeries::from_gcf`] from the [`GcfRow`](crate::flow::gcf::GcfRow)s of a run.
+//! * `dem`: [`ShapeSeries::from_sequence`] from the [`SequenceRow`](crate::dem::sequence::SequenceRow)s of one impact sequence
 //!   (docs/dem.md §7): one row per impact, the residue's descriptors in its reference frame,
 //!   `μ = 1 − M_residue/M_0`; no face pairs (the outer layer is counted as one). So `compare`
 //!   reads all three models alike and aligns them on `μ`.
 //!
-//! The model-specific rows ([`CsfRow`], [`GcfRow`]) stay the columns of `csf.csv` and
-//! `gcf.csv`; this type is what they have in common.
+//! The model-specific rows stay the columns of `csf.csv`, `gcf.csv` and `sequence.csv`; this
+//! type is what they have in common. Each row's conversion lives beside its row
+//! (`flow/csf/row.rs`, `flow/gcf/mod.rs`, `dem/sequence/mod.rs`), so this module is a leaf: it
+//! imports only `shape`.
 
-use crate::dem::sequence::SequenceRow;
-use crate::flow::csf::CsfRow;
-use crate::flow::gcf::GcfRow;
 use crate::shape::Descriptors;
 
 /// One recorded state in the descriptors of docs/shape.md, shared by all models.
@@ -45,64 +44,7 @@ pub struct ShapeSeries {
     pub rows: Vec<ShapeRow>,
 }
 
-impl From<&CsfRow> for ShapeRow {
-    fn from(s: &CsfRow) -> Self {
-        Self {
-            mu: s.mu,
-            shape: s.shape,
-            s_pairs: None,
-        }
-    }
-}
-
-impl From<&GcfRow> for ShapeRow {
-    fn from(s: &GcfRow) -> Self {
-        Self {
-            mu: s.mu,
-            shape: s.shape,
-            s_pairs: Some([s.s_a, s.s_b, s.s_c]),
-        }
-    }
-}
-
-impl From<&SequenceRow> for ShapeRow {
-    fn from(s: &SequenceRow) -> Self {
-        Self {
-            mu: s.mu,
-            shape: s.shape,
-            s_pairs: None,
-        }
-    }
-}
-
 impl ShapeSeries {
-    /// The series of one impact sequence (model `dem`), rows in impact order.
-    pub fn from_sequence(variant: impl Into<String>, rows: &[SequenceRow]) -> Self {
-        Self {
-            model: "dem".into(),
-            variant: variant.into(),
-            rows: rows.iter().map(ShapeRow::from).collect(),
-        }
-    }
-
-    /// The series of the rows of a curve-shortening-flow run (model `csf`).
-    pub fn from_csf(variant: impl Into<String>, rows: &[CsfRow]) -> Self {
-        Self {
-            model: "csf".into(),
-            variant: variant.into(),
-            rows: rows.iter().map(ShapeRow::from).collect(),
-        }
-    }
-
-    /// The series of the rows of a Gauss-curvature-flow run (model `gcf`).
-    pub fn from_gcf(variant: impl Into<String>, rows: &[GcfRow]) -> Self {
-        Self {
-            model: "gcf".into(),
-            variant: variant.into(),
-            rows: rows.iter().map(ShapeRow::from).collect(),
-        }
-    }
-
     /// The `(μ, value)` pairs of one descriptor, skipping rows where it is not defined.
     pub fn column(&self, f: impl Fn(&ShapeRow) -> Option<f64>) -> Vec<(f64, f64)> {
         self.rows

@@ -12,12 +12,12 @@
 //!   `S/S0 = 0` (DEM: no particle of the initial outer layer left; GCF: the last face pair
 //!   gone). A series whose intact surface never vanishes has none.
 //! * **`μ*` (B), bilinear** ([`mu_star_bilinear`]): the break of the constant-then-rising fit
-//!   of `b/a(μ)` ([`crate::analysis::bilinear`]) on the window `0 ≤ μ ≤ hi`, reported only
+//!   of `b/a(μ)` ([`crate::fitting::bilinear`]) on the window `0 ≤ μ ≤ hi`, reported only
 //!   where the data have the shape of the model ([`resolved_break`]); for an ensemble, the fit
 //!   of the mean curve on the grid.
 
-use crate::analysis::bilinear::{resolved_break, BilinearFit, NoBreak};
 use crate::analysis::phase_diagram::{mean_with_error, Estimate};
+use crate::fitting::bilinear::{resolved_break, BilinearFit, NoBreak};
 use crate::series::{ShapeRow, ShapeSeries};
 use crate::shape::Descriptor;
 use serde::{Deserialize, Serialize};

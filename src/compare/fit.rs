@@ -26,7 +26,7 @@
 
 use super::{ensemble, value_at, Quantity};
 use crate::analysis::determined::Determined;
-use crate::analysis::golden::golden_section;
+use crate::fitting::golden::golden_section;
 use crate::series::ShapeSeries;
 use serde::Serialize;
 use std::collections::BTreeMap;

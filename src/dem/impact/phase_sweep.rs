@@ -76,7 +76,7 @@ impl PhasesParams {
             ));
         }
         // The grid impacts and one bisection per orientation.
-        crate::sweep::check_task_count(
+        crate::tasks::check_task_count(
             "--velocities/--orientations (the grid and one onset bisection per orientation: (velocities + 1) x orientations)",
             self.velocities.saturating_add(1),
             self.samples,
@@ -94,7 +94,7 @@ impl PhasesParams {
 
     /// The log-spaced velocities, ascending.
     pub fn grid(&self) -> Vec<f64> {
-        crate::sweep::log_speeds(self.v0_min, self.v0_max, self.velocities)
+        crate::tasks::log_speeds(self.v0_min, self.v0_max, self.velocities)
     }
 }
 
@@ -140,7 +140,7 @@ impl PhasesStudy {
 
 /// The orientation seed of sample `s` of a sweep with master seed `master`.
 pub fn orientation_seed(master: u64, s: usize) -> u64 {
-    crate::sweep::task_seed(master, s as u64)
+    crate::tasks::task_seed(master, s as u64)
 }
 
 /// One grid impact: its `phases.csv` row and its fragment masses (fractions of the body,

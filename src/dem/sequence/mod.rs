@@ -2,7 +2,7 @@
 //! the same speed, its largest fragment carried on.
 //!
 //! Impact `k = 1, 2, …` hits the current residue (impact 1: the whole sample) at `v0` in an
-//! orientation drawn uniformly on SO(3) from the seed [`crate::sweep::task_seed`]`(seed, k)`
+//! orientation drawn uniformly on SO(3) from the seed [`crate::tasks::task_seed`]`(seed, k)`
 //! ([`crate::dem::impact`]). Its largest fragment (by mass; ties to the smallest particle index)
 //! becomes the next residue, **replaced by its undeformed counterpart**
 //! ([`Sample::residue`]): its particles at their reference positions in the initial sample,
@@ -32,6 +32,7 @@ use crate::dem::params::ResidueBeams;
 use crate::dem::sequence::residue::{describe, IntactReadings, Reference, ResidueShape};
 use crate::dem::solid::sample::Sample;
 use crate::error::InputError;
+use crate::series::{ShapeRow, ShapeSeries};
 use crate::shape::descriptors::SOLID;
 use crate::shape::Descriptors;
 use serde::{Deserialize, Serialize};
@@ -497,7 +498,7 @@ pub fn run_sequence_from(
         }
         let t0 = Instant::now();
         let part = spec.part(&residue);
-        let (r, w) = impact_outcome(&part, ip, crate::sweep::task_seed(seed, k as u64), |_| {})
+        let (r, w) = impact_outcome(&part, ip, crate::tasks::task_seed(seed, k as u64), |_| {})
             .map_err(|source| SequenceError::Impact {
                 impact: k,
                 v0: ip.v0,
@@ -554,4 +555,25 @@ pub fn run_sequence_from(
         rows,
         costs,
     })
+}
+
+impl From<&SequenceRow> for ShapeRow {
+    fn from(s: &SequenceRow) -> Self {
+        Self {
+            mu: s.mu,
+            shape: s.shape,
+            s_pairs: None,
+        }
+    }
+}
+
+impl ShapeSeries {
+    /// The series of one impact sequence (model `dem`), rows in impact order.
+    pub fn from_sequence(variant: impl Into<String>, rows: &[SequenceRow]) -> Self {
+        Self {
+            model: "dem".into(),
+            variant: variant.into(),
+            rows: rows.iter().map(ShapeRow::from).collect(),
+        }
+    }
 }

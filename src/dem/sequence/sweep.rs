@@ -8,7 +8,7 @@
 use crate::dem::impact::{check_v0, ImpactEnd, ImpactParams};
 use crate::dem::sequence::SequenceParams;
 use crate::error::InputError;
-use crate::sweep::{check_distinct_speeds, log_speeds};
+use crate::tasks::{check_distinct_speeds, log_speeds};
 
 /// The speeds of a sweep: a list, or a log-spaced range.
 #[derive(Debug, Clone, PartialEq)]
@@ -65,7 +65,7 @@ pub struct SweepParams {
     /// Largest number of impacts per sequence `N_max`. Default 400. Range: ≥ 1.
     pub impacts: usize,
     /// Master seed: sequence `s` at speed `k` is drawn from a seed derived from it and the
-    /// task's index ([`crate::sweep::task_seed`]). Default 1.
+    /// task's index ([`crate::tasks::task_seed`]). Default 1.
     pub seed: u64,
     /// Safety cap on the steps of one impact ([`ImpactParams::max_steps`]). Default 500,000.
     pub max_steps: u64,
@@ -185,7 +185,7 @@ impl SweepParams {
                 SEQUENCES_ALLOWED,
             ));
         }
-        crate::sweep::check_task_count("--sequences", speeds.len(), self.sequences, "sequences")?;
+        crate::tasks::check_task_count("--sequences", speeds.len(), self.sequences, "sequences")?;
         self.sequence()?;
         let ip = self.impact();
         for &v0 in &speeds {

@@ -3,6 +3,7 @@
 //! body-frame (x, y) extents, and the flat fraction of the initial sides within `δ`.
 
 use crate::math::Vec2;
+use crate::series::{ShapeRow, ShapeSeries};
 use crate::shape::descriptors::PLANE;
 use crate::shape::intact::{flat_fraction, Side};
 use crate::shape::{polygon_area, polygon_perimeter, Descriptors, Extents2};
@@ -86,6 +87,27 @@ impl Reference {
                 Extents2::of_points(curve).b_over_a(),
                 flat_fraction(curve, &self.sides, self.delta, self.p0),
             ),
+        }
+    }
+}
+
+impl From<&CsfRow> for ShapeRow {
+    fn from(s: &CsfRow) -> Self {
+        Self {
+            mu: s.mu,
+            shape: s.shape,
+            s_pairs: None,
+        }
+    }
+}
+
+impl ShapeSeries {
+    /// The series of the rows of a curve-shortening-flow run (model `csf`).
+    pub fn from_csf(variant: impl Into<String>, rows: &[CsfRow]) -> Self {
+        Self {
+            model: "csf".into(),
+            variant: variant.into(),
+            rows: rows.iter().map(ShapeRow::from).collect(),
         }
     }
 }

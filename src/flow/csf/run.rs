@@ -18,8 +18,8 @@ use super::params::{CsfParams, InitialShape, Scheme};
 use super::row::{CsfRow, Reference};
 use super::time_grid::TimeGrid;
 use super::{CsfError, CsfScheme};
-use crate::analysis::{resolved_break, BilinearFit, NoBreak};
 use crate::error::InputError;
+use crate::fitting::{resolved_break, BilinearFit, NoBreak};
 use crate::math::Vec2;
 use crate::shape::polygon::first_self_intersection;
 use crate::shape::polygon_area;
@@ -91,8 +91,8 @@ pub struct CsfSummary {
     pub h0: f64,
     /// Flat tolerance used for `flat_fraction`.
     pub delta: f64,
-    /// `μ*` of the bilinear fit of `b/a(μ)` over `[0, μ_end]` (analysis::fit_bilinear), if
-    /// the series has a break by the criteria of [`crate::analysis::bilinear`] (`b/a` rises
+    /// `μ*` of the bilinear fit of `b/a(μ)` over `[0, μ_end]` (fitting::fit_bilinear), if
+    /// the series has a break by the criteria of [`crate::fitting::bilinear`] (`b/a` rises
     /// above its initial value, from a plateau, significantly); `None` otherwise (a square:
     /// `b/a ≡ 1`; a regular hexagon: `b/a` rises from the start).
     pub mu_star_bilinear: Option<f64>,

@@ -43,6 +43,7 @@ pub use stepper::{Integrator, PolytopeFlow};
 pub use summary::{summarize, GcfSummary};
 
 use crate::error::InputError;
+use crate::series::{ShapeRow, ShapeSeries};
 use crate::shape::descriptors::SOLID;
 use crate::shape::Descriptors;
 use serde::{Deserialize, Serialize};
@@ -143,4 +144,25 @@ pub enum GcfError {
         /// What happened.
         reason: String,
     },
+}
+
+impl From<&GcfRow> for ShapeRow {
+    fn from(s: &GcfRow) -> Self {
+        Self {
+            mu: s.mu,
+            shape: s.shape,
+            s_pairs: Some([s.s_a, s.s_b, s.s_c]),
+        }
+    }
+}
+
+impl ShapeSeries {
+    /// The series of the rows of a Gauss-curvature-flow run (model `gcf`).
+    pub fn from_gcf(variant: impl Into<String>, rows: &[GcfRow]) -> Self {
+        Self {
+            model: "gcf".into(),
+            variant: variant.into(),
+            rows: rows.iter().map(ShapeRow::from).collect(),
+        }
+    }
 }

@@ -7,7 +7,7 @@
 //!   `zero`: the face leaves the polytope; the pair's value is the *later* of its two faces,
 //!   when its intact area reaches zero; both faces are in `face_extinction_mu_faces`, located
 //!   to `±EVENT_DMU/2` = `±5e-6`, see [`super::polytope_scheme`]), otherwise from the series:
-//!   the power-law fit `S_pair = C (μ_e − μ)^p` (see [`crate::analysis::extinction`]) over
+//!   the power-law fit `S_pair = C (μ_e − μ)^p` (see [`crate::fitting::extinction`]) over
 //!   `S_pair/S_pair(0)` in `[FIT_LO, FIT_HI]` — but a face extinction must lie within the run:
 //!   the fit's `μ_e` is reported only if it is `≤ μ_final` and not after the first sample at
 //!   which `S_pair` is observed to be zero; otherwise that observed zero crossing is reported
@@ -20,7 +20,7 @@
 //!   `mu_star_bilinear_window = [0, μ_final]`. The break depends on that window (the rise of
 //!   `b/a` after the a faces vanish is concave: 0.325 for `[0, 0.5]`, 0.285 for `[0, 0.95]`,
 //!   validation/gcf/RESULTS.md), so the window is written beside it. `None` when no break is
-//!   resolved by the criteria of [`crate::analysis::bilinear`]: `b/a` never rises above its
+//!   resolved by the criteria of [`crate::fitting::bilinear`]: `b/a` never rises above its
 //!   plateau (by more than `BILINEAR_MIN_RISE`), the break lies within `BILINEAR_EDGE`
 //!   (fraction of the window) of either end or has no rise after it, or the fitted rise is
 //!   within the noise.
@@ -30,9 +30,9 @@ use super::row::{initial_axes, pair_of_axis_normal};
 use super::scheme::GcfRun;
 use super::stepper::RejectionCounts;
 use super::{GcfParams, GcfRow};
-use crate::analysis::bilinear::{self, NoBreak};
-use crate::analysis::extinction::{crossing, fit_power_law, window};
-use crate::analysis::fit_bilinear;
+use crate::fitting::bilinear::{self, NoBreak};
+use crate::fitting::extinction::{crossing, fit_power_law, window};
+use crate::fitting::fit_bilinear;
 use crate::shape::FacePair;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -55,7 +55,7 @@ pub fn bilinear_break(x: &[f64], y: &[f64], x_lo: f64, x_hi: f64) -> Option<f64>
 }
 
 /// The bilinear break of `y(x)` on `[x_lo, x_hi]`, fitted on 401 uniform points, or why no
-/// break is resolved: the criteria of [`crate::analysis::bilinear`] (a rise above the first
+/// break is resolved: the criteria of [`crate::fitting::bilinear`] (a rise above the first
 /// value by more than `BILINEAR_MIN_RISE`, a break more than `BILINEAR_EDGE` of the window
 /// from its ends with a positive slope after it, and a fitted rise of at least
 /// `bilinear::MIN_SIGNIFICANCE` RMS residuals).
