@@ -33,6 +33,7 @@ pub mod math;
 pub mod paper;
 pub mod series;
 pub mod shape;
+pub mod studies;
 pub mod sweep;
 pub mod tasks;
 

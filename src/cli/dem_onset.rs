@@ -7,7 +7,6 @@
 //! largest size), `v_f`, the first-crack energy `½ M v_a²` per size and reading, and, with
 //! `--sweep`, the mean residual mass of a sequence screen after 50, 100, 150, 200 impacts.
 
-use super::dem_phases::{read_summary, va_readings, Summary, VaReading};
 use anyhow::{bail, Context, Result};
 use attrition::analysis::onset::{size_exponent, READINGS};
 use attrition::analysis::phase_diagram::Estimate;
@@ -16,6 +15,7 @@ use attrition::dem::sequence::SequenceRow;
 use attrition::dem::solid::sample::Sample;
 use attrition::error::InputError;
 use attrition::io::{read_csv, write_json};
+use attrition::studies::phases::{va_readings, PhasesSummary, VaReading};
 use clap::Args;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -103,7 +103,7 @@ struct OnsetSummary {
 /// sample file's (a relative path is looked up from here, then from every directory above the
 /// run's: where it was run from), else the `dem pack` defaults' for `particles`, said on
 /// standard error and in the record (a sample file that is gone was replaced without a word).
-fn body_mass(s: &Summary, dir: &Path) -> (f64, String) {
+fn body_mass(s: &PhasesSummary, dir: &Path) -> (f64, String) {
     // dem pack defaults: Table 1's <d> = 0.5 mm, 3000 kg/m³.
     use attrition::paper::table1::{DENSITY, MEAN_DIAMETER};
     let defaults = s.particles as f64 * DENSITY * 4.0 / 3.0
@@ -197,7 +197,7 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
         same_variant("--sweep", d)?;
     }
     for dir in &a.runs {
-        let s = read_summary(dir)?;
+        let s = PhasesSummary::read(dir)?;
         let rows: Vec<ImpactRow> = read_csv(&dir.join("phases.csv"))?;
         let readings = va_readings(&rows, &s.onset, s.v_a, s.v_f);
         let (mass, mass_from) = body_mass(&s, dir);

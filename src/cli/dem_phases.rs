@@ -39,8 +39,9 @@ use attrition::dem::impact::row::ImpactRow;
 use attrition::dem::impact::specimen::Specimen;
 use attrition::dem::impact::ImpactParams;
 use attrition::dem::params::DemParams;
-use attrition::io::{write_csv, write_json, write_toml};
+use attrition::io::{write_csv, write_toml};
 use attrition::paper::{VA_OVER_VF, VA_OVER_VF_ERR};
+use attrition::studies::phases::{va_readings, HistogramRow, PhasesSummary};
 use attrition::sweep::{self, task_path, Shard, ShardArg, Task};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -48,9 +49,6 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
-
-mod plot;
-pub use plot::draw;
 
 /// Options of `attrition dem phases`.
 #[derive(Debug, Args)]
@@ -143,109 +141,6 @@ impl Task for OnsetTask {
     }
 }
 
-/// `phases_summary.json`.
-#[derive(Debug, Serialize, Deserialize)]
-pub(super) struct Summary {
-    pub(super) v_a: Option<Estimate>,
-    pub(super) v_f: Estimate,
-    /// Whether the maximum of <m_2nd> lies at an end of the grid (then v_f is only a bound:
-    /// widen the range).
-    #[serde(default)]
-    pub(super) v_f_at_grid_edge: bool,
-    pub(super) va_over_vf: Option<Estimate>,
-    /// `v(1 %)`: the speed at which one impact abrades 1 % of the mass (`1 − m_1st = 0.01`),
-    /// interpolated in ln v0 on the grid per orientation; mean ± standard error.
-    #[serde(default)]
-    pub(super) v_1pct: Option<Estimate>,
-    /// `v(1 %) / v_f`.
-    #[serde(default)]
-    pub(super) v1pct_over_vf: Option<Estimate>,
-    /// Orientations whose grid does not bracket 1 % loss.
-    #[serde(default)]
-    pub(super) v_1pct_unbracketed: Vec<u32>,
-    /// Every reading of the onset (`attrition::analysis::onset`): `first_beam` (= `v_a`),
-    /// `first_particle`, `loss_0.1pct`, `loss_0.3pct`, `loss_1pct`, each `{v, over_vf}`
-    /// (mean ± standard error over orientations; absent where no orientation brackets it).
-    #[serde(default)]
-    pub(super) va_readings: std::collections::BTreeMap<String, VaReading>,
-    pub(super) paper_va_over_vf: f64,
-    pub(super) paper_va_over_vf_err: f64,
-    /// Orientations whose onset was bracketed and bisected.
-    pub(super) onset: Vec<OnsetRow>,
-    /// Orientations whose grid did not bracket the onset (all broken or none broken).
-    pub(super) onset_unbracketed: Vec<u32>,
-    pub(super) impacts: usize,
-    pub(super) onset_impacts: usize,
-    /// Orientations per speed.
-    #[serde(default)]
-    pub(super) n_orientations: usize,
-    /// Independent packings (one sample file per sweep).
-    #[serde(default)]
-    pub(super) n_packings: usize,
-    pub(super) particles: usize,
-    pub(super) beams: usize,
-    /// The step of the sample's beam network \[s\] (`[step] dt` of `params.toml`): what an
-    /// impact runs with unless its contacts need a shorter one (`dt_by_speed`).
-    pub(super) dt: f64,
-    /// The critical step of the sample \[s\] (absent without an intact beam).
-    #[serde(default)]
-    pub(super) dt_critical: Option<f64>,
-    /// The step the impacts of every grid speed ran with, slowest first (the record of
-    /// `impact.json`: the beams' and the contacts' critical steps and which one set it); a
-    /// bisection impact runs by the same rule at its own speed. Absent in summaries written
-    /// before it was recorded.
-    #[serde(default)]
-    pub(super) dt_by_speed: Vec<TimeStep>,
-    pub(super) mean_steps: f64,
-    /// Wall time of the impacts run by this invocation (resumed ones excluded) \[s\].
-    pub(super) wall_seconds: f64,
-    /// CPU time (all threads) of this invocation \[s\].
-    pub(super) cpu_seconds: Option<f64>,
-    /// Sum of the wall times recorded in the task files (grid impacts and bisections),
-    /// whichever invocation ran them \[s\]: the study's cost when it was resumed. Tasks run
-    /// in parallel, one per thread, so this is close to the CPU time of the whole study.
-    #[serde(default)]
-    pub(super) impact_seconds_total: f64,
-    /// Task files without a recorded wall time (written before it was recorded): their cost is
-    /// missing from `impact_seconds_total`.
-    #[serde(default)]
-    pub(super) tasks_untimed: usize,
-    pub(super) impacts_run: usize,
-    pub(super) impacts_per_hour: Option<f64>,
-    pub(super) threads: usize,
-    pub(super) sample: String,
-}
-
-/// One reading of the onset in `phases_summary.json`: the speed and its ratio to `v_f`.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
-pub(super) struct VaReading {
-    pub(super) v: Estimate,
-    pub(super) over_vf: Estimate,
-}
-
-/// The readings of the onset of `rows` ([`attrition::analysis::onset::readings`]).
-pub(super) fn va_readings(
-    rows: &[ImpactRow],
-    onset: &[OnsetRow],
-    v_a: Option<Estimate>,
-    v_f: Estimate,
-) -> std::collections::BTreeMap<String, VaReading> {
-    attrition::analysis::onset::readings(rows, onset, v_a)
-        .into_iter()
-        .filter_map(|(name, v)| {
-            v.map(|v| {
-                (
-                    name.to_string(),
-                    VaReading {
-                        v,
-                        over_vf: ratio_with_error(v, v_f),
-                    },
-                )
-            })
-        })
-        .collect()
-}
-
 fn progress(n: usize, what: &str) -> ProgressBar {
     let pb = ProgressBar::new(n as u64);
     pb.set_style(
@@ -300,7 +195,7 @@ impl PhasesArgs {
 pub fn run(a: &PhasesArgs) -> Result<()> {
     if a.replot {
         let _lock = attrition::io::OutLock::acquire(&a.out)?;
-        return plot::plot(&a.out);
+        return Ok(attrition::studies::phases::plot(&a.out)?);
     }
     run_study(&a.source, &a.study()?, a.threads, &a.shard, &a.out)
 }
@@ -425,7 +320,7 @@ pub fn run_study(
         .iter()
         .map(|&v0| spec.impact_step(v0))
         .collect::<Result<Vec<_>, _>>()?;
-    let summary = Summary {
+    let summary = PhasesSummary {
         v_a,
         v_f,
         v_f_at_grid_edge,
@@ -461,8 +356,8 @@ pub fn run_study(
     };
     write_csv(&a.out.join("phases.csv"), &rows)?;
     write_fragments(a.out, &grid_impacts, v_f.value, sample.len())?;
-    write_json(&a.out.join("phases_summary.json"), &summary)?;
-    plot::plot(a.out)?;
+    summary.write(a.out)?;
+    attrition::studies::phases::plot(a.out)?;
     print_summary(&summary, &step, a.out);
     Ok(())
 }
@@ -648,7 +543,7 @@ struct Onsets {
 }
 
 /// The summary line on standard output.
-fn print_summary(summary: &Summary, step: &TimeStep, out: &Path) {
+fn print_summary(summary: &PhasesSummary, step: &TimeStep, out: &Path) {
     let (v_f, v_a, va_over_vf, v_1pct) =
         (summary.v_f, summary.v_a, summary.va_over_vf, summary.v_1pct);
     let (rows_len, onset_impacts, wall_seconds) =
@@ -705,18 +600,6 @@ fn contact_note(steps: &[TimeStep]) -> String {
     }
 }
 
-/// A row of `fragment_histogram.csv`.
-#[derive(Debug, Serialize, Deserialize)]
-pub(super) struct HistogramRow {
-    v0: f64,
-    m_lo: f64,
-    m_hi: f64,
-    count: usize,
-    impacts: usize,
-    /// Fragments per impact per unit mass fraction.
-    density: f64,
-}
-
 /// Writes `fragment_histogram.csv` (log bins, 4 per decade from below one particle's mass,
 /// per speed above `v_f`; every fragment of every impact stays in its task file).
 fn write_fragments(dir: &Path, grid: &[GridImpact], v_f: f64, particles: usize) -> Result<()> {
@@ -746,23 +629,4 @@ fn write_fragments(dir: &Path, grid: &[GridImpact], v_f: f64, particles: usize) 
     }
     write_csv(&dir.join("fragment_histogram.csv"), &hist)?;
     Ok(())
-}
-
-/// The `phases_summary.json` of a finished `dem phases` directory given to `--runs`.
-pub(super) fn read_summary(dir: &Path) -> Result<Summary> {
-    let sp = dir.join("phases_summary.json");
-    let text = std::fs::read_to_string(&sp).with_context(|| {
-        format!(
-            "invalid --runs {}: cannot read {} (run `dem phases` into it to completion first)",
-            dir.display(),
-            sp.display()
-        )
-    })?;
-    serde_json::from_str(&text).with_context(|| {
-        format!(
-            "invalid --runs {}: {} is corrupt",
-            dir.display(),
-            sp.display()
-        )
-    })
 }

@@ -1,11 +1,11 @@
 //! `attrition dem pool`: the phase diagrams of independent packings (`dem phases`
 //! directories) pooled into `DIR/phases_pooled.json` (docs/analysis.md §1).
 
-use super::dem_phases::read_summary;
 use anyhow::{bail, Result};
 use attrition::analysis::phase_diagram::{pool, Estimate, Pooled};
 use attrition::io::write_json;
 use attrition::paper::{VA_OVER_VF, VA_OVER_VF_ERR};
+use attrition::studies::phases::PhasesSummary;
 use clap::Args;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -60,7 +60,7 @@ pub fn run_pool(a: &PoolArgs) -> Result<()> {
     let mut seen: Vec<(PathBuf, String, String, Option<String>)> = Vec::new();
     let mut first_dem: Option<(PathBuf, toml::Value)> = None;
     for dir in &a.runs {
-        let s = read_summary(dir)?;
+        let s = PhasesSummary::read(dir)?;
         let record = super::study_record(dir);
         // One packing counted twice would shrink the error by √2 (issue 24): the same
         // directory, or two directories of the same sample, are refused; the same sample is

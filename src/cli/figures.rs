@@ -69,7 +69,7 @@ fn phases(
 ) -> Result<Vec<PathBuf>> {
     let tmp = tempfile::tempdir_in(fig)?;
     let frag = fragments_name.map_or(tmp.path().join("fragments.png"), |n| fig.join(n));
-    let out = super::dem_phases::draw(&root.join(dir), &fig.join(phases_name), &frag)?;
+    let out = attrition::studies::phases::draw(&root.join(dir), &fig.join(phases_name), &frag)?;
     Ok(out
         .into_iter()
         .filter(|p| !p.starts_with(tmp.path()))

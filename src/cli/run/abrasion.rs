@@ -11,10 +11,11 @@
 //! 400 impacts on the default model).
 
 use super::super::dem_impact::SampleSource;
-use super::super::dem_phases::{self, Summary};
+use super::super::dem_phases;
 use anyhow::{Context, Result};
 use attrition::analysis::phase_diagram::Estimate;
 use attrition::dem::impact::phase_sweep::{PhasesParams, PhasesStudy};
+use attrition::studies::phases::PhasesSummary;
 use std::path::Path;
 
 /// `v_c / v_f` of the default model: `analyze` of validation/dem/sequences/n2000_offset_healed
@@ -47,7 +48,7 @@ pub struct BodyPhases {
 }
 
 impl BodyPhases {
-    fn from_summary(s: &Summary, source: String) -> Result<Self> {
+    fn from_summary(s: &PhasesSummary, source: String) -> Result<Self> {
         let v_a = s.v_a.with_context(|| {
             format!("the phase diagram ({source}) found no first broken beam: no v_a")
         })?;
@@ -114,7 +115,7 @@ pub fn body_phases(source: &SampleSource, threads: usize, out: &Path) -> Result<
     let dem_toml = toml::Value::try_from(&dem).context("cannot record the DEM parameters")?;
     match committed_matches(&sample.fingerprint(), &dem_toml) {
         Ok(()) => {
-            let s: Summary = serde_json::from_str(COMMITTED_SUMMARY)
+            let s: PhasesSummary = serde_json::from_str(COMMITTED_SUMMARY)
                 .context("the committed phase diagram is corrupt")?;
             BodyPhases::from_summary(
                 &s,
@@ -143,7 +144,7 @@ pub fn body_phases(source: &SampleSource, threads: usize, out: &Path) -> Result<
             };
             dem_phases::run_study(source, &study, threads, "0/1", &dir)
                 .context("the quick phase diagram of `attrition run` failed")?;
-            let s = dem_phases::read_summary(&dir)?;
+            let s = PhasesSummary::read(&dir)?;
             BodyPhases::from_summary(
                 &s,
                 format!(
@@ -182,7 +183,7 @@ mod tests {
         other.contact.friction *= 0.5;
         let e = committed_matches(fp, &toml::Value::try_from(other).unwrap()).unwrap_err();
         assert!(e.contains("friction"), "{e}");
-        let s: Summary = serde_json::from_str(COMMITTED_SUMMARY).unwrap();
+        let s: PhasesSummary = serde_json::from_str(COMMITTED_SUMMARY).unwrap();
         assert!(s.v_a.is_some() && s.v_f.value > 0.0);
     }
 }

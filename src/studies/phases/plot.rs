@@ -2,17 +2,41 @@
 //! `attrition figures`): `phases.png` (the largest and second fragment against `v0 / v_f`) and
 //! `fragments.png` (the fragment mass distribution above `v_f`).
 
-use super::{HistogramRow, Summary};
-use anyhow::{Context, Result};
-use attrition::analysis::phase_diagram::mean_curve;
-use attrition::dem::impact::row::ImpactRow;
-use attrition::io::plot::{Figure, Mark, Panel, Series};
-use attrition::io::read_csv;
+use super::{HistogramRow, PhasesSummary};
+use crate::analysis::phase_diagram::mean_curve;
+use crate::dem::impact::row::ImpactRow;
+use crate::io::plot::{Figure, Mark, Panel, Series};
+use crate::io::{read_csv, OutputError};
 use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Why a figure of a phase diagram could not be drawn.
+#[derive(Debug, Error)]
+pub enum DrawError {
+    /// A file could not be read or a figure written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    /// `phases_summary.json` is missing or unreadable.
+    #[error("cannot read {}", path.display())]
+    Unreadable {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// `phases_summary.json` is not a summary.
+    #[error("{} is corrupt", path.display())]
+    Corrupt {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: serde_json::Error,
+    },
+}
 
 /// Draws `DIR/fragments.png` from `DIR/fragment_histogram.csv` alone: the fragment mass
 /// distribution per speed above `v_f`, log–log. Nothing is drawn when it is empty.
-fn plot_fragments(dir: &Path, png: &Path) -> Result<bool> {
+fn plot_fragments(dir: &Path, png: &Path) -> Result<bool, OutputError> {
     let path = dir.join("fragment_histogram.csv");
     if !path.exists() {
         return Ok(false);
@@ -57,7 +81,7 @@ fn plot_fragments(dir: &Path, png: &Path) -> Result<bool> {
 
 /// Draws `DIR/phases.png` from `DIR/phases.csv` and `DIR/phases_summary.json` alone (and
 /// `DIR/fragments.png` from `DIR/fragment_histogram.csv`).
-pub(super) fn plot(dir: &Path) -> Result<()> {
+pub fn plot(dir: &Path) -> Result<(), DrawError> {
     draw(dir, &dir.join("phases.png"), &dir.join("fragments.png"))?;
     Ok(())
 }
@@ -65,17 +89,23 @@ pub(super) fn plot(dir: &Path) -> Result<()> {
 /// Draws the phase diagram of the `dem phases` directory `dir` into `phases_png` and, when
 /// `dir` holds a fragment histogram, the fragment mass distribution into `fragments_png`;
 /// returns the files written.
-pub fn draw(dir: &Path, phases_png: &Path, fragments_png: &Path) -> Result<Vec<PathBuf>> {
+pub fn draw(
+    dir: &Path,
+    phases_png: &Path,
+    fragments_png: &Path,
+) -> Result<Vec<PathBuf>, DrawError> {
     let mut out = Vec::new();
     if plot_fragments(dir, fragments_png)? {
         out.push(fragments_png.to_path_buf());
     }
     let rows: Vec<ImpactRow> = read_csv(&dir.join("phases.csv"))?;
     let sp = dir.join("phases_summary.json");
-    let text =
-        std::fs::read_to_string(&sp).with_context(|| format!("cannot read {}", sp.display()))?;
-    let s: Summary =
-        serde_json::from_str(&text).with_context(|| format!("{} is corrupt", sp.display()))?;
+    let text = std::fs::read_to_string(&sp).map_err(|source| DrawError::Unreadable {
+        path: sp.clone(),
+        source,
+    })?;
+    let s: PhasesSummary =
+        serde_json::from_str(&text).map_err(|source| DrawError::Corrupt { path: sp, source })?;
     let vf = s.v_f.value;
     let c = mean_curve(&rows);
     let x: Vec<f64> = c.v0.iter().map(|v| v / vf).collect();
@@ -83,13 +113,13 @@ pub fn draw(dir: &Path, phases_png: &Path, fragments_png: &Path) -> Result<Vec<P
     if let Some(r) = s.va_over_vf {
         vlines.push((r.value, "v_a".into()));
     }
-    vlines.push((attrition::paper::VA_OVER_VF, "paper v_a".into()));
+    vlines.push((crate::paper::VA_OVER_VF, "paper v_a".into()));
     // Room on the left for the legend (upper left), clear of the data and the line labels.
     let xmin = x
         .iter()
         .copied()
         .fold(f64::INFINITY, f64::min)
-        .min(attrition::paper::VA_OVER_VF)
+        .min(crate::paper::VA_OVER_VF)
         / 8.0;
     let xmax = x.iter().copied().fold(0.0, f64::max).max(1.0) * 1.3;
     let title = format!(
