@@ -7,7 +7,7 @@
 //! `DIR/params.toml` (the resolved parameters, the preset name included). Everything is
 //! validated before anything is written.
 
-use super::dem_impact::DemParamsSource;
+use super::args::DemParamsSource;
 use anyhow::{bail, Context, Result};
 use attrition::dem::calibration::compress::{
     compress, compression_sample, CompressParams, SampleShape,

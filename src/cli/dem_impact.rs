@@ -19,143 +19,21 @@
 //! (step 0, the set-up, included). Everything is
 //! validated before anything is written.
 
-use anyhow::{Context, Result};
+use super::args::SampleSource;
+use anyhow::Result;
+use attrition::clock::cpu_seconds;
 use attrition::dem::dynamics::step::TimeStep;
 use attrition::dem::dynamics::world::DemWorld;
 use attrition::dem::impact::fragments::fragments_of;
 use attrition::dem::impact::specimen::Specimen;
 use attrition::dem::impact::{impact_with, ImpactParams, ImpactResult};
-use attrition::dem::params::{DemParams, Preset};
-use attrition::dem::solid::pack::{pack_sample, PackParams};
-use attrition::dem::solid::sample::Sample;
+use attrition::dem::params::DemParams;
 use attrition::error::InputError;
 use attrition::io::vtk::{write_vtk_beams, write_vtk_particles, VtkBeams, VtkParticles};
 use attrition::io::{write_json, write_toml, OutputError};
 use clap::Args;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
-
-/// Where the body comes from (shared by `dem impact` and `dem phases`).
-#[derive(Debug, Args, Clone)]
-pub struct SampleSource {
-    /// A sample file written by `attrition dem pack` (sample.json).
-    #[arg(long, conflicts_with = "particles")]
-    pub sample: Option<PathBuf>,
-    /// Pack a sample of N spheres on the fly with the `dem pack` defaults instead of reading
-    /// one (4 to 10,000,000).
-    #[arg(long, allow_hyphen_values = true)]
-    pub particles: Option<i64>,
-    /// Seed of the on-the-fly packing (with --particles).
-    #[arg(long, default_value_t = attrition::DEFAULT_SEED, allow_hyphen_values = true, value_parser = super::parse_seed)]
-    pub pack_seed: u64,
-    #[command(flatten)]
-    pub dem: DemParamsSource,
-}
-
-/// Where the DEM parameters come from (shared by `dem impact`, `dem phases`, `dem compress`).
-#[derive(Debug, Args, Clone)]
-pub struct DemParamsSource {
-    /// Named starting parameters: paper (the default: Table 1 with calibrated beams,
-    /// beam.radius_factor = 0.62, beam.modulus = 10.8e9, which reproduce Table 1's E, ν,
-    /// strength in the compression test; the paper does not give the beam section) or
-    /// table1-beams (beam section = particle section, E^b = 6 GPa: twice as stiff and strong).
-    /// Both run today's model: the offset breaking rule (a shortened beam breaks by bending only
-    /// when Θ/Θ_th + ε/ε_th >= 1: compression offsets bending) and the healed residue. Other
-    /// rules are [beam] compressed_bending = "breaks" | "never" | "threshold" (breaks: the model
-    /// before issue 22) and compression_breaks = true (the literal signed rule) in a --params
-    /// file. Earlier names: calibrated = paper, table1 = table1-beams.
-    #[arg(long, value_name = "NAME")]
-    pub preset: Option<String>,
-    /// DEM parameters (TOML with tables material, beam, contact, wall, time, sequence; SI
-    /// units). The file overrides exactly the fields it names on top of the preset (--preset,
-    /// else its own top-level preset = "…", else paper); naming two different presets is
-    /// refused.
-    /// DIR/params.toml records the resolved values and the preset name.
-    #[arg(long)]
-    pub params: Option<PathBuf>,
-}
-
-impl DemParamsSource {
-    /// The resolved DEM parameters (preset + file), validated; cheap, before any output.
-    pub fn dem_params(&self) -> Result<DemParams> {
-        let preset = self
-            .preset
-            .as_deref()
-            .map(|n| Preset::from_name("--preset", n))
-            .transpose()?;
-        match &self.params {
-            Some(p) => {
-                let text = std::fs::read_to_string(p)
-                    .with_context(|| format!("cannot read --params {}", p.display()))?;
-                Ok(DemParams::resolve(preset, Some(&text))
-                    .with_context(|| format!("in --params {}", p.display()))?)
-            }
-            None => Ok(DemParams::resolve(preset, None)?),
-        }
-    }
-}
-
-impl SampleSource {
-    /// Reads the DEM parameters and checks the flags without packing (cheap; before any output).
-    pub fn dem_params(&self) -> Result<DemParams> {
-        self.dem.dem_params()
-    }
-
-    /// Checks `--particles` (when the body is packed on the fly) without packing.
-    pub fn check_particles(&self) -> Result<(), InputError> {
-        match self.particles {
-            Some(n) if self.sample.is_none() => self.pack_params(n).map(|_| ()),
-            _ => Ok(()),
-        }
-    }
-
-    fn pack_params(&self, n: i64) -> Result<PackParams, InputError> {
-        let p = PackParams {
-            particles: attrition::dem::solid::pack::check_particles(n)?,
-            seed: self.pack_seed,
-            ..PackParams::default()
-        };
-        p.validate()?;
-        Ok(p)
-    }
-
-    /// Checks the flags that need no work (before anything else runs).
-    pub fn check(&self) -> Result<()> {
-        match (&self.sample, self.particles) {
-            (None, None) => Err(InputError::new(
-                "--sample",
-                "(none)",
-                "give a sample file with --sample FILE or pack one with --particles N",
-            )
-            .into()),
-            (None, Some(n)) => {
-                self.pack_params(n)?;
-                Ok(())
-            }
-            _ => Ok(()),
-        }
-    }
-
-    /// The sample and a description of where it came from.
-    pub fn load(&self) -> Result<(Sample, String)> {
-        self.check()?;
-        match (&self.sample, self.particles) {
-            (Some(p), _) => Ok((Sample::read(p)?, format!("file {}", p.display()))),
-            (None, Some(n)) => {
-                let pp = self.pack_params(n)?;
-                let (s, _) = pack_sample(&pp).context("cannot pack the sample")?;
-                Ok((
-                    s,
-                    format!(
-                        "packed on the fly: {n} particles, dem pack defaults, seed {}",
-                        pp.seed
-                    ),
-                ))
-            }
-            (None, None) => unreachable!("checked above"),
-        }
-    }
-}
 
 /// Options of `attrition dem impact`.
 #[derive(Debug, Args)]
@@ -216,8 +94,6 @@ struct ImpactJson<'a> {
     threads: usize,
     sample: String,
 }
-
-pub use attrition::clock::cpu_seconds;
 
 fn write_frame(dir: &Path, w: &DemWorld) -> Result<(), OutputError> {
     let p = &w.particles;

@@ -26,11 +26,12 @@
 //!   unless its contacts need a shorter one, see `dt_by_speed`); a rerun into a directory
 //!   holding another sweep's parameters is refused.
 
-use super::dem_impact::{cpu_seconds, SampleSource};
+use super::args::SampleSource;
 use anyhow::{bail, Context, Result};
 use attrition::analysis::phase_diagram::{
     fragmentation_velocity, log_histogram, loss_onset, mean_with_error, ratio_with_error, Estimate,
 };
+use attrition::clock::cpu_seconds;
 use attrition::dem::dynamics::step::{StepLimit, TimeStep};
 use attrition::dem::impact::phase_sweep::{
     grid_bracket, impact_row, onset_bisection, GridImpact, OnsetRow, PhasesParams, PhasesStudy,

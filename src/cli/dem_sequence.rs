@@ -22,8 +22,9 @@
 //! * with `--vtk`, the residue after every impact in its reference configuration
 //!   (`DIR/vtk/residue_NNNN.vtk`, `DIR/vtk/residue_beams_NNNN.vtk`, intact beams only).
 
-use super::dem_impact::{cpu_seconds, SampleSource};
+use super::args::SampleSource;
 use anyhow::{Context, Result};
+use attrition::clock::cpu_seconds;
 use attrition::dem::dynamics::step::TimeStep;
 use attrition::dem::impact::specimen::Specimen;
 use attrition::dem::impact::ImpactParams;

@@ -27,9 +27,10 @@
 //!   network's step (every impact's unless its contacts at its speed need a shorter one:
 //!   `timing.csv` holds the one it ran with).
 
-use super::dem_impact::{cpu_seconds, SampleSource};
+use super::args::SampleSource;
 use super::dem_sequence::{impact_bar, plot_sequences, Resolved};
 use anyhow::{Context, Result};
+use attrition::clock::cpu_seconds;
 use attrition::dem::impact::specimen::Specimen;
 use attrition::dem::impact::ImpactParams;
 use attrition::dem::sequence::sweep::{

@@ -2,6 +2,7 @@
 //! flags and exit codes; the library below it only returns series.
 
 mod analyze;
+mod args;
 mod compare;
 mod csf;
 mod dem;
@@ -19,6 +20,8 @@ mod run;
 use anyhow::{bail, Context, Result};
 use attrition::error::InputError;
 use clap::{Args, Parser, Subcommand};
+
+pub use args::{configure_threads, parse_seed};
 
 /// attrition — curvature flows and bonded-particle DEM side by side, aligned on the relative
 /// abraded mass μ = 1 − m_r.
@@ -67,73 +70,6 @@ enum Command {
     Figures(figures::FiguresArgs),
 }
 
-/// How many worker threads `--threads` may ask for: 4 × the cores available to this process
-/// (`std::thread::available_parallelism`, which follows CPU affinity and cgroup quotas), at
-/// least 4. More threads than cores never makes a run faster (results never depend on the
-/// count), and an unbounded count (`--threads 100000`) stalls the whole machine.
-pub fn max_threads() -> usize {
-    4 * available_cores()
-}
-
-fn available_cores() -> usize {
-    std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1)
-}
-
-/// Checks a thread count against [`max_threads`]; `what` names where it came from
-/// (`--threads` or `RAYON_NUM_THREADS`).
-fn check_threads(what: &str, threads: usize) -> Result<(), InputError> {
-    let max = max_threads();
-    if threads > max {
-        return Err(InputError::new(
-            what,
-            threads,
-            format!(
-                "must be at most {max} (4 x the {} cores available; 0 = one thread per core): \
-                 more threads than cores only slow the run down and load the machine",
-                available_cores()
-            ),
-        ));
-    }
-    Ok(())
-}
-
-/// Sets the number of worker threads (0 = one per core, or `RAYON_NUM_THREADS`). Results never
-/// depend on it. Refuses more than [`max_threads`], from the flag or from `RAYON_NUM_THREADS`.
-pub fn configure_threads(threads: usize) -> Result<()> {
-    check_threads("--threads", threads)?;
-    if threads == 0 {
-        if let Some(n) = std::env::var("RAYON_NUM_THREADS")
-            .ok()
-            .and_then(|v| v.trim().parse::<usize>().ok())
-        {
-            check_threads("RAYON_NUM_THREADS", n)?;
-        }
-    }
-    if threads > 0 {
-        // The global pool can be built once per process; `attrition run` calls several
-        // commands with the same --threads, so a second call with the same count is a no-op.
-        static CONFIGURED: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
-        if let Some(&n) = CONFIGURED.get() {
-            if n != threads {
-                bail!(attrition::error::InputError::new(
-                    "--threads",
-                    threads,
-                    format!("the thread pool of this process already runs {n} threads"),
-                ));
-            }
-            return Ok(());
-        }
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build_global()
-            .context("cannot configure the thread pool (--threads)")?;
-        let _ = CONFIGURED.set(threads);
-    }
-    Ok(())
-}
-
 /// The file that marks the output directory of each study-writing command (its main output).
 const STUDY_MARKERS: [(&str, &str); 10] = [
     ("dem sweep", "sweep_summary.json"),
@@ -176,25 +112,6 @@ pub fn refuse_other_study(out: &std::path::Path, command: &str) -> Result<()> {
         }
     }
     Ok(())
-}
-
-/// Value parser of every `--seed` (and `--pack-seed`): an integer from 0 to 2^64 − 1. Use it
-/// with `allow_hyphen_values = true`, so that `--seed -1` reaches it and is refused by name
-/// instead of clap's "unexpected argument '-1'":
-/// `#[arg(long, default_value_t = attrition::DEFAULT_SEED, allow_hyphen_values = true, value_parser = parse_seed)]`.
-pub fn parse_seed(text: &str) -> Result<u64, String> {
-    text.trim().parse::<u64>().map_err(|_| {
-        let negative = text.trim().parse::<i128>().is_ok_and(|v| v < 0);
-        format!(
-            "must be an integer from 0 to {}{}",
-            u64::MAX,
-            if negative {
-                " (a seed is never negative)"
-            } else {
-                ""
-            }
-        )
-    })
 }
 
 /// The message of an error and of its causes, each said once: "outer: cause: root cause".
@@ -378,9 +295,9 @@ mod tests {
 
     #[test]
     fn thread_counts_above_the_bound_are_refused() {
-        assert!(check_threads("--threads", max_threads()).is_ok());
-        let e = check_threads("--threads", 100_000).unwrap_err();
+        assert!(args::check_threads("--threads", args::max_threads()).is_ok());
+        let e = args::check_threads("--threads", 100_000).unwrap_err();
         assert_eq!(e.field, "--threads");
-        assert!(e.allowed.contains(&max_threads().to_string()), "{e}");
+        assert!(e.allowed.contains(&args::max_threads().to_string()), "{e}");
     }
 }

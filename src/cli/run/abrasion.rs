@@ -10,7 +10,7 @@
 //! by the sequences of validation/dem/sequences/n2000_offset_healed (8 speeds × 8 sequences ×
 //! 400 impacts on the default model).
 
-use super::super::dem_impact::SampleSource;
+use super::super::args::SampleSource;
 use super::super::dem_phases;
 use anyhow::{Context, Result};
 use attrition::analysis::phase_diagram::Estimate;

@@ -25,7 +25,7 @@ mod abrasion;
 mod summary;
 
 use super::analyze::AnalyzeRun;
-use super::dem_impact::{DemParamsSource, SampleSource};
+use super::args::{DemParamsSource, SampleSource};
 use anyhow::{bail, Context, Result};
 use attrition::analysis::scaling::AnalyzeParams;
 use attrition::compare::CompareParams;

@@ -1,0 +1,220 @@
+//! The flags several commands share, declared once: where the body comes from
+//! ([`SampleSource`]: `--sample` or `--particles` with `--pack-seed`, and the DEM parameters
+//! [`DemParamsSource`]: `--preset`, `--params`), the rule of every `--threads`
+//! ([`configure_threads`], [`max_threads`]) and of every `--seed` ([`parse_seed`]).
+
+use anyhow::{bail, Context, Result};
+use attrition::dem::params::{DemParams, Preset};
+use attrition::dem::solid::pack::{pack_sample, PackParams};
+use attrition::dem::solid::sample::Sample;
+use attrition::error::InputError;
+use clap::Args;
+use std::path::PathBuf;
+
+/// How many worker threads `--threads` may ask for: 4 × the cores available to this process
+/// (`std::thread::available_parallelism`, which follows CPU affinity and cgroup quotas), at
+/// least 4. More threads than cores never makes a run faster (results never depend on the
+/// count), and an unbounded count (`--threads 100000`) stalls the whole machine.
+pub fn max_threads() -> usize {
+    4 * available_cores()
+}
+
+fn available_cores() -> usize {
+    std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+}
+
+/// Checks a thread count against [`max_threads`]; `what` names where it came from
+/// (`--threads` or `RAYON_NUM_THREADS`).
+pub(super) fn check_threads(what: &str, threads: usize) -> Result<(), InputError> {
+    let max = max_threads();
+    if threads > max {
+        return Err(InputError::new(
+            what,
+            threads,
+            format!(
+                "must be at most {max} (4 x the {} cores available; 0 = one thread per core): \
+                 more threads than cores only slow the run down and load the machine",
+                available_cores()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Sets the number of worker threads (0 = one per core, or `RAYON_NUM_THREADS`). Results never
+/// depend on it. Refuses more than [`max_threads`], from the flag or from `RAYON_NUM_THREADS`.
+pub fn configure_threads(threads: usize) -> Result<()> {
+    check_threads("--threads", threads)?;
+    if threads == 0 {
+        if let Some(n) = std::env::var("RAYON_NUM_THREADS")
+            .ok()
+            .and_then(|v| v.trim().parse::<usize>().ok())
+        {
+            check_threads("RAYON_NUM_THREADS", n)?;
+        }
+    }
+    if threads > 0 {
+        // The global pool can be built once per process; `attrition run` calls several
+        // commands with the same --threads, so a second call with the same count is a no-op.
+        static CONFIGURED: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+        if let Some(&n) = CONFIGURED.get() {
+            if n != threads {
+                bail!(attrition::error::InputError::new(
+                    "--threads",
+                    threads,
+                    format!("the thread pool of this process already runs {n} threads"),
+                ));
+            }
+            return Ok(());
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build_global()
+            .context("cannot configure the thread pool (--threads)")?;
+        let _ = CONFIGURED.set(threads);
+    }
+    Ok(())
+}
+
+/// Value parser of every `--seed` (and `--pack-seed`): an integer from 0 to 2^64 − 1. Use it
+/// with `allow_hyphen_values = true`, so that `--seed -1` reaches it and is refused by name
+/// instead of clap's "unexpected argument '-1'":
+/// `#[arg(long, default_value_t = attrition::DEFAULT_SEED, allow_hyphen_values = true, value_parser = parse_seed)]`.
+pub fn parse_seed(text: &str) -> Result<u64, String> {
+    text.trim().parse::<u64>().map_err(|_| {
+        let negative = text.trim().parse::<i128>().is_ok_and(|v| v < 0);
+        format!(
+            "must be an integer from 0 to {}{}",
+            u64::MAX,
+            if negative {
+                " (a seed is never negative)"
+            } else {
+                ""
+            }
+        )
+    })
+}
+
+/// Where the body comes from (shared by `dem impact` and `dem phases`).
+#[derive(Debug, Args, Clone)]
+pub struct SampleSource {
+    /// A sample file written by `attrition dem pack` (sample.json).
+    #[arg(long, conflicts_with = "particles")]
+    pub sample: Option<PathBuf>,
+    /// Pack a sample of N spheres on the fly with the `dem pack` defaults instead of reading
+    /// one (4 to 10,000,000).
+    #[arg(long, allow_hyphen_values = true)]
+    pub particles: Option<i64>,
+    /// Seed of the on-the-fly packing (with --particles).
+    #[arg(long, default_value_t = attrition::DEFAULT_SEED, allow_hyphen_values = true, value_parser = parse_seed)]
+    pub pack_seed: u64,
+    #[command(flatten)]
+    pub dem: DemParamsSource,
+}
+
+/// Where the DEM parameters come from (shared by `dem impact`, `dem phases`, `dem compress`).
+#[derive(Debug, Args, Clone)]
+pub struct DemParamsSource {
+    /// Named starting parameters: paper (the default: Table 1 with calibrated beams,
+    /// beam.radius_factor = 0.62, beam.modulus = 10.8e9, which reproduce Table 1's E, ν,
+    /// strength in the compression test; the paper does not give the beam section) or
+    /// table1-beams (beam section = particle section, E^b = 6 GPa: twice as stiff and strong).
+    /// Both run today's model: the offset breaking rule (a shortened beam breaks by bending only
+    /// when Θ/Θ_th + ε/ε_th >= 1: compression offsets bending) and the healed residue. Other
+    /// rules are [beam] compressed_bending = "breaks" | "never" | "threshold" (breaks: the model
+    /// before issue 22) and compression_breaks = true (the literal signed rule) in a --params
+    /// file. Earlier names: calibrated = paper, table1 = table1-beams.
+    #[arg(long, value_name = "NAME")]
+    pub preset: Option<String>,
+    /// DEM parameters (TOML with tables material, beam, contact, wall, time, sequence; SI
+    /// units). The file overrides exactly the fields it names on top of the preset (--preset,
+    /// else its own top-level preset = "…", else paper); naming two different presets is
+    /// refused.
+    /// DIR/params.toml records the resolved values and the preset name.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+}
+
+impl DemParamsSource {
+    /// The resolved DEM parameters (preset + file), validated; cheap, before any output.
+    pub fn dem_params(&self) -> Result<DemParams> {
+        let preset = self
+            .preset
+            .as_deref()
+            .map(|n| Preset::from_name("--preset", n))
+            .transpose()?;
+        match &self.params {
+            Some(p) => {
+                let text = std::fs::read_to_string(p)
+                    .with_context(|| format!("cannot read --params {}", p.display()))?;
+                Ok(DemParams::resolve(preset, Some(&text))
+                    .with_context(|| format!("in --params {}", p.display()))?)
+            }
+            None => Ok(DemParams::resolve(preset, None)?),
+        }
+    }
+}
+
+impl SampleSource {
+    /// Reads the DEM parameters and checks the flags without packing (cheap; before any output).
+    pub fn dem_params(&self) -> Result<DemParams> {
+        self.dem.dem_params()
+    }
+
+    /// Checks `--particles` (when the body is packed on the fly) without packing.
+    pub fn check_particles(&self) -> Result<(), InputError> {
+        match self.particles {
+            Some(n) if self.sample.is_none() => self.pack_params(n).map(|_| ()),
+            _ => Ok(()),
+        }
+    }
+
+    fn pack_params(&self, n: i64) -> Result<PackParams, InputError> {
+        let p = PackParams {
+            particles: attrition::dem::solid::pack::check_particles(n)?,
+            seed: self.pack_seed,
+            ..PackParams::default()
+        };
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Checks the flags that need no work (before anything else runs).
+    pub fn check(&self) -> Result<()> {
+        match (&self.sample, self.particles) {
+            (None, None) => Err(InputError::new(
+                "--sample",
+                "(none)",
+                "give a sample file with --sample FILE or pack one with --particles N",
+            )
+            .into()),
+            (None, Some(n)) => {
+                self.pack_params(n)?;
+                Ok(())
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// The sample and a description of where it came from.
+    pub fn load(&self) -> Result<(Sample, String)> {
+        self.check()?;
+        match (&self.sample, self.particles) {
+            (Some(p), _) => Ok((Sample::read(p)?, format!("file {}", p.display()))),
+            (None, Some(n)) => {
+                let pp = self.pack_params(n)?;
+                let (s, _) = pack_sample(&pp).context("cannot pack the sample")?;
+                Ok((
+                    s,
+                    format!(
+                        "packed on the fly: {n} particles, dem pack defaults, seed {}",
+                        pp.seed
+                    ),
+                ))
+            }
+            (None, None) => unreachable!("checked above"),
+        }
+    }
+}
