@@ -550,6 +550,24 @@ pub fn missing_report<T: Task>(dir: &Path, tasks: &[T], what: &str) -> (usize, S
     (missing.len(), text)
 }
 
+/// The parameter record (`params.toml`) of the study in `dir`, if there and readable.
+pub fn study_record(dir: &Path) -> Option<toml::Value> {
+    toml::from_str(&std::fs::read_to_string(dir.join("params.toml")).ok()?).ok()
+}
+
+/// Where two recorded tables (e.g. two studies' `[dem]`) differ, as
+/// [`param_diff`] says from `a` to `b`: the keys it finds both ways (a key
+/// one record lacks because it is older, with the value older records imply, is found one
+/// way only and is no difference).
+pub fn record_diff(a: &toml::Value, b: &toml::Value) -> Vec<String> {
+    let key = |d: &String| d.split(':').next().unwrap_or("").to_string();
+    let back: Vec<String> = param_diff(b, a).iter().map(key).collect();
+    param_diff(a, b)
+        .into_iter()
+        .filter(|d| back.contains(&key(d)))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -169,23 +169,9 @@ fn flag_name<A: Args>(field: &str) -> String {
     }
 }
 
-/// The parameter record (`params.toml`) of the study in `dir`, if there and readable.
-pub fn study_record(dir: &std::path::Path) -> Option<toml::Value> {
-    toml::from_str(&std::fs::read_to_string(dir.join("params.toml")).ok()?).ok()
-}
-
-/// Where two recorded tables (e.g. two studies' `[dem]`) differ, as
-/// [`attrition::sweep::param_diff`] says from `a` to `b`: the keys it finds both ways (a key
-/// one record lacks because it is older, with the value older records imply, is found one
-/// way only and is no difference).
-pub fn record_diff(a: &toml::Value, b: &toml::Value) -> Vec<String> {
-    let key = |d: &String| d.split(':').next().unwrap_or("").to_string();
-    let back: Vec<String> = attrition::sweep::param_diff(b, a).iter().map(key).collect();
-    attrition::sweep::param_diff(a, b)
-        .into_iter()
-        .filter(|d| back.contains(&key(d)))
-        .collect()
-}
+// The parameter record of a study and where two records differ live in the library
+// (`attrition::sweep`), which `dem pool` reads them from.
+pub use attrition::sweep::{record_diff, study_record};
 
 /// Refuses to resume into `out` when its `params.toml` was written with other resolved
 /// parameters than `resolved`, naming every setting that differs (with both values); a

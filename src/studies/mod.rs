@@ -4,8 +4,11 @@
 //! them from here, never from another CLI file.
 //!
 //! * [`phases`] — `dem phases`: `phases_summary.json`, `fragment_histogram.csv`, `phases.png`,
-//!   `fragments.png`.
+//!   `fragments.png`;
+//! * [`pool`] — `dem pool`: the phase diagrams of independent packings pooled,
+//!   `phases_pooled.json`.
 //!
 //! May import `dem`, `analysis`, `io`, `sweep`, `paper`; never `cli`.
 
 pub mod phases;
+pub mod pool;
