@@ -169,10 +169,6 @@ fn flag_name<A: Args>(field: &str) -> String {
     }
 }
 
-// The parameter record of a study and where two records differ live in the library
-// (`attrition::sweep`), which `dem pool` reads them from.
-pub use attrition::sweep::{record_diff, study_record};
-
 /// Refuses to resume into `out` when its `params.toml` was written with other resolved
 /// parameters than `resolved`, naming every setting that differs (with both values); a
 /// directory without one is new. `what` names what the directory holds ("sweep").

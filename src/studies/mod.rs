@@ -5,10 +5,12 @@
 //!
 //! * [`phases`] — `dem phases`: `phases_summary.json`, `fragment_histogram.csv`, `phases.png`,
 //!   `fragments.png`;
+//! * [`onset`] — `dem onset`: the onset of damage across body sizes, `onset_summary.json`;
 //! * [`pool`] — `dem pool`: the phase diagrams of independent packings pooled,
 //!   `phases_pooled.json`.
 //!
 //! May import `dem`, `analysis`, `io`, `sweep`, `paper`; never `cli`.
 
+pub mod onset;
 pub mod phases;
 pub mod pool;
