@@ -28,7 +28,7 @@
 //!   `timing.csv` holds the one it ran with).
 
 use super::args::SampleSource;
-use super::dem_sequence::{impact_bar, plot_sequences, Resolved};
+use super::dem_sequence::{impact_bar, Resolved};
 use anyhow::{Context, Result};
 use attrition::clock::cpu_seconds;
 use attrition::dem::impact::specimen::Specimen;
@@ -41,6 +41,7 @@ use attrition::dem::sequence::{
 };
 use attrition::error::InputError;
 use attrition::io::{write_csv, write_json, write_toml, OutLock};
+use attrition::studies::sequence::plot_sequences;
 use attrition::sweep::{self, Shard, ShardArg, Task};
 use clap::Args;
 use indicatif::ProgressBar;

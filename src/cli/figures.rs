@@ -111,7 +111,11 @@ fn sequences(
         read_csv(&root.join(sweep).join("sequences.csv"))?;
     let particles = rows.first().map_or(0, |r| r.particles);
     let png = fig.join(name);
-    super::dem_sequence::plot_sequences(&rows, &format!("N = {particles}, {model}"), &png)?;
+    attrition::studies::sequence::plot_sequences(
+        &rows,
+        &format!("N = {particles}, {model}"),
+        &png,
+    )?;
     Ok(vec![png])
 }
 

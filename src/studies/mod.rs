@@ -5,12 +5,17 @@
 //!
 //! * [`phases`] — `dem phases`: `phases_summary.json`, `fragment_histogram.csv`, `phases.png`,
 //!   `fragments.png`;
-//! * [`onset`] — `dem onset`: the onset of damage across body sizes, `onset_summary.json`;
 //! * [`pool`] — `dem pool`: the phase diagrams of independent packings pooled,
-//!   `phases_pooled.json`.
+//!   `phases_pooled.json`;
+//! * [`onset`] — `dem onset`: the onset of damage across body sizes, `onset_summary.json`;
+//! * [`sequence`] — `dem sequence`, `dem sweep`: the figure `sequence.png` of their rows.
+//!
+//! Still in `cli/` (issue 33 item 1, not yet moved): the runners of `dem phases`, `dem sweep`,
+//! `dem sequence` (task loops with progress bars) and the `analyze` record.
 //!
 //! May import `dem`, `analysis`, `io`, `sweep`, `paper`; never `cli`.
 
 pub mod onset;
 pub mod phases;
 pub mod pool;
+pub mod sequence;
