@@ -1,4 +1,4 @@
-//! The comparison's fit of `V = K^P` to the DEM ([`super::fit`]): the flow runs at every
+//! The comparison's fit of `V = K^P` to the DEM ([`super::fit`](mod@super::fit)): the flow runs at every
 //! power, [`FitOutcome`] and its record `fit.json`, its figure `compare_fit.png`
 //! ([`super::figure::plot_fit`]) and its text.
 

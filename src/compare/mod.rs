@@ -7,7 +7,7 @@
 //! * [`params`] — [`CompareParams`] (the flags' defaults and checks) and [`CompareError`];
 //! * [`study`] — the whole comparison: [`CompareParams`] in, a [`Comparison`] out (the rows
 //!   of `compare.csv`, the summary `compare_summary.json`, `params.toml`);
-//! * [`fit`] — the fit of a flow family's power to the DEM descriptors (χ² over the grid);
+//! * [`fit`](mod@fit) — the fit of a flow family's power to the DEM descriptors (χ² over the grid);
 //! * [`flow_fit`] — the comparison's fit of `V = K^P` to the DEM: its flow runs and `fit.json`;
 //! * [`figure`] — `compare.png` and `compare_fit.png`, drawn from the rows and the summary.
 //!

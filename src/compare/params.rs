@@ -40,7 +40,7 @@ pub struct CompareParams {
     /// follows); in `(0, 0.5)`.
     pub onset_threshold: f64,
     /// Fit the power `P` of `V = K^P` (polytope scheme) to the DEM's pooled descriptors
-    /// ([`fit`]). Default false.
+    /// ([`fit`](super::flow_fit::fit)). Default false.
     pub fit: bool,
     /// The powers at which the fit runs the flow; between them the descriptors are
     /// interpolated linearly in P. Default `[0.5, 0.75, 1, 1.25, 1.5, 2, 2.5, 3]`; increasing,

@@ -23,16 +23,16 @@ pub struct ImpactParams {
     /// vibrations, strains ≤ 2 %). Default 0.1. Range: > 0.
     pub lookahead_margin: f64,
     /// Fast-forward the free flight of the whole (unbroken) body between two wall contacts
-    /// rigidly (see [`impact_with`]). Default true.
+    /// rigidly (see [`impact_with`](super::impact_with)). Default true.
     pub fast_forward: bool,
     /// Steps simulated in full before a predicted wall approach after a fast-forward.
     /// Default 50. Range: ≥ 1.
     pub fast_forward_lead: u64,
-    /// Safety cap on the number of steps; reaching it is an error ([`ImpactError::StepCap`]).
+    /// Safety cap on the number of steps; reaching it is an error ([`ImpactError::StepCap`](super::ImpactError::StepCap)).
     /// Default 500,000. Range: ≥ 1.
     pub max_steps: u64,
     /// Retire the fragments that have flown off (see the module documentation): the run
-    /// goes on with the rest only. Default true; the observer of [`impact_with`] then sees
+    /// goes on with the rest only. Default true; the observer of [`impact_with`](super::impact_with) then sees
     /// the particles still simulated.
     pub retire: bool,
     /// Retire when the fragments that may retire hold at least this fraction of the
@@ -48,7 +48,7 @@ pub struct ImpactParams {
     /// Default 0.5. Range: (0, 1].
     pub retire_load_ratio: f64,
     /// Largest `|balance_error_relative|` accepted at the end of an impact; above it the run
-    /// is an error ([`ImpactError::Unstable`]), never a result. Measured on stable runs: at
+    /// is an error ([`ImpactError::Unstable`](super::ImpactError::Unstable)), never a result. Measured on stable runs: at
     /// most 4.8e-3 of `E_0` at the default step (tests/dem_impact_balance.rs), 1.3e-3 at
     /// 12,000 particles. Default 0.05. During the run the kinetic energy may never exceed
     /// twice the energy the impact holds (`E_0` plus the Hertz energy released by breaking):

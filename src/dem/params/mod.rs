@@ -466,7 +466,7 @@ pub struct TimeParams {
     pub dt_fraction: f64,
     /// Neighbour-list skin as a multiple of the mean particle radius; the list is rebuilt
     /// when some particle has moved by more than half the skin relative to a common
-    /// translation of all particles ([`super::neighbor::NeighborList::needs_rebuild`]).
+    /// translation of all particles ([`crate::dem::dynamics::neighbor::NeighborList::needs_rebuild`]).
     /// Default 1.0: a tumbling body after an impact otherwise rebuilds every few steps
     /// (2,000-particle impact, 1 thread, CPU time: 50 m/s 4.47 / 3.53 / 3.31 s and, 2 threads,
     /// 280 m/s 30.1 / 17.9 / 16.7 s for skins 0.3 / 0.6 / 1.0; the same fragments). Does not

@@ -117,7 +117,7 @@ pub struct SequenceRow {
     /// Time steps of this impact.
     pub steps: u64,
     /// `S/S0` by the `undamaged` reading: outer-layer particles with every initial beam intact
-    /// over the initial outer layer ([`super::residue::IntactReadings`]). Empty in files
+    /// over the initial outer layer ([`residue::IntactReadings`]). Empty in files
     /// written before it existed.
     #[serde(rename = "S_over_S0_undamaged", default)]
     pub s_over_s0_undamaged: Option<f64>,

@@ -55,7 +55,7 @@ pub struct ChunkLoads {
     /// Load ratio.
     pub ratio: L,
     /// Whether the small-angle series applied (always true in dead lanes); a live lane with
-    /// `false` must be redone with [`beam_forces_with`].
+    /// `false` must be redone with [`beam_forces_with`](super::beam_law::beam_forces_with).
     pub ok: [bool; LANES],
 }
 
@@ -102,7 +102,7 @@ fn mask(v: f64, m: u64) -> f64 {
     f64::from_bits(v.to_bits() & m)
 }
 
-/// The undamped beam law for [`LANES`] beams at once (same equations as [`beam_forces`], for
+/// The undamped beam law for [`LANES`] beams at once (same equations as [`beam_forces`](super::beam_law::beam_forces), for
 /// `rel0 = 1` and `d_i = d_j`), on the small-angle series branch of the bending and twist
 /// angles. The three reciprocals `1/cos Θ_i`, `1/cos Θ_j`, `1/w` come from one division; the
 /// end directions from the quaternions; so lanes differ from the scalar law by round-off.
