@@ -28,11 +28,8 @@
 
 use super::args::SampleSource;
 use anyhow::{bail, Context, Result};
-use attrition::analysis::phase_diagram::{
-    fragmentation_velocity, log_histogram, loss_onset, mean_with_error, ratio_with_error, Estimate,
-};
 use attrition::clock::cpu_seconds;
-use attrition::dem::dynamics::step::{StepLimit, TimeStep};
+use attrition::dem::dynamics::step::TimeStep;
 use attrition::dem::impact::phase_sweep::{
     grid_bracket, impact_row, onset_bisection, GridImpact, OnsetRow, PhasesParams, PhasesStudy,
 };
@@ -41,8 +38,7 @@ use attrition::dem::impact::specimen::Specimen;
 use attrition::dem::impact::ImpactParams;
 use attrition::dem::params::DemParams;
 use attrition::io::{write_csv, write_toml};
-use attrition::paper::{VA_OVER_VF, VA_OVER_VF_ERR};
-use attrition::studies::phases::{va_readings, HistogramRow, PhasesSummary};
+use attrition::studies::phases::{write_fragments, Finished, PhasesSummary};
 use attrition::sweep::{self, task_path, Shard, ShardArg, Task};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -116,9 +112,6 @@ struct Resolved {
     /// unless its contacts need a shorter one (`dt_by_speed` of `phases_summary.json`).
     step: TimeStep,
 }
-
-/// The loss per impact that defines the second onset, `v(1 %)`.
-const ONSET_LOSS: f64 = 0.01;
 
 struct GridTask {
     v0: f64,
@@ -279,14 +272,12 @@ pub fn run_study(
         write_toml(&ppath, &resolved)?;
     }
 
-    let grid = pp.grid();
     let t0 = std::time::Instant::now();
     let c0 = cpu_seconds();
     let Some((grid_impacts, ran)) = run_grid(a, &spec, &ip, &pp, shard, &resolved)? else {
         return Ok(());
     };
     let rows: Vec<ImpactRow> = grid_impacts.iter().map(|g| g.row).collect();
-    let grid_costs: Vec<Option<f64>> = grid_impacts.iter().map(|g| g.wall_s).collect();
 
     let Some(Onsets {
         onset,
@@ -298,68 +289,28 @@ pub fn run_study(
     };
     let wall_seconds = t0.elapsed().as_secs_f64();
     let cpu = cpu_seconds().zip(c0).map(|(b, a)| b - a);
-    let onset_impacts: usize = onset.iter().map(|o| o.impacts as usize).sum();
-    let costs: Vec<Option<f64>> = grid_costs
-        .into_iter()
-        .chain(onset.iter().map(|o| o.wall_s))
-        .collect();
-    let ran_now = ran + bisected;
-
-    let v_f = fragmentation_velocity(&rows, 200, a.seed).context("no v_f: the grid has no rows")?;
-    let v_f_at_grid_edge = v_f.value <= grid[0] || v_f.value >= grid[grid.len() - 1];
-    if v_f_at_grid_edge {
-        eprintln!(
-            "warning: the maximum of <m_2nd> is at an end of the grid (v0 = {} m/s): v_f is only a bound; widen --v0-min/--v0-max",
-            v_f.value
-        );
-    }
-    let v_a = mean_with_error(&onset.iter().map(OnsetRow::v_a).collect::<Vec<_>>());
-    let va_over_vf = v_a.map(|va| ratio_with_error(va, v_f));
-    let (v_1pct, v_1pct_unbracketed) = loss_onset(&rows, ONSET_LOSS);
+    let summary = PhasesSummary::of(
+        Finished {
+            grid_impacts: &grid_impacts,
+            onset,
+            unbracketed,
+            grid: &pp,
+            seed: a.seed,
+            spec: &spec,
+            wall_seconds,
+            cpu_seconds: cpu,
+            impacts_run: ran + bisected,
+            threads: rayon::current_num_threads(),
+            sample: sample_desc,
+        },
+        &mut |w| eprintln!("{w}"),
+    )?;
     let step = spec.step;
-    let dt_by_speed = grid
-        .iter()
-        .map(|&v0| spec.impact_step(v0))
-        .collect::<Result<Vec<_>, _>>()?;
-    let summary = PhasesSummary {
-        v_a,
-        v_f,
-        v_f_at_grid_edge,
-        va_over_vf,
-        v_1pct,
-        v1pct_over_vf: v_1pct.map(|v| ratio_with_error(v, v_f)),
-        v_1pct_unbracketed,
-        va_readings: va_readings(&rows, &onset, v_a, v_f),
-        paper_va_over_vf: attrition::paper::VA_OVER_VF,
-        paper_va_over_vf_err: attrition::paper::VA_OVER_VF_ERR,
-        onset,
-        onset_unbracketed: unbracketed,
-        impacts: rows.len(),
-        onset_impacts,
-        n_orientations: pp.samples,
-        n_packings: 1,
-        particles: sample.len(),
-        beams: sample.beams.len(),
-        dt: step.dt,
-        dt_critical: step.dt_critical,
-        dt_by_speed,
-        mean_steps: rows.iter().map(|r| r.steps as f64).sum::<f64>() / rows.len() as f64,
-        wall_seconds,
-        cpu_seconds: cpu,
-        // `+ 0.0`: an empty f64 sum is −0.0, which would print as "-0.0 s".
-        impact_seconds_total: costs.iter().flatten().sum::<f64>() + 0.0,
-        tasks_untimed: costs.iter().filter(|c| c.is_none()).count(),
-        impacts_run: ran_now,
-        impacts_per_hour: (ran_now > 0 && wall_seconds > 0.0)
-            .then(|| ran_now as f64 * 3600.0 / wall_seconds),
-        threads: rayon::current_num_threads(),
-        sample: sample_desc,
-    };
     write_csv(&a.out.join("phases.csv"), &rows)?;
-    write_fragments(a.out, &grid_impacts, v_f.value, sample.len())?;
+    write_fragments(a.out, &grid_impacts, summary.v_f.value, sample.len())?;
     summary.write(a.out)?;
     attrition::studies::phases::plot(a.out)?;
-    print_summary(&summary, &step, a.out);
+    println!("{}", summary.report(&step, a.out));
     Ok(())
 }
 
@@ -541,93 +492,4 @@ struct Onsets {
     unbracketed: Vec<u32>,
     /// Impacts the bisections of this invocation ran.
     bisected: usize,
-}
-
-/// The summary line on standard output.
-fn print_summary(summary: &PhasesSummary, step: &TimeStep, out: &Path) {
-    let (v_f, v_a, va_over_vf, v_1pct) =
-        (summary.v_f, summary.v_a, summary.va_over_vf, summary.v_1pct);
-    let (rows_len, onset_impacts, wall_seconds) =
-        (summary.impacts, summary.onset_impacts, summary.wall_seconds);
-    let samples = summary.n_orientations;
-    let fmt = |e: Option<Estimate>| {
-        e.map(|e| format!("{:.4} ± {:.4}", e.value, e.err))
-            .unwrap_or_else(|| "n/a (no bracket)".into())
-    };
-    println!(
-        "v_f = {:.3} ± {:.3} m/s, v_a = {} m/s, v_a/v_f = {} (paper {VA_OVER_VF} ± {VA_OVER_VF_ERR}), v(1 %) = {} \
-         m/s, v(1 %)/v_f = {}; {} orientations; dt = {:.3e} s ({:.2} of the critical {:.3e} s{}); \
-         {} impacts + {} in bisections; {:.1} s wall now, {:.1} s of impacts in all{} -> {}",
-        v_f.value,
-        v_f.err,
-        fmt(v_a),
-        fmt(va_over_vf),
-        fmt(v_1pct),
-        fmt(v_1pct.map(|v| ratio_with_error(v, v_f))),
-        samples,
-        step.dt,
-        step.fraction_of_critical.unwrap_or(f64::NAN),
-        step.dt_critical.unwrap_or(f64::NAN),
-        contact_note(&summary.dt_by_speed),
-        rows_len,
-        onset_impacts,
-        wall_seconds,
-        summary.impact_seconds_total,
-        if summary.tasks_untimed > 0 {
-            format!(
-                " ({} task files without a recorded time)",
-                summary.tasks_untimed
-            )
-        } else {
-            String::new()
-        },
-        out.display()
-    );
-}
-
-/// What the contacts did to the step of the grid speeds `steps` (slowest first): `""` when
-/// the beams' step ran at every speed, else from which speed the contacts shortened it and
-/// to what at the fastest.
-fn contact_note(steps: &[TimeStep]) -> String {
-    let mut short = steps.iter().filter(|s| s.limited_by == StepLimit::Contacts);
-    match (short.next(), steps.last()) {
-        (Some(first), Some(last)) => format!(
-            "; shortened by the contacts from v0 = {:.2} m/s, to {:.3e} s at {:.2} m/s",
-            first.v0.unwrap_or(f64::NAN),
-            last.dt,
-            last.v0.unwrap_or(f64::NAN)
-        ),
-        _ => String::new(),
-    }
-}
-
-/// Writes `fragment_histogram.csv` (log bins, 4 per decade from below one particle's mass,
-/// per speed above `v_f`; every fragment of every impact stays in its task file).
-fn write_fragments(dir: &Path, grid: &[GridImpact], v_f: f64, particles: usize) -> Result<()> {
-    let lo = 10f64.powf((0.5 / particles.max(1) as f64).log10().floor());
-    let mut speeds: Vec<f64> = grid.iter().map(|g| g.row.v0).filter(|&v| v > v_f).collect();
-    speeds.sort_by(f64::total_cmp);
-    speeds.dedup();
-    let mut hist = Vec::new();
-    for v0 in speeds {
-        let at: Vec<&GridImpact> = grid.iter().filter(|g| g.row.v0 == v0).collect();
-        let masses: Vec<f64> = at
-            .iter()
-            .flat_map(|g| g.fragments.iter().copied())
-            .collect();
-        let h = log_histogram(&masses, lo, 1.0, 4);
-        for (k, &count) in h.counts.iter().enumerate() {
-            let (m_lo, m_hi) = (h.edges[k], h.edges[k + 1]);
-            hist.push(HistogramRow {
-                v0,
-                m_lo,
-                m_hi,
-                count,
-                impacts: at.len(),
-                density: count as f64 / (at.len() as f64 * (m_hi - m_lo)),
-            });
-        }
-    }
-    write_csv(&dir.join("fragment_histogram.csv"), &hist)?;
-    Ok(())
 }

@@ -3,11 +3,16 @@
 //! `fragment_histogram.csv` ([`HistogramRow`]), read back by `dem pool`, `dem onset`, `run` and
 //! `figures`; its figures `phases.png` and `fragments.png` are drawn beside it ([`draw`]).
 
-use crate::analysis::phase_diagram::{ratio_with_error, Estimate};
-use crate::dem::dynamics::step::TimeStep;
-use crate::dem::impact::phase_sweep::OnsetRow;
+use crate::analysis::phase_diagram::{
+    fragmentation_velocity, log_histogram, loss_onset, mean_with_error, ratio_with_error, Estimate,
+};
+use crate::dem::dynamics::step::{StepLimit, TimeStep};
+use crate::dem::dynamics::world::DemError;
+use crate::dem::impact::phase_sweep::{GridImpact, OnsetRow, PhasesParams};
 use crate::dem::impact::row::ImpactRow;
-use crate::io::{write_json, OutputError};
+use crate::dem::impact::specimen::Specimen;
+use crate::io::{write_csv, write_json, OutputError};
+use crate::paper::{VA_OVER_VF, VA_OVER_VF_ERR};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -180,4 +185,205 @@ pub struct HistogramRow {
     pub impacts: usize,
     /// Fragments per impact per unit mass fraction.
     pub density: f64,
+}
+
+/// The loss per impact that defines the second onset, `v(1 %)`.
+const ONSET_LOSS: f64 = 0.01;
+
+/// What the summary of a finished phase diagram is made from.
+pub struct Finished<'a> {
+    /// Every grid impact, in task order (speeds, then orientations).
+    pub grid_impacts: &'a [GridImpact],
+    /// The onset of every orientation whose grid brackets it.
+    pub onset: Vec<OnsetRow>,
+    /// The orientations whose grid does not bracket the onset.
+    pub unbracketed: Vec<u32>,
+    /// The grid.
+    pub grid: &'a PhasesParams,
+    /// The master seed (the bootstrap of `v_f` too).
+    pub seed: u64,
+    /// The body, its parameters and its step.
+    pub spec: &'a Specimen<'a>,
+    /// Wall time of this invocation's impacts \[s\].
+    pub wall_seconds: f64,
+    /// CPU time of this invocation \[s\].
+    pub cpu_seconds: Option<f64>,
+    /// Impacts this invocation ran (grid and bisections).
+    pub impacts_run: usize,
+    /// Worker threads.
+    pub threads: usize,
+    /// Where the body came from.
+    pub sample: String,
+}
+
+/// Why a finished phase diagram has no summary.
+#[derive(Debug, Error)]
+pub enum SummaryError {
+    /// No grid rows: no `v_f`.
+    #[error("no v_f: the grid has no rows")]
+    NoVf,
+    /// The step of a grid speed could not be estimated.
+    #[error(transparent)]
+    Step(#[from] DemError),
+}
+
+impl PhasesSummary {
+    /// The summary of the finished phase diagram `f`: `v_f` (bootstrapped), `v_a` and the
+    /// other onset readings, the steps, the costs; `warn` hears when `v_f` is only a bound (its
+    /// maximum at an end of the grid).
+    pub fn of(f: Finished<'_>, warn: &mut dyn FnMut(&str)) -> Result<Self, SummaryError> {
+        let rows: Vec<ImpactRow> = f.grid_impacts.iter().map(|g| g.row).collect();
+        let costs: Vec<Option<f64>> = f
+            .grid_impacts
+            .iter()
+            .map(|g| g.wall_s)
+            .chain(f.onset.iter().map(|o| o.wall_s))
+            .collect();
+        let onset_impacts: usize = f.onset.iter().map(|o| o.impacts as usize).sum();
+        let grid = f.grid.grid();
+        let v_f = fragmentation_velocity(&rows, 200, f.seed).ok_or(SummaryError::NoVf)?;
+        let v_f_at_grid_edge = v_f.value <= grid[0] || v_f.value >= grid[grid.len() - 1];
+        if v_f_at_grid_edge {
+            warn(&format!(
+                "warning: the maximum of <m_2nd> is at an end of the grid (v0 = {} m/s): v_f is only a bound; widen --v0-min/--v0-max",
+                v_f.value
+            ));
+        }
+        let v_a = mean_with_error(&f.onset.iter().map(OnsetRow::v_a).collect::<Vec<_>>());
+        let va_over_vf = v_a.map(|va| ratio_with_error(va, v_f));
+        let (v_1pct, v_1pct_unbracketed) = loss_onset(&rows, ONSET_LOSS);
+        let step = f.spec.step;
+        let dt_by_speed = grid
+            .iter()
+            .map(|&v0| f.spec.impact_step(v0))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(PhasesSummary {
+            v_a,
+            v_f,
+            v_f_at_grid_edge,
+            va_over_vf,
+            v_1pct,
+            v1pct_over_vf: v_1pct.map(|v| ratio_with_error(v, v_f)),
+            v_1pct_unbracketed,
+            va_readings: va_readings(&rows, &f.onset, v_a, v_f),
+            paper_va_over_vf: crate::paper::VA_OVER_VF,
+            paper_va_over_vf_err: crate::paper::VA_OVER_VF_ERR,
+            onset: f.onset,
+            onset_unbracketed: f.unbracketed,
+            impacts: rows.len(),
+            onset_impacts,
+            n_orientations: f.grid.samples,
+            n_packings: 1,
+            particles: f.spec.sample.len(),
+            beams: f.spec.sample.beams.len(),
+            dt: step.dt,
+            dt_critical: step.dt_critical,
+            dt_by_speed,
+            mean_steps: rows.iter().map(|r| r.steps as f64).sum::<f64>() / rows.len() as f64,
+            wall_seconds: f.wall_seconds,
+            cpu_seconds: f.cpu_seconds,
+            // `+ 0.0`: an empty f64 sum is −0.0, which would print as "-0.0 s".
+            impact_seconds_total: costs.iter().flatten().sum::<f64>() + 0.0,
+            tasks_untimed: costs.iter().filter(|c| c.is_none()).count(),
+            impacts_run: f.impacts_run,
+            impacts_per_hour: (f.impacts_run > 0 && f.wall_seconds > 0.0)
+                .then(|| f.impacts_run as f64 * 3600.0 / f.wall_seconds),
+            threads: f.threads,
+            sample: f.sample,
+        })
+    }
+
+    /// The summary line on standard output (`step`: the beam network's, `out`: where it is).
+    pub fn report(&self, step: &TimeStep, out: &Path) -> String {
+        let summary = self;
+        let (v_f, v_a, va_over_vf, v_1pct) =
+            (summary.v_f, summary.v_a, summary.va_over_vf, summary.v_1pct);
+        let (rows_len, onset_impacts, wall_seconds) =
+            (summary.impacts, summary.onset_impacts, summary.wall_seconds);
+        let samples = summary.n_orientations;
+        let fmt = |e: Option<Estimate>| {
+            e.map(|e| format!("{:.4} ± {:.4}", e.value, e.err))
+                .unwrap_or_else(|| "n/a (no bracket)".into())
+        };
+        format!(
+            "v_f = {:.3} ± {:.3} m/s, v_a = {} m/s, v_a/v_f = {} (paper {VA_OVER_VF} ± {VA_OVER_VF_ERR}), v(1 %) = {} \
+             m/s, v(1 %)/v_f = {}; {} orientations; dt = {:.3e} s ({:.2} of the critical {:.3e} s{}); \
+             {} impacts + {} in bisections; {:.1} s wall now, {:.1} s of impacts in all{} -> {}",
+            v_f.value,
+            v_f.err,
+            fmt(v_a),
+            fmt(va_over_vf),
+            fmt(v_1pct),
+            fmt(v_1pct.map(|v| ratio_with_error(v, v_f))),
+            samples,
+            step.dt,
+            step.fraction_of_critical.unwrap_or(f64::NAN),
+            step.dt_critical.unwrap_or(f64::NAN),
+            contact_note(&summary.dt_by_speed),
+            rows_len,
+            onset_impacts,
+            wall_seconds,
+            summary.impact_seconds_total,
+            if summary.tasks_untimed > 0 {
+                format!(
+                    " ({} task files without a recorded time)",
+                    summary.tasks_untimed
+                )
+            } else {
+                String::new()
+            },
+            out.display()
+        )
+    }
+}
+
+/// What the contacts did to the step of the grid speeds `steps` (slowest first): `""` when
+/// the beams' step ran at every speed, else from which speed the contacts shortened it and
+/// to what at the fastest.
+fn contact_note(steps: &[TimeStep]) -> String {
+    let mut short = steps.iter().filter(|s| s.limited_by == StepLimit::Contacts);
+    match (short.next(), steps.last()) {
+        (Some(first), Some(last)) => format!(
+            "; shortened by the contacts from v0 = {:.2} m/s, to {:.3e} s at {:.2} m/s",
+            first.v0.unwrap_or(f64::NAN),
+            last.dt,
+            last.v0.unwrap_or(f64::NAN)
+        ),
+        _ => String::new(),
+    }
+}
+
+/// Writes `fragment_histogram.csv` (log bins, 4 per decade from below one particle's mass,
+/// per speed above `v_f`; every fragment of every impact stays in its task file).
+pub fn write_fragments(
+    dir: &Path,
+    grid: &[GridImpact],
+    v_f: f64,
+    particles: usize,
+) -> Result<(), OutputError> {
+    let lo = 10f64.powf((0.5 / particles.max(1) as f64).log10().floor());
+    let mut speeds: Vec<f64> = grid.iter().map(|g| g.row.v0).filter(|&v| v > v_f).collect();
+    speeds.sort_by(f64::total_cmp);
+    speeds.dedup();
+    let mut hist = Vec::new();
+    for v0 in speeds {
+        let at: Vec<&GridImpact> = grid.iter().filter(|g| g.row.v0 == v0).collect();
+        let masses: Vec<f64> = at
+            .iter()
+            .flat_map(|g| g.fragments.iter().copied())
+            .collect();
+        let h = log_histogram(&masses, lo, 1.0, 4);
+        for (k, &count) in h.counts.iter().enumerate() {
+            let (m_lo, m_hi) = (h.edges[k], h.edges[k + 1]);
+            hist.push(HistogramRow {
+                v0,
+                m_lo,
+                m_hi,
+                count,
+                impacts: at.len(),
+                density: count as f64 / (at.len() as f64 * (m_hi - m_lo)),
+            });
+        }
+    }
+    write_csv(&dir.join("fragment_histogram.csv"), &hist)
 }
