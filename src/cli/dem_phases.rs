@@ -26,13 +26,10 @@
 //!   unless its contacts need a shorter one, see `dt_by_speed`); a rerun into a directory
 //!   holding another sweep's parameters is refused.
 
-use super::dem_impact::{cpu_seconds, SampleSource};
+use super::args::SampleSource;
 use anyhow::{bail, Context, Result};
-use attrition::analysis::phase_diagram::{
-    fragmentation_velocity, log_histogram, loss_onset, mean_with_error, pool, ratio_with_error,
-    Estimate, Pooled,
-};
-use attrition::dem::dynamics::step::{StepLimit, TimeStep};
+use attrition::clock::cpu_seconds;
+use attrition::dem::dynamics::step::TimeStep;
 use attrition::dem::impact::phase_sweep::{
     grid_bracket, impact_row, onset_bisection, GridImpact, OnsetRow, PhasesParams, PhasesStudy,
 };
@@ -40,8 +37,8 @@ use attrition::dem::impact::row::ImpactRow;
 use attrition::dem::impact::specimen::Specimen;
 use attrition::dem::impact::ImpactParams;
 use attrition::dem::params::DemParams;
-use attrition::io::{write_csv, write_json, write_toml};
-use attrition::paper::{VA_OVER_VF, VA_OVER_VF_ERR};
+use attrition::io::{write_csv, write_toml};
+use attrition::studies::phases::{write_fragments, Finished, PhasesSummary};
 use attrition::sweep::{self, task_path, Shard, ShardArg, Task};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -49,9 +46,6 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
-
-mod plot;
-pub use plot::draw;
 
 /// Options of `attrition dem phases`.
 #[derive(Debug, Args)]
@@ -119,9 +113,6 @@ struct Resolved {
     step: TimeStep,
 }
 
-/// The loss per impact that defines the second onset, `v(1 %)`.
-const ONSET_LOSS: f64 = 0.01;
-
 struct GridTask {
     v0: f64,
     s: usize,
@@ -142,109 +133,6 @@ impl Task for OnsetTask {
     fn key(&self) -> String {
         format!("onset_s{:03}", self.s)
     }
-}
-
-/// `phases_summary.json`.
-#[derive(Debug, Serialize, Deserialize)]
-pub(super) struct Summary {
-    pub(super) v_a: Option<Estimate>,
-    pub(super) v_f: Estimate,
-    /// Whether the maximum of <m_2nd> lies at an end of the grid (then v_f is only a bound:
-    /// widen the range).
-    #[serde(default)]
-    v_f_at_grid_edge: bool,
-    va_over_vf: Option<Estimate>,
-    /// `v(1 %)`: the speed at which one impact abrades 1 % of the mass (`1 − m_1st = 0.01`),
-    /// interpolated in ln v0 on the grid per orientation; mean ± standard error.
-    #[serde(default)]
-    v_1pct: Option<Estimate>,
-    /// `v(1 %) / v_f`.
-    #[serde(default)]
-    v1pct_over_vf: Option<Estimate>,
-    /// Orientations whose grid does not bracket 1 % loss.
-    #[serde(default)]
-    v_1pct_unbracketed: Vec<u32>,
-    /// Every reading of the onset (`attrition::analysis::onset`): `first_beam` (= `v_a`),
-    /// `first_particle`, `loss_0.1pct`, `loss_0.3pct`, `loss_1pct`, each `{v, over_vf}`
-    /// (mean ± standard error over orientations; absent where no orientation brackets it).
-    #[serde(default)]
-    pub(super) va_readings: std::collections::BTreeMap<String, VaReading>,
-    paper_va_over_vf: f64,
-    paper_va_over_vf_err: f64,
-    /// Orientations whose onset was bracketed and bisected.
-    pub(super) onset: Vec<OnsetRow>,
-    /// Orientations whose grid did not bracket the onset (all broken or none broken).
-    onset_unbracketed: Vec<u32>,
-    impacts: usize,
-    onset_impacts: usize,
-    /// Orientations per speed.
-    #[serde(default)]
-    n_orientations: usize,
-    /// Independent packings (one sample file per sweep).
-    #[serde(default)]
-    n_packings: usize,
-    pub(super) particles: usize,
-    beams: usize,
-    /// The step of the sample's beam network \[s\] (`[step] dt` of `params.toml`): what an
-    /// impact runs with unless its contacts need a shorter one (`dt_by_speed`).
-    dt: f64,
-    /// The critical step of the sample \[s\] (absent without an intact beam).
-    #[serde(default)]
-    dt_critical: Option<f64>,
-    /// The step the impacts of every grid speed ran with, slowest first (the record of
-    /// `impact.json`: the beams' and the contacts' critical steps and which one set it); a
-    /// bisection impact runs by the same rule at its own speed. Absent in summaries written
-    /// before it was recorded.
-    #[serde(default)]
-    dt_by_speed: Vec<TimeStep>,
-    mean_steps: f64,
-    /// Wall time of the impacts run by this invocation (resumed ones excluded) \[s\].
-    wall_seconds: f64,
-    /// CPU time (all threads) of this invocation \[s\].
-    cpu_seconds: Option<f64>,
-    /// Sum of the wall times recorded in the task files (grid impacts and bisections),
-    /// whichever invocation ran them \[s\]: the study's cost when it was resumed. Tasks run
-    /// in parallel, one per thread, so this is close to the CPU time of the whole study.
-    #[serde(default)]
-    impact_seconds_total: f64,
-    /// Task files without a recorded wall time (written before it was recorded): their cost is
-    /// missing from `impact_seconds_total`.
-    #[serde(default)]
-    tasks_untimed: usize,
-    impacts_run: usize,
-    impacts_per_hour: Option<f64>,
-    threads: usize,
-    pub(super) sample: String,
-}
-
-/// One reading of the onset in `phases_summary.json`: the speed and its ratio to `v_f`.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
-pub(super) struct VaReading {
-    pub(super) v: Estimate,
-    pub(super) over_vf: Estimate,
-}
-
-/// The readings of the onset of `rows` ([`attrition::analysis::onset::readings`]).
-pub(super) fn va_readings(
-    rows: &[ImpactRow],
-    onset: &[OnsetRow],
-    v_a: Option<Estimate>,
-    v_f: Estimate,
-) -> std::collections::BTreeMap<String, VaReading> {
-    attrition::analysis::onset::readings(rows, onset, v_a)
-        .into_iter()
-        .filter_map(|(name, v)| {
-            v.map(|v| {
-                (
-                    name.to_string(),
-                    VaReading {
-                        v,
-                        over_vf: ratio_with_error(v, v_f),
-                    },
-                )
-            })
-        })
-        .collect()
 }
 
 fn progress(n: usize, what: &str) -> ProgressBar {
@@ -301,7 +189,7 @@ impl PhasesArgs {
 pub fn run(a: &PhasesArgs) -> Result<()> {
     if a.replot {
         let _lock = attrition::io::OutLock::acquire(&a.out)?;
-        return plot::plot(&a.out);
+        return Ok(attrition::studies::phases::plot(&a.out)?);
     }
     run_study(&a.source, &a.study()?, a.threads, &a.shard, &a.out)
 }
@@ -384,14 +272,12 @@ pub fn run_study(
         write_toml(&ppath, &resolved)?;
     }
 
-    let grid = pp.grid();
     let t0 = std::time::Instant::now();
     let c0 = cpu_seconds();
     let Some((grid_impacts, ran)) = run_grid(a, &spec, &ip, &pp, shard, &resolved)? else {
         return Ok(());
     };
     let rows: Vec<ImpactRow> = grid_impacts.iter().map(|g| g.row).collect();
-    let grid_costs: Vec<Option<f64>> = grid_impacts.iter().map(|g| g.wall_s).collect();
 
     let Some(Onsets {
         onset,
@@ -403,68 +289,28 @@ pub fn run_study(
     };
     let wall_seconds = t0.elapsed().as_secs_f64();
     let cpu = cpu_seconds().zip(c0).map(|(b, a)| b - a);
-    let onset_impacts: usize = onset.iter().map(|o| o.impacts as usize).sum();
-    let costs: Vec<Option<f64>> = grid_costs
-        .into_iter()
-        .chain(onset.iter().map(|o| o.wall_s))
-        .collect();
-    let ran_now = ran + bisected;
-
-    let v_f = fragmentation_velocity(&rows, 200, a.seed).context("no v_f: the grid has no rows")?;
-    let v_f_at_grid_edge = v_f.value <= grid[0] || v_f.value >= grid[grid.len() - 1];
-    if v_f_at_grid_edge {
-        eprintln!(
-            "warning: the maximum of <m_2nd> is at an end of the grid (v0 = {} m/s): v_f is only a bound; widen --v0-min/--v0-max",
-            v_f.value
-        );
-    }
-    let v_a = mean_with_error(&onset.iter().map(OnsetRow::v_a).collect::<Vec<_>>());
-    let va_over_vf = v_a.map(|va| ratio_with_error(va, v_f));
-    let (v_1pct, v_1pct_unbracketed) = loss_onset(&rows, ONSET_LOSS);
+    let summary = PhasesSummary::of(
+        Finished {
+            grid_impacts: &grid_impacts,
+            onset,
+            unbracketed,
+            grid: &pp,
+            seed: a.seed,
+            spec: &spec,
+            wall_seconds,
+            cpu_seconds: cpu,
+            impacts_run: ran + bisected,
+            threads: rayon::current_num_threads(),
+            sample: sample_desc,
+        },
+        &mut |w| eprintln!("{w}"),
+    )?;
     let step = spec.step;
-    let dt_by_speed = grid
-        .iter()
-        .map(|&v0| spec.impact_step(v0))
-        .collect::<Result<Vec<_>, _>>()?;
-    let summary = Summary {
-        v_a,
-        v_f,
-        v_f_at_grid_edge,
-        va_over_vf,
-        v_1pct,
-        v1pct_over_vf: v_1pct.map(|v| ratio_with_error(v, v_f)),
-        v_1pct_unbracketed,
-        va_readings: va_readings(&rows, &onset, v_a, v_f),
-        paper_va_over_vf: attrition::paper::VA_OVER_VF,
-        paper_va_over_vf_err: attrition::paper::VA_OVER_VF_ERR,
-        onset,
-        onset_unbracketed: unbracketed,
-        impacts: rows.len(),
-        onset_impacts,
-        n_orientations: pp.samples,
-        n_packings: 1,
-        particles: sample.len(),
-        beams: sample.beams.len(),
-        dt: step.dt,
-        dt_critical: step.dt_critical,
-        dt_by_speed,
-        mean_steps: rows.iter().map(|r| r.steps as f64).sum::<f64>() / rows.len() as f64,
-        wall_seconds,
-        cpu_seconds: cpu,
-        // `+ 0.0`: an empty f64 sum is −0.0, which would print as "-0.0 s".
-        impact_seconds_total: costs.iter().flatten().sum::<f64>() + 0.0,
-        tasks_untimed: costs.iter().filter(|c| c.is_none()).count(),
-        impacts_run: ran_now,
-        impacts_per_hour: (ran_now > 0 && wall_seconds > 0.0)
-            .then(|| ran_now as f64 * 3600.0 / wall_seconds),
-        threads: rayon::current_num_threads(),
-        sample: sample_desc,
-    };
     write_csv(&a.out.join("phases.csv"), &rows)?;
-    write_fragments(a.out, &grid_impacts, v_f.value, sample.len())?;
-    write_json(&a.out.join("phases_summary.json"), &summary)?;
-    plot::plot(a.out)?;
-    print_summary(&summary, &step, a.out);
+    write_fragments(a.out, &grid_impacts, summary.v_f.value, sample.len())?;
+    summary.write(a.out)?;
+    attrition::studies::phases::plot(a.out)?;
+    println!("{}", summary.report(&step, a.out));
     Ok(())
 }
 
@@ -646,297 +492,4 @@ struct Onsets {
     unbracketed: Vec<u32>,
     /// Impacts the bisections of this invocation ran.
     bisected: usize,
-}
-
-/// The summary line on standard output.
-fn print_summary(summary: &Summary, step: &TimeStep, out: &Path) {
-    let (v_f, v_a, va_over_vf, v_1pct) =
-        (summary.v_f, summary.v_a, summary.va_over_vf, summary.v_1pct);
-    let (rows_len, onset_impacts, wall_seconds) =
-        (summary.impacts, summary.onset_impacts, summary.wall_seconds);
-    let samples = summary.n_orientations;
-    let fmt = |e: Option<Estimate>| {
-        e.map(|e| format!("{:.4} ± {:.4}", e.value, e.err))
-            .unwrap_or_else(|| "n/a (no bracket)".into())
-    };
-    println!(
-        "v_f = {:.3} ± {:.3} m/s, v_a = {} m/s, v_a/v_f = {} (paper {VA_OVER_VF} ± {VA_OVER_VF_ERR}), v(1 %) = {} \
-         m/s, v(1 %)/v_f = {}; {} orientations; dt = {:.3e} s ({:.2} of the critical {:.3e} s{}); \
-         {} impacts + {} in bisections; {:.1} s wall now, {:.1} s of impacts in all{} -> {}",
-        v_f.value,
-        v_f.err,
-        fmt(v_a),
-        fmt(va_over_vf),
-        fmt(v_1pct),
-        fmt(v_1pct.map(|v| ratio_with_error(v, v_f))),
-        samples,
-        step.dt,
-        step.fraction_of_critical.unwrap_or(f64::NAN),
-        step.dt_critical.unwrap_or(f64::NAN),
-        contact_note(&summary.dt_by_speed),
-        rows_len,
-        onset_impacts,
-        wall_seconds,
-        summary.impact_seconds_total,
-        if summary.tasks_untimed > 0 {
-            format!(
-                " ({} task files without a recorded time)",
-                summary.tasks_untimed
-            )
-        } else {
-            String::new()
-        },
-        out.display()
-    );
-}
-
-/// What the contacts did to the step of the grid speeds `steps` (slowest first): `""` when
-/// the beams' step ran at every speed, else from which speed the contacts shortened it and
-/// to what at the fastest.
-fn contact_note(steps: &[TimeStep]) -> String {
-    let mut short = steps.iter().filter(|s| s.limited_by == StepLimit::Contacts);
-    match (short.next(), steps.last()) {
-        (Some(first), Some(last)) => format!(
-            "; shortened by the contacts from v0 = {:.2} m/s, to {:.3e} s at {:.2} m/s",
-            first.v0.unwrap_or(f64::NAN),
-            last.dt,
-            last.v0.unwrap_or(f64::NAN)
-        ),
-        _ => String::new(),
-    }
-}
-
-/// A row of `fragment_histogram.csv`.
-#[derive(Debug, Serialize, Deserialize)]
-pub(super) struct HistogramRow {
-    v0: f64,
-    m_lo: f64,
-    m_hi: f64,
-    count: usize,
-    impacts: usize,
-    /// Fragments per impact per unit mass fraction.
-    density: f64,
-}
-
-/// Writes `fragment_histogram.csv` (log bins, 4 per decade from below one particle's mass,
-/// per speed above `v_f`; every fragment of every impact stays in its task file).
-fn write_fragments(dir: &Path, grid: &[GridImpact], v_f: f64, particles: usize) -> Result<()> {
-    let lo = 10f64.powf((0.5 / particles.max(1) as f64).log10().floor());
-    let mut speeds: Vec<f64> = grid.iter().map(|g| g.row.v0).filter(|&v| v > v_f).collect();
-    speeds.sort_by(f64::total_cmp);
-    speeds.dedup();
-    let mut hist = Vec::new();
-    for v0 in speeds {
-        let at: Vec<&GridImpact> = grid.iter().filter(|g| g.row.v0 == v0).collect();
-        let masses: Vec<f64> = at
-            .iter()
-            .flat_map(|g| g.fragments.iter().copied())
-            .collect();
-        let h = log_histogram(&masses, lo, 1.0, 4);
-        for (k, &count) in h.counts.iter().enumerate() {
-            let (m_lo, m_hi) = (h.edges[k], h.edges[k + 1]);
-            hist.push(HistogramRow {
-                v0,
-                m_lo,
-                m_hi,
-                count,
-                impacts: at.len(),
-                density: count as f64 / (at.len() as f64 * (m_hi - m_lo)),
-            });
-        }
-    }
-    write_csv(&dir.join("fragment_histogram.csv"), &hist)?;
-    Ok(())
-}
-
-/// Options of `attrition dem pool`.
-#[derive(Debug, Args)]
-pub struct PoolArgs {
-    /// Phase-diagram directories of independent packings (written by `dem phases`), comma
-    /// separated; each must hold a complete phases_summary.json.
-    #[arg(long, value_delimiter = ',', required = true, num_args = 1..)]
-    pub runs: Vec<PathBuf>,
-    /// Output directory (created if missing): DIR/phases_pooled.json.
-    #[arg(long, default_value = "out/dem_pool")]
-    pub out: PathBuf,
-}
-
-/// One packing's estimates in `phases_pooled.json`.
-#[derive(Debug, Serialize)]
-struct PackingRow {
-    run: String,
-    particles: usize,
-    beams: usize,
-    n_orientations: usize,
-    v_f: Estimate,
-    v_a: Option<Estimate>,
-    va_over_vf: Option<Estimate>,
-    v_1pct: Option<Estimate>,
-    v1pct_over_vf: Option<Estimate>,
-}
-
-/// `phases_pooled.json`.
-#[derive(Debug, Serialize)]
-struct PooledSummary {
-    n_packings: usize,
-    /// Orientations per speed in each packing.
-    n_orientations: Vec<usize>,
-    v_f: Option<Pooled>,
-    v_a: Option<Pooled>,
-    va_over_vf: Option<Pooled>,
-    v_1pct: Option<Pooled>,
-    v1pct_over_vf: Option<Pooled>,
-    paper_va_over_vf: f64,
-    paper_va_over_vf_err: f64,
-    /// How `err` is formed (see `attrition::analysis::phase_diagram::Pooled`).
-    method: &'static str,
-    packings: Vec<PackingRow>,
-}
-
-/// The `phases_summary.json` of a finished `dem phases` directory given to `--runs`.
-pub(super) fn read_summary(dir: &Path) -> Result<Summary> {
-    let sp = dir.join("phases_summary.json");
-    let text = std::fs::read_to_string(&sp).with_context(|| {
-        format!(
-            "invalid --runs {}: cannot read {} (run `dem phases` into it to completion first)",
-            dir.display(),
-            sp.display()
-        )
-    })?;
-    serde_json::from_str(&text).with_context(|| {
-        format!(
-            "invalid --runs {}: {} is corrupt",
-            dir.display(),
-            sp.display()
-        )
-    })
-}
-
-/// Runs `attrition dem pool`.
-pub fn run_pool(a: &PoolArgs) -> Result<()> {
-    let mut rows = Vec::new();
-    let mut seen: Vec<(PathBuf, String, String, Option<String>)> = Vec::new();
-    let mut first_dem: Option<(PathBuf, toml::Value)> = None;
-    for dir in &a.runs {
-        let s = read_summary(dir)?;
-        let record = super::study_record(dir);
-        // One packing counted twice would shrink the error by √2 (issue 24): the same
-        // directory, or two directories of the same sample, are refused; the same sample is
-        // its fingerprint, not its path (a copy of the sample file elsewhere is the same
-        // packing: issue 34 defect 6).
-        let fingerprint = record
-            .as_ref()
-            .and_then(|r| r.get("sample_fingerprint"))
-            .and_then(toml::Value::as_str)
-            .map(str::to_string);
-        let canon = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.clone());
-        if let Some((_, first, _, _)) = seen.iter().find(|(c, _, smp, fp)| {
-            *c == canon || *smp == s.sample || (fp.is_some() && *fp == fingerprint)
-        }) {
-            bail!(attrition::error::InputError::new(
-                "--runs",
-                dir.display(),
-                format!(
-                    "pools independent packings: {} and {} are the same packing ({}); give each \
-                     packing once",
-                    first,
-                    dir.display(),
-                    s.sample
-                )
-            ));
-        }
-        seen.push((
-            canon,
-            dir.display().to_string(),
-            s.sample.clone(),
-            fingerprint,
-        ));
-        // Packings of one material and model only: the resolved DEM parameters of every
-        // run's params.toml are the first run's (issue 34 defect 6: `paper` and
-        // `table1-beams` solids were pooled together).
-        if let Some(dem) = record.as_ref().and_then(|r| r.get("dem")) {
-            match &first_dem {
-                None => first_dem = Some((dir.clone(), dem.clone())),
-                Some((d0, dem0)) => {
-                    let diff = super::record_diff(dem0, dem);
-                    if !diff.is_empty() {
-                        bail!(attrition::error::InputError::new(
-                            "--runs",
-                            dir.display(),
-                            format!(
-                                "pools packings of one material and model: its DEM parameters \
-                                 differ from {}'s ({}); pool each parameter set on its own",
-                                d0.display(),
-                                diff.iter()
-                                    .map(|d| format!("dem.{d}"))
-                                    .collect::<Vec<_>>()
-                                    .join("; ")
-                            )
-                        ));
-                    }
-                }
-            }
-        }
-        rows.push(PackingRow {
-            run: dir.display().to_string(),
-            particles: s.particles,
-            beams: s.beams,
-            n_orientations: s.n_orientations,
-            v_f: s.v_f,
-            v_a: s.v_a,
-            va_over_vf: s.va_over_vf,
-            v_1pct: s.v_1pct,
-            v1pct_over_vf: s.v1pct_over_vf,
-        });
-    }
-    if let Some(r) = rows.iter().find(|r| r.particles != rows[0].particles) {
-        bail!(attrition::error::InputError::new(
-            "--runs",
-            &r.run,
-            format!(
-                "phase diagrams of samples of one size ({} has {} particles, {} has {})",
-                rows[0].run, rows[0].particles, r.run, r.particles
-            )
-        ));
-    }
-    let all = |f: fn(&PackingRow) -> Option<Estimate>| -> Option<Pooled> {
-        let v: Option<Vec<Estimate>> = rows.iter().map(f).collect();
-        v.and_then(|v| pool(&v))
-    };
-    let summary = PooledSummary {
-        n_packings: rows.len(),
-        n_orientations: rows.iter().map(|r| r.n_orientations).collect(),
-        v_f: all(|r| Some(r.v_f)),
-        v_a: all(|r| r.v_a),
-        va_over_vf: all(|r| r.va_over_vf),
-        v_1pct: all(|r| r.v_1pct),
-        v1pct_over_vf: all(|r| r.v1pct_over_vf),
-        paper_va_over_vf: attrition::paper::VA_OVER_VF,
-        paper_va_over_vf_err: attrition::paper::VA_OVER_VF_ERR,
-        method: "mean over packings; err = sqrt(max(s^2, <err_i^2>)/P), s the standard deviation between packings",
-        packings: rows,
-    };
-    let _lock = attrition::io::OutLock::acquire(&a.out)?;
-    write_json(&a.out.join("phases_pooled.json"), &summary)?;
-    let f = |p: Option<Pooled>| {
-        p.map(|p| {
-            format!(
-                "{:.4} ± {:.4} (between packings ± {:.4}, within ± {:.4})",
-                p.value, p.err, p.err_between, p.err_within
-            )
-        })
-        .unwrap_or_else(|| "n/a (missing in some packing)".into())
-    };
-    println!(
-        "{} packings: v_f = {} m/s; v_a = {} m/s; v_a/v_f = {} (paper {VA_OVER_VF} ± {VA_OVER_VF_ERR}); v(1 %) = {} \
-         m/s; v(1 %)/v_f = {} -> {}",
-        summary.n_packings,
-        f(summary.v_f),
-        f(summary.v_a),
-        f(summary.va_over_vf),
-        f(summary.v_1pct),
-        f(summary.v1pct_over_vf),
-        a.out.join("phases_pooled.json").display()
-    );
-    Ok(())
 }
