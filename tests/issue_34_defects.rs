@@ -108,21 +108,21 @@ fn defect_1_analyze_writes_what_a_bootstrap_cannot_determine_as_null_with_its_re
     }
     // Defect 5 on the same sweep: c/a never left its initial value (no saturation value),
     // and a vanishing error is none (b/a: 3.3e-15 on ratios that never changed).
+    // (Since issue 32 item 3 the rule is "the shape does not rise", of which a ratio that
+    // never leaves its initial value is the extreme.)
     let sat = reason_of(&reasons, ".saturated_c_over_a").unwrap_or_default();
     assert!(
-        sat.contains("never leaves its initial value"),
+        sat.starts_with(attrition::analysis::determined::NOT_LEVELLED)
+            && sat.contains("30.00 m/s: mass levelled, shape did not rise"),
         "{reasons:?}"
     );
-    // m_r^a at an end of [0, 1] (30 m/s: 0.1 % lost, extrapolated to 0) is no measurement.
+    // m_r^a at an end of [0, 1] (30 m/s: 0.1 % lost, extrapolated to 0) was no measurement.
+    // Since issue 32 item 3 m_r^a is read from the reached plateau only: the residue after
+    // the last impact, never an extrapolation; the fit's asymptote is kept apart.
     let slow = &s["m_r_asymptotic"][0];
-    assert!(slow["err"].is_null(), "{slow}");
-    assert!(
-        slow["reason"]
-            .as_str()
-            .unwrap()
-            .contains("at the fit's bound"),
-        "{slow}"
-    );
+    let (v, last) = (slow["value"].as_f64(), slow["m_r_last"].as_f64().unwrap());
+    assert!(v == Some(last) && last > 0.99 && last < 1.0, "{slow}");
+    assert!(slow["fit_m_a"].as_f64().is_some(), "{slow}");
     // The redraw from the record alone reads the new record.
     ok(run_in(d, &["analyze", "sw", "--replot"]));
 }
