@@ -14,6 +14,9 @@
 //! outcome (fragments, m_1st, broken beams, the last break, and whether its largest fragment is
 //! the baseline's particle for particle).
 //!
+//! `IMPACT_COST_VARIANTS=baseline,mixed+dt0.8` (names comma separated) runs only those
+//! variants; the baseline always runs, first.
+//!
 //! `report` reads such files and writes `OUT_DIR/impact_cost.json` (per variant: seconds per
 //! impact, the ratio to the baseline measured in the same run, the paired change of the loss
 //! per impact `1 − m_1st` with its standard error, the impacts whose largest fragment differs)
@@ -130,7 +133,18 @@ fn run(a: &[String]) {
     let seed: u64 = a[2].parse().expect("a seed");
     let impacts: u64 = a[3].parse().expect("a number of impacts");
     let out = Path::new(&a[4]);
-    let dems: Vec<DemParams> = VARIANTS
+    // IMPACT_COST_VARIANTS=baseline,mixed+dt0.8 runs only those (the baseline always, first).
+    let only = std::env::var("IMPACT_COST_VARIANTS").ok();
+    let chosen: Vec<&Variant> = VARIANTS
+        .iter()
+        .filter(|v| {
+            v.name == "baseline"
+                || only
+                    .as_deref()
+                    .is_none_or(|o| o.split(',').any(|n| n == v.name))
+        })
+        .collect();
+    let dems: Vec<DemParams> = chosen
         .iter()
         .map(|v| {
             let mut d = DemParams::default();
@@ -148,7 +162,7 @@ fn run(a: &[String]) {
     for k in 1..=impacts {
         let mut base_keep: Option<Vec<u32>> = None;
         let mut next = None;
-        for (v, spec) in VARIANTS.iter().zip(&specs) {
+        for (v, spec) in chosen.iter().zip(&specs) {
             let ip = ImpactParams {
                 v0,
                 end: v.end,
