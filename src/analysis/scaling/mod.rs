@@ -401,7 +401,7 @@ pub fn scaling_laws_with_errors(groups: &[SpeedGroup], b: usize, seed: u64) -> (
     let laws = scaling_laws(groups);
     let reps = (0..b)
         .into_par_iter()
-        .map(|k| scaling_laws(&resample(groups, crate::sweep::task_seed(seed, k as u64))))
+        .map(|k| scaling_laws(&resample(groups, crate::tasks::task_seed(seed, k as u64))))
         .collect();
     (laws, reps)
 }
