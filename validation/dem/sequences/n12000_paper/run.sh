@@ -34,6 +34,10 @@ case "$STAGE" in
       --out "$D/repro" >> "$D/repro_log.txt" 2>&1
     ;;
   seq)
+    # Since 2026-12-25 06:00 UTC the sequences run with study_mixed.toml (dt 0.5 of critical,
+    # mixed precision): the step 0.8 of study_fast.toml lowered the loss per impact by
+    # 5.8 % ± 2.7 % (validation/perf/impact_cost/dt_check). Its first sequences are in run_fast/.
+    P=validation/dem/variants/study_mixed.toml
     SPEEDS=$(cat "$D/speeds.txt")
     /usr/bin/time -a -v -o "$D/seq_time.txt" "$BIN" dem sweep --sample "$S/sample.json" --params "$P" \
       --v0 "$SPEEDS" --sequences 8 --impacts 800 --seed 1 --threads 2 --out "$D/run" \
