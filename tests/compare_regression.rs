@@ -384,8 +384,8 @@ const DEFAULT_DEM_INTACT: (f64, f64) = (0.836, 0.025);
 const DEFAULT_DEM_INTACT_05: (f64, f64) = (0.693, 0.013);
 
 /// The default model at 12,000 particles (validation/dem/sequences/n12000_offset_healed, 3
-/// speeds × 2 sequences × 400 impacts; validation/compare/RESULTS.md §7): μ* (A) 0.846 ± 0.013,
-/// the b/a onset at 48.4 m/s 0.492 ± 0.006, and no bilinear break on the pooled sequences.
+/// speeds × 2 sequences × 400 impacts; validation/compare/RESULTS.md §7): μ* (A) 0.846 ± 0.013
+/// and the b/a onset 0.492 ± 0.006 at 48.4 m/s, and no bilinear break on the pooled sequences.
 const DEFAULT_N12000_INTACT: (f64, f64) = (0.846, 0.013);
 const DEFAULT_N12000_ONSET_48: (f64, f64) = (0.492, 0.006);
 
@@ -413,19 +413,35 @@ fn the_default_model_at_12000_particles_gives_its_committed_mu_star() {
     let s = summary(&dir.path().join("c"));
     let dem = &s["mu_star"]["dem"];
     assert!(dem["bilinear"].is_null(), "{dem}");
-    let (v, e) = value(&s, "dem", "intact");
+    // Since issue 32 item 3 the three speeds give no v_c (a fit of three parameters to three
+    // points), so the pooled abrasion speeds are those that kept a tenth of the body: 22.4 and
+    // 29.0 m/s, whose residues keep their intact surface (μ ≤ 0.35). μ* (A) 0.846 ± 0.013 is
+    // 48.4 m/s's alone (it had been pooled in by that v_c).
+    assert_eq!(s["abrasion_speeds"].as_array().map(Vec::len), Some(2), "{s}");
+    assert!(dem["intact"].is_null(), "{dem}");
     assert!(
-        (v - DEFAULT_N12000_INTACT.0).abs() <= DEFAULT_N12000_INTACT.1
-            && e <= 2.0 * DEFAULT_N12000_INTACT.1,
-        "μ* (A) {v} ± {e}"
+        dem["intact_none"]
+            .as_str()
+            .is_some_and(|r| r.contains("no sequence lost all of its intact surface")),
+        "{dem}"
     );
-    let speed = s["mu_star_dem_speeds"]
+    let fast = s["mu_star_dem_speeds"]
         .as_object()
         .unwrap()
         .iter()
         .find(|(k, _)| k.starts_with("v0=48.3"))
-        .map(|(_, m)| m["onset"].clone())
+        .map(|(_, m)| m.clone())
         .unwrap_or_else(|| panic!("no 48.4 m/s speed: {}", s["mu_star_dem_speeds"]));
+    let (v, e) = (
+        fast["intact"]["value"].as_f64().unwrap(),
+        fast["intact"]["err"].as_f64().unwrap(),
+    );
+    assert!(
+        (v - DEFAULT_N12000_INTACT.0).abs() <= DEFAULT_N12000_INTACT.1
+            && e <= 2.0 * DEFAULT_N12000_INTACT.1,
+        "μ* (A) at 48.4 m/s {v} ± {e}"
+    );
+    let speed = &fast["onset"];
     let (v, e) = (
         speed["value"].as_f64().unwrap(),
         speed["err"].as_f64().unwrap(),

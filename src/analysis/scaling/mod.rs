@@ -163,8 +163,8 @@ pub struct Laws {
     /// `v_c` by the plateau of the residue ([`plateau_reading`]).
     pub plateau: Option<Plateau>,
     /// The speeds of the abrasion phase: below `v_c` when the fit locates it (not
-    /// [`Critical::at_bound`]); else below the plateau reading's `v_c` when that is located;
-    /// else those whose mean residual mass after the last impact is at least [`M_ABRASION`].
+    /// [`Critical::at_bound`]); else those whose mean residual mass after the last impact is at
+    /// least [`M_ABRASION`].
     pub abrasion: Vec<f64>,
     /// `⟨c/a⟩`, `⟨b/a⟩` over the last tenth of the sequences of every speed (ascending), for
     /// the sequences still alive there: the mean over sequences of each one's mean, with its
@@ -236,12 +236,10 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
     let critical_points = plateaus.iter().filter(|p| p.1 > M_FLOOR).count();
     let critical = fit_critical(&plateaus);
     let plateau = plateau_reading(&mass);
-    let plateau_v_c = plateau.as_ref().and_then(|p| p.v_c).map(|e| e.value);
     let abrasion: Vec<f64> = mass
         .iter()
-        .filter(|(v, c)| match (critical, plateau_v_c) {
-            (Some(cr), _) if !cr.at_bound => *v < cr.v_c,
-            (_, Some(v_c)) => *v < v_c,
+        .filter(|(v, c)| match critical {
+            Some(cr) if !cr.at_bound => *v < cr.v_c,
             _ => c.last().is_some_and(|p| p.1 >= M_ABRASION),
         })
         .map(|p| p.0)
