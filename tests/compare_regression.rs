@@ -417,7 +417,11 @@ fn the_default_model_at_12000_particles_gives_its_committed_mu_star() {
     // points), so the pooled abrasion speeds are those that kept a tenth of the body: 22.4 and
     // 29.0 m/s, whose residues keep their intact surface (μ ≤ 0.35). μ* (A) 0.846 ± 0.013 is
     // 48.4 m/s's alone (it had been pooled in by that v_c).
-    assert_eq!(s["abrasion_speeds"].as_array().map(Vec::len), Some(2), "{s}");
+    assert_eq!(
+        s["abrasion_speeds"].as_array().map(Vec::len),
+        Some(2),
+        "{s}"
+    );
     assert!(dem["intact"].is_null(), "{dem}");
     assert!(
         dem["intact_none"]
