@@ -89,13 +89,14 @@ fn analyze_and_compare_write_their_contracts() {
     // α: twelve impacts at three speeds; the mass curves collapse best unscaled (α at the
     // lower end of [0, 8]), which gives no exponent.
     undetermined("alpha", "no collapse");
-    // No abrasion-phase ratio rose by 0.02: no γ; no speed levelled in mass and shape after
-    // a rise: no saturation value.
+    // One abrasion-phase speed's ratios rose by 0.02 (120 m/s, which kept a tenth of the body;
+    // without v_c every such speed counts): a collapse needs two, so no γ; no speed levelled
+    // in mass and shape after a rise: no saturation value.
     undetermined("gamma", DOES_NOT_RISE);
     undetermined("gamma_pca", DOES_NOT_RISE);
     undetermined("saturated_c_over_a", NOT_LEVELLED);
     undetermined("saturated_b_over_a", NOT_LEVELLED);
-    assert_eq!(s["gamma_speeds"], serde_json::json!([]), "{s}");
+    assert_eq!(s["gamma_speeds"], serde_json::json!([120.0]), "{s}");
     assert_eq!(s["saturated_speeds"], serde_json::json!([]), "{s}");
     // m_r^a per speed only from a reached plateau: 60 m/s; 25 m/s never leaves 1; 120 m/s
     // has not levelled off, and its record keeps the residue after the last impact (a bound)
