@@ -71,11 +71,13 @@ pub struct Collapse {
     pub dispersion_unscaled: f64,
 }
 
-/// The summed [`collapse_dispersion`] of the `families` at `exponent` (each family with at
-/// least two curves; the reference speed as in [`best_collapse`]); `None` with no such family
-/// or where the curves overlap on less than a quarter of the points they share unscaled.
-pub fn dispersion_at(families: &[Vec<(f64, Curve)>], exponent: f64) -> Option<f64> {
-    let families: Vec<&Vec<(f64, Curve)>> = families.iter().filter(|f| f.len() >= 2).collect();
+/// One quantity's curves, one per speed.
+type Family = Vec<(f64, Curve)>;
+
+/// The families with at least two curves and the reference speed of a collapse: the geometric
+/// mean of their speeds; `None` with no such family.
+fn with_reference(families: &[Family]) -> Option<(Vec<&Family>, f64)> {
+    let families: Vec<&Family> = families.iter().filter(|f| f.len() >= 2).collect();
     if families.is_empty() {
         return None;
     }
@@ -84,6 +86,14 @@ pub fn dispersion_at(families: &[Vec<(f64, Curve)>], exponent: f64) -> Option<f6
         .flat_map(|f| f.iter().map(|c| c.0.ln()))
         .collect();
     let v_ref = (all.iter().sum::<f64>() / all.len() as f64).exp();
+    Some((families, v_ref))
+}
+
+/// The summed [`collapse_dispersion`] of the `families` at `exponent` (each family with at
+/// least two curves; the reference speed as in [`best_collapse`]); `None` with no such family
+/// or where the curves overlap on less than a quarter of the points they share unscaled.
+pub fn dispersion_at(families: &[Vec<(f64, Curve)>], exponent: f64) -> Option<f64> {
+    let (families, v_ref) = with_reference(families)?;
     let mut sum = 0.0;
     for f in &families {
         let n0 = collapse_dispersion(f, 0.0, v_ref).1;
@@ -119,15 +129,7 @@ pub struct GammaAtAlpha {
 /// `families` (each a set of curves of one quantity, one per speed); `None` with fewer than
 /// two curves in every family, or when `D` varies by less than 5 % over the admissible range.
 pub fn best_collapse(families: &[Vec<(f64, Curve)>], lo: f64, hi: f64) -> Option<Collapse> {
-    let families: Vec<&Vec<(f64, Curve)>> = families.iter().filter(|f| f.len() >= 2).collect();
-    if families.is_empty() {
-        return None;
-    }
-    let all: Vec<f64> = families
-        .iter()
-        .flat_map(|f| f.iter().map(|c| c.0.ln()))
-        .collect();
-    let v_ref = (all.iter().sum::<f64>() / all.len() as f64).exp();
+    let (families, v_ref) = with_reference(families)?;
     let base: Vec<usize> = families
         .iter()
         .map(|f| collapse_dispersion(f, 0.0, v_ref).1)
