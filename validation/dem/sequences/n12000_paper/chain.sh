@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# vf, then the speeds from it, the reproduction of the committed 12k sequences, then the sequences (each stage resumes where it stopped).
+# vf, then the speeds from it, the reproduction of the committed 12k sequences, v_f with the sequences' model, then the sequences (each stage resumes where it stopped).
 set -euo pipefail
 D=validation/dem/sequences/n12000_paper
 [ -f "$D/vf/phases_summary.json" ] || "$D/run.sh" vf
 [ -f "$D/speeds.txt" ] || python3 "$D/speeds.py"
 [ -f "$D/repro/sweep_summary.json" ] || "$D/run.sh" repro
+[ -f "$D/vf05/phases_summary.json" ] || "$D/run.sh" vf05
 "$D/run.sh" seq

@@ -14,7 +14,8 @@
 #   seq    the sequences (speeds from v_f; see RESULTS.md here), 8 per speed, 800 impacts.
 #
 # Every stage is resumable: rerun it after a kill (finished tasks are kept in DIR/tasks).
-# Usage: validation/dem/sequences/n12000_paper/run.sh vf|repro|seq [BIN]
+#   vf05   v_f again with study_mixed.toml (the sequences' model), 24 orientations per speed.
+# Usage: validation/dem/sequences/n12000_paper/run.sh vf|vf05|repro|seq [BIN]
 set -euo pipefail
 STAGE=${1:-vf}
 BIN=${2:-target/release/attrition}
@@ -27,6 +28,15 @@ case "$STAGE" in
     /usr/bin/time -v -o "$D/vf_time.txt" "$BIN" dem phases --sample "$S/sample.json" --params "$P" \
       --v0-min 150 --v0-max 300 --velocities 7 --orientations 12 --seed 2 --end partition \
       --threads 2 --out "$D/vf" > "$D/vf_log.txt" 2>&1
+    ;;
+  vf05)
+    # v_f again with the sequences' own model (study_mixed.toml: dt 0.5 of critical, mixed):
+    # the same 7 speeds and seed as `vf` (so orientations 0-11 are paired with it), 24
+    # orientations per speed for the <= 5 % of issue 32 item 2 (12 gave 6.2 %).
+    /usr/bin/time -a -v -o "$D/vf05_time.txt" "$BIN" dem phases --sample "$S/sample.json" \
+      --params validation/dem/variants/study_mixed.toml \
+      --v0-min 150 --v0-max 300 --velocities 7 --orientations 24 --seed 2 --end partition \
+      --threads 2 --out "$D/vf05" >> "$D/vf05_log.txt" 2>&1
     ;;
   repro)
     /usr/bin/time -a -v -o "$D/repro_time.txt" "$BIN" dem sweep --sample "$S/sample.json" --params "$P" \
@@ -43,5 +53,5 @@ case "$STAGE" in
       --v0 "$SPEEDS" --sequences 8 --impacts 800 --seed 1 --threads 2 --out "$D/run" \
       >> "$D/seq_log.txt" 2>&1
     ;;
-  *) echo "unknown stage $STAGE (vf|repro|seq)" >&2; exit 2 ;;
+  *) echo "unknown stage $STAGE (vf|vf05|repro|seq)" >&2; exit 2 ;;
 esac
