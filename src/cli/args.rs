@@ -1,82 +1,17 @@
 //! The flags several commands share, declared once: where the body comes from
 //! ([`SampleSource`]: `--sample` or `--particles` with `--pack-seed`, and the DEM parameters
-//! [`DemParamsSource`]: `--preset`, `--params`), the rule of every `--threads`
-//! ([`configure_threads`], [`max_threads`]) and of every `--seed` ([`parse_seed`]).
+//! [`DemParamsSource`]: `--preset`, `--params`), the rule of every `--threads` (from the
+//! library, [`attrition::studies::threads`]: [`configure_threads`]) and of every `--seed`
+//! ([`parse_seed`]).
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use attrition::dem::params::{DemParams, Preset};
 use attrition::dem::solid::pack::{pack_sample, PackParams};
 use attrition::dem::solid::sample::Sample;
 use attrition::error::InputError;
+pub use attrition::studies::threads::configure_threads;
 use clap::Args;
 use std::path::PathBuf;
-
-/// How many worker threads `--threads` may ask for: 4 × the cores available to this process
-/// (`std::thread::available_parallelism`, which follows CPU affinity and cgroup quotas), at
-/// least 4. More threads than cores never makes a run faster (results never depend on the
-/// count), and an unbounded count (`--threads 100000`) stalls the whole machine.
-pub fn max_threads() -> usize {
-    4 * available_cores()
-}
-
-fn available_cores() -> usize {
-    std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1)
-}
-
-/// Checks a thread count against [`max_threads`]; `what` names where it came from
-/// (`--threads` or `RAYON_NUM_THREADS`).
-pub(super) fn check_threads(what: &str, threads: usize) -> Result<(), InputError> {
-    let max = max_threads();
-    if threads > max {
-        return Err(InputError::new(
-            what,
-            threads,
-            format!(
-                "must be at most {max} (4 x the {} cores available; 0 = one thread per core): \
-                 more threads than cores only slow the run down and load the machine",
-                available_cores()
-            ),
-        ));
-    }
-    Ok(())
-}
-
-/// Sets the number of worker threads (0 = one per core, or `RAYON_NUM_THREADS`). Results never
-/// depend on it. Refuses more than [`max_threads`], from the flag or from `RAYON_NUM_THREADS`.
-pub fn configure_threads(threads: usize) -> Result<()> {
-    check_threads("--threads", threads)?;
-    if threads == 0 {
-        if let Some(n) = std::env::var("RAYON_NUM_THREADS")
-            .ok()
-            .and_then(|v| v.trim().parse::<usize>().ok())
-        {
-            check_threads("RAYON_NUM_THREADS", n)?;
-        }
-    }
-    if threads > 0 {
-        // The global pool can be built once per process; `attrition run` calls several
-        // commands with the same --threads, so a second call with the same count is a no-op.
-        static CONFIGURED: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
-        if let Some(&n) = CONFIGURED.get() {
-            if n != threads {
-                bail!(attrition::error::InputError::new(
-                    "--threads",
-                    threads,
-                    format!("the thread pool of this process already runs {n} threads"),
-                ));
-            }
-            return Ok(());
-        }
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build_global()
-            .context("cannot configure the thread pool (--threads)")?;
-        let _ = CONFIGURED.set(threads);
-    }
-    Ok(())
-}
 
 /// Value parser of every `--seed` (and `--pack-seed`): an integer from 0 to 2^64 − 1. Use it
 /// with `allow_hyphen_values = true`, so that `--seed -1` reaches it and is refused by name

@@ -90,14 +90,14 @@ const PHASES_N2000_BREAKS: &str = "validation/dem/phases/defaults/n2000_pack1/ru
 /// The scaling figures of the default's 400-impact study, drawn from its records (its
 /// `sequences.csv` and the `scaling.json` that `attrition analyze` wrote there).
 fn analyze_n2000(root: &Path, fig: &Path) -> Result<Vec<PathBuf>> {
-    let png = super::analyze::ScalingPngs {
+    let png = attrition::studies::analyze::ScalingPngs {
         mass: fig.join("dem_scaling_mass_n2000.png"),
         shape: fig.join("dem_scaling_shape_n2000.png"),
         asymptote: fig.join("dem_scaling_asymptote_n2000.png"),
         shape_mu: fig.join("dem_scaling_shape_mu_n2000.png"),
     };
     let sweep = root.join(SWEEP_N2000);
-    super::analyze::draw_recorded(&sweep, &sweep.join("scaling.json"), &png)?;
+    attrition::studies::analyze::draw_recorded(&sweep, &sweep.join("scaling.json"), &png)?;
     Ok(vec![png.mass, png.shape, png.asymptote, png.shape_mu])
 }
 

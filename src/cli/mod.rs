@@ -277,9 +277,17 @@ mod tests {
 
     #[test]
     fn thread_counts_above_the_bound_are_refused() {
-        assert!(args::check_threads("--threads", args::max_threads()).is_ok());
-        let e = args::check_threads("--threads", 100_000).unwrap_err();
+        assert!(attrition::studies::threads::check_threads(
+            "--threads",
+            attrition::studies::threads::max_threads()
+        )
+        .is_ok());
+        let e = attrition::studies::threads::check_threads("--threads", 100_000).unwrap_err();
         assert_eq!(e.field, "--threads");
-        assert!(e.allowed.contains(&args::max_threads().to_string()), "{e}");
+        assert!(
+            e.allowed
+                .contains(&attrition::studies::threads::max_threads().to_string()),
+            "{e}"
+        );
     }
 }

@@ -24,13 +24,13 @@
 mod abrasion;
 mod summary;
 
-use super::analyze::AnalyzeRun;
 use super::args::{DemParamsSource, SampleSource};
 use anyhow::{bail, Context, Result};
 use attrition::analysis::scaling::AnalyzeParams;
 use attrition::compare::CompareParams;
 use attrition::dem::sequence::sweep::{SweepParams, SweepSpeeds};
 use attrition::io::{write_atomic, OutLock};
+use attrition::studies::analyze::{self, AnalyzeRun};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -214,13 +214,15 @@ pub fn run(a: &RunArgs) -> Result<()> {
     eprintln!("DEM sequences into {} …", dem.display());
     super::dem_sweep::run_params(&source, &sweep, a.threads, "0/1", &dem)
         .context("the DEM sweep of `attrition run` failed")?;
-    super::analyze::run_params(
+    let scaling = analyze::run(
         &AnalyzeRun {
             threads: a.threads,
             ..AnalyzeRun::of(dem.clone(), None)
         },
         &AnalyzeParams::default(),
+        &mut |w| eprintln!("{w}"),
     )?;
+    print!("{}", scaling.report(&dem));
     let cmp = a.out.join("compare");
     super::compare::run_params(
         &CompareParams {

@@ -1,15 +1,16 @@
 //! `scaling.json`: the record of `analyze`, every law a `Determined` (value with error, or
 //! the reason the data do not determine it), and its printed report.
 
-use attrition::analysis::determined::{self, Determined};
-use attrition::analysis::phase_diagram::Estimate;
-use attrition::analysis::scaling::{mean_curve, AnalyzeParams, Laws, SpeedGroup};
-use attrition::dem::sequence::SequenceRow;
-use attrition::paper::{
+use crate::analysis::determined::{self, Determined};
+use crate::analysis::phase_diagram::Estimate;
+use crate::analysis::scaling::{mean_curve, AnalyzeParams, Laws, SpeedGroup};
+use crate::dem::sequence::SequenceRow;
+use crate::paper::{
     ALPHA, ALPHA_ERR, BETA, BETA_ERR, GAMMA, GAMMA_ERR, SATURATED_B_OVER_A, SATURATED_C_OVER_A,
     VC_OVER_VF, VC_OVER_VF_ERR,
 };
 use serde::Serialize;
+use std::fmt::Write as _;
 use std::path::Path;
 
 use super::AnalyzeRun;
@@ -67,7 +68,7 @@ struct Dispersions {
 /// `scaling.json`. Every law is a [`Determined`]: `{value, err}`, or `{value: null, err: null,
 /// reason}` where the data do not determine it (`analysis::determined`).
 #[derive(Debug, Serialize)]
-pub(super) struct ScalingJson {
+pub struct ScalingRecord {
     v_c: Determined,
     /// Whether the fitted v_c lies at an end of its search bracket (then it is only a bound,
     /// and beta with it is not determined by the data).
@@ -95,7 +96,7 @@ pub(super) struct ScalingJson {
     gamma_pca: Determined,
     /// The shape collapse with γ := α (μ-universality): D of c/a, b/a at γ = α beside D at
     /// the best γ, and their ratio with its bootstrap error.
-    gamma_at_alpha: Option<attrition::analysis::scaling::GammaAtAlpha>,
+    gamma_at_alpha: Option<crate::analysis::scaling::GammaAtAlpha>,
     gamma_at_alpha_ratio: Determined,
     m_r_asymptotic: Vec<SpeedOut>,
     /// The speeds γ is measured on: abrasion-phase speeds whose shape rises.
@@ -158,7 +159,7 @@ pub(super) fn summarise(
     a: &AnalyzeRun,
     p: &AnalyzeParams,
     speeds_left_out: Vec<[f64; 2]>,
-) -> ScalingJson {
+) -> ScalingRecord {
     let rep =
         |f: &dyn Fn(&Laws) -> Option<f64>| -> Vec<f64> { reps.iter().filter_map(f).collect() };
     // The point estimate with its bootstrap error, or why the data do not determine it.
@@ -204,8 +205,8 @@ pub(super) fn summarise(
          of m_r^a = A (v_c - v0)^beta; at least {} needed",
         determined::NO_DEGREES_OF_FREEDOM,
         laws.critical_points,
-        attrition::analysis::scaling::M_FLOOR,
-        attrition::analysis::scaling::CRITICAL_MIN_POINTS
+        crate::analysis::scaling::M_FLOOR,
+        crate::analysis::scaling::CRITICAL_MIN_POINTS
     );
     let no_critical = no_critical.as_str();
     let v_c = det(&|l| l.critical.map(|c| c.v_c), no_critical).at_bound(at_bound, &bracket);
@@ -230,7 +231,7 @@ pub(super) fn summarise(
                      below {})",
                     determined::NOT_LEVELLED,
                     lv.late_loss.map_or("-".into(), |l| format!("{l:.4}")),
-                    attrition::analysis::scaling::PLATEAU_LOSS
+                    crate::analysis::scaling::PLATEAU_LOSS
                 )),
             }
             .unless(asy.flat, never.clone());
@@ -243,8 +244,8 @@ pub(super) fn summarise(
                 &format!(
                     "N_c = {:.3} at an end of its bracket [{}, {}] impacts",
                     asy.n_c,
-                    attrition::analysis::scaling::N_C_BRACKET.0,
-                    attrition::analysis::scaling::N_C_BRACKET.1
+                    crate::analysis::scaling::N_C_BRACKET.0,
+                    crate::analysis::scaling::N_C_BRACKET.1
                 ),
             )
             .unless(asy.flat, never);
@@ -275,7 +276,7 @@ pub(super) fn summarise(
             }
         })
         .collect();
-    let pair = |c: Option<attrition::analysis::scaling::Collapse>| {
+    let pair = |c: Option<crate::analysis::scaling::Collapse>| {
         c.map(|c| [c.dispersion, c.dispersion_unscaled])
     };
     let v_f = v_f.map_or_else(
@@ -314,7 +315,7 @@ pub(super) fn summarise(
         "{}: {} abrasion-phase speed(s) whose c/a or b/a rose by {} or more; a collapse needs 2",
         determined::DOES_NOT_RISE,
         laws.gamma_speeds.len(),
-        attrition::analysis::scaling::SHAPE_RISE
+        crate::analysis::scaling::SHAPE_RISE
     );
     let few_rising = laws.gamma_speeds.len() < 2;
     let gamma = shape_law(
@@ -371,7 +372,7 @@ pub(super) fn summarise(
     );
     let saturated_c_over_a = det(&|l| l.saturated_c_over_a, &saturated);
     let saturated_b_over_a = det(&|l| l.saturated_b_over_a, &saturated);
-    ScalingJson {
+    ScalingRecord {
         vc_over_vf: v_c.ratio(&v_f),
         v_c,
         v_c_at_bound: laws.critical.map(|c| c.at_bound),
@@ -384,7 +385,7 @@ pub(super) fn summarise(
             late_loss: p.late_loss.iter().map(|&(v, l)| [v, l]).collect(),
             levelled_up_to: p.levelled_up_to,
             first_not_levelled: p.first_not_levelled,
-            threshold: attrition::analysis::scaling::PLATEAU_LOSS,
+            threshold: crate::analysis::scaling::PLATEAU_LOSS,
         }),
         alpha,
         alpha_lifetime,
@@ -433,7 +434,16 @@ fn with_unit(e: &Determined, unit: &str) -> String {
     }
 }
 
-pub(super) fn print(j: &ScalingJson, out: &Path) {
+impl ScalingRecord {
+    /// The report `analyze` prints of this record written into `out`: a line per speed, then
+    /// the laws beside the paper's values (each line ends in a newline).
+    pub fn report(&self, out: &Path) -> String {
+        report(self, out)
+    }
+}
+
+fn report(j: &ScalingRecord, out: &Path) -> String {
+    let mut r = String::new();
     for s in &j.m_r_asymptotic {
         let m_a = match (s.value, s.err, &s.reason) {
             (Some(v), Some(e), _) => format!("{v:.4} ± {e:.4}"),
@@ -448,7 +458,8 @@ pub(super) fn print(j: &ScalingJson, out: &Path) {
             Some(e) => format!("{:.1} ± {:.1}", e.value, e.err),
             None => s.n_c.display(1),
         };
-        println!(
+        let _ = writeln!(
+ r,
             "v0 = {:>7.2} m/s: m_r^a = {m_a}, N_c = {n_c}{} ({} sequences, {} destroyed); late c/a = {}, b/a = {}",
             s.v0,
             if s.reached { "" } else { " (the fit's plateau not reached)" },
@@ -458,12 +469,14 @@ pub(super) fn print(j: &ScalingJson, out: &Path) {
             s.late_b_over_a.map_or("-".into(), |v| format!("{v:.3}"))
         );
     }
-    println!("abrasion-phase speeds: {:?} m/s", j.abrasion_speeds);
-    println!(
+    let _ = writeln!(r, "abrasion-phase speeds: {:?} m/s", j.abrasion_speeds);
+    let _ = writeln!(
+ r,
         "speeds whose shape rises (gamma): {:?} m/s; whose mass and shape levelled (saturation): {:?} m/s",
         j.gamma_speeds, j.saturated_speeds
     );
-    println!(
+    let _ = writeln!(
+        r,
         "v_c = {}, v_c/v_f = {} (paper {VC_OVER_VF} ± {VC_OVER_VF_ERR})",
         with_unit(&j.v_c, "m/s"),
         fmt(&j.vc_over_vf)
@@ -481,24 +494,28 @@ pub(super) fn print(j: &ScalingJson, out: &Path) {
                     .into()
             }
         };
-        println!(
+        let _ = writeln!(
+            r,
             "v_c by the plateau (loss < {} of the residue over the last quarter) = {bracket}",
             p.threshold
         );
     }
-    println!("beta = {} (paper {BETA} ± {BETA_ERR})", fmt(&j.beta));
-    println!(
+    let _ = writeln!(r, "beta = {} (paper {BETA} ± {BETA_ERR})", fmt(&j.beta));
+    let _ = writeln!(
+        r,
         "alpha = {} by collapse, {} by lifetimes (paper {ALPHA} ± {ALPHA_ERR})",
         fmt(&j.alpha),
         fmt(&j.alpha_lifetime)
     );
-    println!(
+    let _ = writeln!(
+        r,
         "gamma = {} (bounding box), {} (principal axes) (paper {GAMMA:.1} ± {GAMMA_ERR})",
         fmt(&j.gamma),
         fmt(&j.gamma_pca)
     );
     if let Some(g) = j.gamma_at_alpha {
-        println!(
+        let _ = writeln!(
+ r,
             "c/a, b/a collapse with gamma := alpha = {:.2}: dispersion {:.3e}, {} x the best gamma's {:.3e} (unscaled {:.3e}; 1 = alpha collapses the shapes as well)",
             g.alpha,
             g.dispersion_at_alpha,
@@ -507,10 +524,12 @@ pub(super) fn print(j: &ScalingJson, out: &Path) {
             g.dispersion_unscaled
         );
     }
-    println!(
+    let _ = writeln!(
+        r,
         "saturated c/a = {}, b/a = {} (paper {SATURATED_C_OVER_A}, {SATURATED_B_OVER_A}); wrote {}",
         fmt(&j.saturated_c_over_a),
         fmt(&j.saturated_b_over_a),
         out.display()
     );
+    r
 }

@@ -1,16 +1,16 @@
 //! The figures of `analyze`, drawn from the analysis just made or from its record alone
 //! (`--replot`, `attrition figures`).
 
-use anyhow::{bail, Context, Result};
-use attrition::analysis::determined::Determined;
-use attrition::analysis::scaling::{group, mean_curve, SpeedGroup};
-use attrition::dem::sequence::SequenceRow;
-use attrition::io::plot::{Figure, Mark, Panel, Series};
+use crate::analysis::determined::Determined;
+use crate::analysis::scaling::{group, mean_curve, SpeedGroup};
+use crate::dem::sequence::SequenceRow;
+use crate::io::plot::{Figure, Mark, Panel, Series};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
-use super::read_checked;
-use super::record::ScalingJson;
+use super::record::ScalingRecord;
+use super::{read_checked, AnalyzeError, Because, Result};
+use crate::error::InputError;
 
 /// The three figures of `analyze` and where they go.
 pub struct ScalingPngs {
@@ -120,16 +120,16 @@ impl RecordedSpeed {
 impl Drawn {
     /// What the record `json` (to be written at `path`) draws: the same as [`Self::read`]
     /// of the file.
-    pub(super) fn of(json: &ScalingJson, path: &Path) -> Result<Self> {
+    pub(super) fn of(json: &ScalingRecord, path: &Path) -> Result<Self> {
         let r: Recorded = serde_json::to_value(json)
             .and_then(serde_json::from_value)
-            .context("cannot read back the analysis record")?;
+            .because(|| "cannot read back the analysis record".into())?;
         Self::recorded(r, path)
     }
 
     fn read(path: &Path) -> Result<Self> {
-        let text = attrition::io::read_text(path)?;
-        let r: Recorded = serde_json::from_str(&text).with_context(|| {
+        let text = crate::io::read_text(path)?;
+        let r: Recorded = serde_json::from_str(&text).because(|| {
             format!(
                 "{} is not a scaling.json of `attrition analyze`",
                 path.display()
@@ -141,11 +141,13 @@ impl Drawn {
     fn recorded(r: Recorded, path: &Path) -> Result<Self> {
         let critical = match (r.v_c.value(), r.beta.value(), r.v_c_amplitude) {
             (Some(c), Some(b), Some(a)) => Some((c, b, a)),
-            (Some(_), _, None) => bail!(
-                "{} has v_c but no v_c_amplitude (written before 2026-12-24): run `attrition \
-                 analyze` on its sweep again to record it",
-                path.display()
-            ),
+            (Some(_), _, None) => {
+                return Err(AnalyzeError::Invalid(format!(
+                    "{} has v_c but no v_c_amplitude (written before 2026-12-24): run \
+                     `attrition analyze` on its sweep again to record it",
+                    path.display()
+                )))
+            }
             _ => None,
         };
         Ok(Self {
@@ -303,7 +305,7 @@ impl Drawn {
             vlines.push((v_c, format!("v_c = {v_c:.1}")));
             let below: Vec<(f64, f64)> = plateau
                 .iter()
-                .filter(|p| p.0 < v_c && p.1 > attrition::analysis::scaling::M_FLOOR)
+                .filter(|p| p.0 < v_c && p.1 > crate::analysis::scaling::M_FLOOR)
                 .map(|p| (v_c - p.0, p.1))
                 .collect();
             let (x_lo, x_hi) = below.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
@@ -343,7 +345,7 @@ impl Drawn {
                 vlines,
                 x_range: (v_lo < v_hi).then_some((0.0, 1.05 * v_hi)),
                 y_range: Some((-0.02, 1.05)),
-                legend: attrition::io::plot::LegendAt::LowerLeft,
+                legend: crate::io::plot::LegendAt::LowerLeft,
                 ..Panel::default()
             },
         );
@@ -397,7 +399,7 @@ fn plot_shape_mu(groups: &[SpeedGroup], n_max: usize, path: &Path) -> Result<()>
             series: by_mu,
             x_range: Some((0.0, 1.0)),
             y_range: Some(y_range),
-            vlines: vec![(attrition::paper::MU_STAR, "paper's mu*".into())],
+            vlines: vec![(crate::paper::MU_STAR, "paper's mu*".into())],
             ..Panel::default()
         });
     }
@@ -410,11 +412,12 @@ fn plot_shape_mu(groups: &[SpeedGroup], n_max: usize, path: &Path) -> Result<()>
 pub fn draw_recorded(sweep: &Path, scaling: &Path, png: &ScalingPngs) -> Result<()> {
     let csv = sweep.join("sequences.csv");
     if !csv.exists() {
-        bail!(attrition::error::InputError::new(
+        return Err(InputError::new(
             "SWEEP_DIR",
             sweep.display(),
-            "has no sequences.csv: --replot draws a finished, analysed sweep"
-        ));
+            "has no sequences.csv: --replot draws a finished, analysed sweep",
+        )
+        .into());
     }
     let rows = read_checked(sweep, &csv)?;
     let drawn = Drawn::read(scaling)?;
@@ -425,7 +428,7 @@ pub fn draw_recorded(sweep: &Path, scaling: &Path, png: &ScalingPngs) -> Result<
     let recorded: Vec<f64> = drawn.asymptotes.iter().map(|p| p.v0).collect();
     let sequences: usize = groups.iter().map(|g| g.sequences.len()).sum();
     if speeds != recorded || sequences != drawn.sequences {
-        bail!(attrition::error::InputError::new(
+        return Err(InputError::new(
             "--replot",
             scaling.display(),
             format!(
@@ -434,8 +437,9 @@ pub fn draw_recorded(sweep: &Path, scaling: &Path, png: &ScalingPngs) -> Result<
                  again",
                 csv.display(),
                 drawn.sequences
-            )
-        ));
+            ),
+        )
+        .into());
     }
     drawn.plots(&groups, png)
 }
