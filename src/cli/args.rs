@@ -1,14 +1,13 @@
 //! The flags several commands share, declared once: where the body comes from
 //! ([`SampleSource`]: `--sample` or `--particles` with `--pack-seed`, and the DEM parameters
-//! [`DemParamsSource`]: `--preset`, `--params`), the rule of every `--threads` (from the
+//! [`DemParamsSource`]: `--preset`, `--params`; the library's [`SampleSpec`]), the rule of every `--threads` (from the
 //! library, [`attrition::studies::threads`]: [`configure_threads`]) and of every `--seed`
 //! ([`parse_seed`]).
 
-use anyhow::{Context, Result};
-use attrition::dem::params::{DemParams, Preset};
-use attrition::dem::solid::pack::{pack_sample, PackParams};
+use anyhow::Result;
+use attrition::dem::params::DemParams;
 use attrition::dem::solid::sample::Sample;
-use attrition::error::InputError;
+use attrition::studies::source::SampleSpec;
 pub use attrition::studies::threads::configure_threads;
 use clap::Args;
 use std::path::PathBuf;
@@ -75,81 +74,39 @@ pub struct DemParamsSource {
 impl DemParamsSource {
     /// The resolved DEM parameters (preset + file), validated; cheap, before any output.
     pub fn dem_params(&self) -> Result<DemParams> {
-        let preset = self
-            .preset
-            .as_deref()
-            .map(|n| Preset::from_name("--preset", n))
-            .transpose()?;
-        match &self.params {
-            Some(p) => {
-                let text = std::fs::read_to_string(p)
-                    .with_context(|| format!("cannot read --params {}", p.display()))?;
-                Ok(DemParams::resolve(preset, Some(&text))
-                    .with_context(|| format!("in --params {}", p.display()))?)
-            }
-            None => Ok(DemParams::resolve(preset, None)?),
+        Ok(SampleSpec {
+            preset: self.preset.clone(),
+            params: self.params.clone(),
+            ..SampleSpec::default()
         }
+        .dem_params()?)
     }
 }
 
 impl SampleSource {
-    /// Reads the DEM parameters and checks the flags without packing (cheap; before any output).
-    pub fn dem_params(&self) -> Result<DemParams> {
-        self.dem.dem_params()
-    }
-
-    /// Checks `--particles` (when the body is packed on the fly) without packing.
-    pub fn check_particles(&self) -> Result<(), InputError> {
-        match self.particles {
-            Some(n) if self.sample.is_none() => self.pack_params(n).map(|_| ()),
-            _ => Ok(()),
+    /// The flags as the library's [`SampleSpec`].
+    pub fn spec(&self) -> SampleSpec {
+        SampleSpec {
+            sample: self.sample.clone(),
+            particles: self.particles,
+            pack_seed: self.pack_seed,
+            preset: self.dem.preset.clone(),
+            params: self.dem.params.clone(),
         }
     }
 
-    fn pack_params(&self, n: i64) -> Result<PackParams, InputError> {
-        let p = PackParams {
-            particles: attrition::dem::solid::pack::check_particles(n)?,
-            seed: self.pack_seed,
-            ..PackParams::default()
-        };
-        p.validate()?;
-        Ok(p)
+    /// Reads the DEM parameters and checks the flags without packing (cheap; before any output).
+    pub fn dem_params(&self) -> Result<DemParams> {
+        Ok(self.spec().dem_params()?)
     }
 
     /// Checks the flags that need no work (before anything else runs).
     pub fn check(&self) -> Result<()> {
-        match (&self.sample, self.particles) {
-            (None, None) => Err(InputError::new(
-                "--sample",
-                "(none)",
-                "give a sample file with --sample FILE or pack one with --particles N",
-            )
-            .into()),
-            (None, Some(n)) => {
-                self.pack_params(n)?;
-                Ok(())
-            }
-            _ => Ok(()),
-        }
+        Ok(self.spec().check()?)
     }
 
     /// The sample and a description of where it came from.
     pub fn load(&self) -> Result<(Sample, String)> {
-        self.check()?;
-        match (&self.sample, self.particles) {
-            (Some(p), _) => Ok((Sample::read(p)?, format!("file {}", p.display()))),
-            (None, Some(n)) => {
-                let pp = self.pack_params(n)?;
-                let (s, _) = pack_sample(&pp).context("cannot pack the sample")?;
-                Ok((
-                    s,
-                    format!(
-                        "packed on the fly: {n} particles, dem pack defaults, seed {}",
-                        pp.seed
-                    ),
-                ))
-            }
-            (None, None) => unreachable!("checked above"),
-        }
+        Ok(self.spec().load()?)
     }
 }

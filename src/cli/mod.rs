@@ -17,11 +17,12 @@ mod figures;
 mod gcf;
 mod run;
 
-use anyhow::{bail, Context, Result};
+use anyhow::Result;
 use attrition::error::InputError;
 use clap::{Args, Parser, Subcommand};
 
 pub use args::{configure_threads, parse_seed};
+pub use attrition::studies::out::refuse_other_study;
 
 /// attrition — curvature flows and bonded-particle DEM side by side, aligned on the relative
 /// abraded mass μ = 1 − m_r.
@@ -68,50 +69,6 @@ enum Command {
     /// without simulating (seconds); --list names each figure's data and the study that
     /// wrote them, --gallery writes figures/GALLERY.md.
     Figures(figures::FiguresArgs),
-}
-
-/// The file that marks the output directory of each study-writing command (its main output).
-const STUDY_MARKERS: [(&str, &str); 10] = [
-    ("dem sweep", "sweep_summary.json"),
-    ("dem phases", "phases.csv"),
-    ("dem sequence", "sequence.csv"),
-    ("dem impact", "impact.json"),
-    ("dem compress", "compress.csv"),
-    ("dem pack", "sample.json"),
-    ("compare", "compare.csv"),
-    ("csf", "csf.csv"),
-    ("gcf", "gcf.csv"),
-    ("run", "summary.md"),
-];
-
-/// Refuses an `--out` that holds another command's study (its marker file): writing there
-/// would overwrite that study's `params.toml`, after which it can no longer be resumed or
-/// merged (issue 24). `command` is this command's name in [`STUDY_MARKERS`].
-pub fn refuse_other_study(out: &std::path::Path, command: &str) -> Result<()> {
-    let resumable = ["dem sweep", "dem phases"];
-    if !resumable.contains(&command) && out.join("tasks").is_dir() {
-        bail!(attrition::error::InputError::new(
-            "--out",
-            out.display(),
-            format!(
-                "holds the task files of a `dem sweep` or `dem phases` study (tasks/); writing \
-                 a `{command}` there would overwrite its params.toml. Choose another --out"
-            )
-        ));
-    }
-    for (other, marker) in STUDY_MARKERS {
-        if other != command && out.join(marker).is_file() {
-            bail!(attrition::error::InputError::new(
-                "--out",
-                out.display(),
-                format!(
-                    "holds a `{other}` study ({marker}); writing a `{command}` there would \
-                     overwrite its params.toml. Choose another --out"
-                )
-            ));
-        }
-    }
-    Ok(())
 }
 
 /// The message of an error and of its causes, each said once: "outer: cause: root cause".
@@ -167,36 +124,6 @@ fn flag_name<A: Args>(field: &str) -> String {
     } else {
         field.to_string()
     }
-}
-
-/// Refuses to resume into `out` when its `params.toml` was written with other resolved
-/// parameters than `resolved`, naming every setting that differs (with both values); a
-/// directory without one is new. `what` names what the directory holds ("sweep").
-pub fn check_resume<T: serde::Serialize>(
-    out: &std::path::Path,
-    what: &str,
-    resolved: &T,
-) -> Result<()> {
-    let path = out.join("params.toml");
-    if !path.exists() {
-        return Ok(());
-    }
-    let text = std::fs::read_to_string(&path)
-        .with_context(|| format!("cannot read {}", path.display()))?;
-    let old: toml::Value = toml::from_str(&text)
-        .with_context(|| format!("{} is not a parameter record", path.display()))?;
-    let new = toml::Value::try_from(resolved).context("cannot record the parameters")?;
-    let diffs = attrition::sweep::param_diff(&old, &new);
-    if diffs.is_empty() {
-        return Ok(());
-    }
-    anyhow::bail!(
-        "invalid --out {}: it holds a {what} made with other parameters ({} differs: {}); \
-         use another --out, or the same flags and sample to resume",
-        out.display(),
-        path.display(),
-        diffs.join("; ")
-    )
 }
 
 /// Parses the command line and runs the chosen subcommand.

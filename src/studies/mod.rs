@@ -3,24 +3,38 @@
 //! beside it, the way [`crate::compare`] is. `cli` maps flags to them; `run` and `figures` read
 //! them from here, never from another CLI file.
 //!
-//! * [`phases`] — `dem phases`: `phases_summary.json`, `fragment_histogram.csv`, `phases.png`,
+//! * [`phases`] — `dem phases`: its runner ([`phases::run`]: the grid and onset tasks,
+//!   resumable and shardable), `phases_summary.json`, `fragment_histogram.csv`, `phases.png`,
 //!   `fragments.png`;
 //! * [`pool`] — `dem pool`: the phase diagrams of independent packings pooled,
 //!   `phases_pooled.json`;
 //! * [`onset`] — `dem onset`: the onset of damage across body sizes, `onset_summary.json`;
-//! * [`sequence`] — `dem sequence`, `dem sweep`: the figure `sequence.png` of their rows;
+//! * [`sequence`] — `dem sequence`: its runner ([`sequence::run`]), `sequence_summary.json`,
+//!   and the figure `sequence.png` of the rows of a sequence or a sweep;
+//! * [`sweep`] — `dem sweep`: its runner ([`sweep::run`]: the task loop, checkpoints, merge),
+//!   `sequences.csv`, `timing.csv`, `sweep_summary.json`;
 //! * [`analyze`] — `analyze`: the scaling laws of a sweep, `scaling.json`, `mass_curves.csv`,
-//!   `scaling_*.png` (redrawn from the record alone by [`analyze::draw_recorded`]);
-//! * [`threads`] — the rule of every `--threads` (one global pool, at most 4 × the cores).
+//!   `scaling_*.png` (redrawn from the record alone by [`analyze::draw_recorded`]).
 //!
-//! Still in `cli/` (issue 33 item 1, not yet moved): the runners of `dem phases`, `dem sweep`,
-//! `dem sequence` (task loops with progress bars).
+//! Beside them what every runner shares: [`source`] (where the body comes from, what the shared
+//! flags map to), [`threads`] (the rule of every `--threads`), [`out`] (the output directories:
+//! one study per directory, resumed only with its own parameters) and [`error`]. The runners
+//! print their progress (bars on a terminal, lines in a batch log) on standard error; what a
+//! command prints on standard output is each record's `report`.
 //!
-//! May import `dem`, `analysis`, `io`, `sweep`, `paper`; never `cli`.
+//! Still in `cli/`: the flags and their mapping to these parameters, and the runners of `csf`,
+//! `gcf`, `compare`, `dem impact`, `dem compress`, `dem pack`.
+//!
+//! May import `dem`, `analysis`, `compare` (`μ*` of a sequence), `series`, `io`, `sweep`,
+//! `paper`, `clock`, `error`; never `cli`.
 
 pub mod analyze;
+pub mod error;
 pub mod onset;
+pub mod out;
 pub mod phases;
 pub mod pool;
 pub mod sequence;
+pub mod source;
+pub mod sweep;
 pub mod threads;

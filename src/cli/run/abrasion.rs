@@ -10,12 +10,11 @@
 //! by the sequences of validation/dem/sequences/n2000_offset_healed (8 speeds × 8 sequences ×
 //! 400 impacts on the default model).
 
-use super::super::args::SampleSource;
-use super::super::dem_phases;
 use anyhow::{Context, Result};
 use attrition::analysis::phase_diagram::Estimate;
 use attrition::dem::impact::phase_sweep::{PhasesParams, PhasesStudy};
-use attrition::studies::phases::PhasesSummary;
+use attrition::studies::phases::{self, PhasesRun, PhasesSummary};
+use attrition::studies::source::SampleSpec;
 use std::path::Path;
 
 /// `v_c / v_f` of the default model: `analyze` of validation/dem/sequences/n2000_offset_healed
@@ -109,8 +108,8 @@ fn committed_matches(fingerprint: &str, dem: &toml::Value) -> Result<(), String>
 
 /// The phases of the body `source` describes: the committed diagram when it matches, else a
 /// quick `dem phases` into `out/phases` (resumable like any phase diagram).
-pub fn body_phases(source: &SampleSource, threads: usize, out: &Path) -> Result<BodyPhases> {
-    let dem = source.dem.dem_params()?;
+pub fn body_phases(source: &SampleSpec, threads: usize, out: &Path) -> Result<BodyPhases> {
+    let dem = source.dem_params()?;
     let (sample, _) = source.load()?;
     let dem_toml = toml::Value::try_from(&dem).context("cannot record the DEM parameters")?;
     match committed_matches(&sample.fingerprint(), &dem_toml) {
@@ -142,8 +141,17 @@ pub fn body_phases(source: &SampleSource, threads: usize, out: &Path) -> Result<
                 },
                 ..PhasesStudy::default()
             };
-            dem_phases::run_study(source, &study, threads, "0/1", &dir)
-                .context("the quick phase diagram of `attrition run` failed")?;
+            let outcome = phases::run(&PhasesRun {
+                source: source.clone(),
+                study,
+                threads,
+                shard: "0/1".into(),
+                out: dir.clone(),
+            })
+            .context("the quick phase diagram of `attrition run` failed")?;
+            if let Some(line) = outcome.report(&dir) {
+                println!("{line}");
+            }
             let s = PhasesSummary::read(&dir)?;
             BodyPhases::from_summary(
                 &s,

@@ -24,13 +24,14 @@
 mod abrasion;
 mod summary;
 
-use super::args::{DemParamsSource, SampleSource};
 use anyhow::{bail, Context, Result};
 use attrition::analysis::scaling::AnalyzeParams;
 use attrition::compare::CompareParams;
 use attrition::dem::sequence::sweep::{SweepParams, SweepSpeeds};
 use attrition::io::{write_atomic, OutLock};
 use attrition::studies::analyze::{self, AnalyzeRun};
+use attrition::studies::source::SampleSpec;
+use attrition::studies::sweep::SweepStudy;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -127,14 +128,10 @@ pub fn run(a: &RunArgs) -> Result<()> {
         }
     }
     let dem = a.out.join("dem");
-    let source = SampleSource {
-        sample: None,
+    let source = SampleSpec {
         particles: Some(if a.full { 2000 } else { particles }),
         pack_seed: attrition::DEFAULT_SEED,
-        dem: DemParamsSource {
-            preset: None,
-            params: None,
-        },
+        ..SampleSpec::default()
     };
     let mut sweep = SweepParams {
         // Without --v0 (and without --full) the speeds are chosen below, from the body's
@@ -212,8 +209,15 @@ pub fn run(a: &RunArgs) -> Result<()> {
     super::csf::run_default(&a.out.join("csf"))?;
     super::gcf::run_default(&a.out.join("gcf"))?;
     eprintln!("DEM sequences into {} …", dem.display());
-    super::dem_sweep::run_params(&source, &sweep, a.threads, "0/1", &dem)
-        .context("the DEM sweep of `attrition run` failed")?;
+    let swept = attrition::studies::sweep::run(&SweepStudy {
+        source: source.clone(),
+        params: sweep.clone(),
+        threads: a.threads,
+        shard: "0/1".into(),
+        out: dem.clone(),
+    })
+    .context("the DEM sweep of `attrition run` failed")?;
+    println!("{}", swept.report(&dem));
     let scaling = analyze::run(
         &AnalyzeRun {
             threads: a.threads,

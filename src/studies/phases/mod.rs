@@ -18,7 +18,9 @@ use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 mod plot;
+mod run;
 pub use plot::{draw, plot, DrawError};
+pub use run::{run, PhasesOutcome, PhasesRun};
 
 /// `phases_summary.json`.
 #[derive(Debug, Serialize, Deserialize)]
