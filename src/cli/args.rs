@@ -1,7 +1,7 @@
 //! The flags several commands share, declared once: where the body comes from
 //! ([`SampleSource`]: `--sample` or `--particles` with `--pack-seed`, and the DEM parameters
-//! [`DemParamsSource`]: `--preset`, `--params`; the library's [`SampleSpec`]), the rule of every `--threads` (from the
-//! library, [`attrition::studies::threads`]: [`configure_threads`]) and of every `--seed`
+//! [`DemParamsSource`]: `--preset`, `--params`; the library's [`SampleSpec`]), every `--threads` ([`Threads`]; its rule
+//! is the library's, [`attrition::studies::threads`]: [`configure_threads`]) and of every `--seed`
 //! ([`parse_seed`]).
 
 use anyhow::Result;
@@ -11,6 +11,22 @@ use attrition::studies::source::SampleSpec;
 pub use attrition::studies::threads::configure_threads;
 use clap::Args;
 use std::path::PathBuf;
+
+/// `--threads`, one flag for every command that runs in parallel (its rule:
+/// [`attrition::studies::threads`]).
+#[derive(Debug, Args, Clone, Copy)]
+pub struct Threads {
+    /// Worker threads (0 = one per core, or RAYON_NUM_THREADS), at most 4 x the cores. Results
+    /// do not depend on it.
+    #[arg(
+        id = "threads",
+        long = "threads",
+        value_name = "THREADS",
+        allow_hyphen_values = true,
+        default_value_t = 0
+    )]
+    pub n: usize,
+}
 
 /// Value parser of every `--seed` (and `--pack-seed`): an integer from 0 to 2^64 − 1. Use it
 /// with `allow_hyphen_values = true`, so that `--seed -1` reaches it and is refused by name

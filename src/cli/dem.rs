@@ -105,10 +105,8 @@ pub struct PackArgs {
     /// evens the overlaps out.
     #[arg(long, default_value_t = PackParams::default().overlap_exponent, allow_hyphen_values = true)]
     pub overlap_exponent: f64,
-    /// Worker threads (0 = one per core, or RAYON_NUM_THREADS), at most 4 x the cores. The
-    /// sample does not depend on it.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
-    pub threads: usize,
+    #[command(flatten)]
+    pub threads: super::args::Threads,
     /// Also write ParaView files (legacy VTK): DIR/particles.vtk and DIR/beams.vtk.
     #[arg(long)]
     pub vtk: bool,
@@ -203,7 +201,7 @@ pub fn run(args: &DemArgs) -> Result<()> {
 
 fn run_pack(a: &PackArgs) -> Result<()> {
     let params = a.params()?;
-    super::configure_threads(a.threads)?;
+    super::configure_threads(a.threads.n)?;
     super::refuse_other_study(&a.out, "dem pack")?;
     let _lock = OutLock::acquire(&a.out)?;
     let (sample, report) = pack_sample(&params).context("cannot make the sample")?;

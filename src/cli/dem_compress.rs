@@ -66,9 +66,8 @@ pub struct CompressArgs {
     /// replaces beam.damping_ratio; E, ν and strength do not depend on it).
     #[arg(long, default_value_t = CompressParams::default().beam_damping, allow_hyphen_values = true)]
     pub beam_damping: f64,
-    /// Worker threads (0 = one per core), at most 4 x the cores. Results do not depend on it.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
-    pub threads: usize,
+    #[command(flatten)]
+    pub threads: super::args::Threads,
 }
 
 #[derive(Serialize)]
@@ -142,7 +141,7 @@ pub fn run(args: &CompressArgs) -> Result<()> {
     };
     cp.validate().map_err(super::flag_error::<CompressArgs>)?;
     let src = source(args)?;
-    super::configure_threads(args.threads)?;
+    super::configure_threads(args.threads.n)?;
     super::refuse_other_study(&args.out, "dem compress")?;
     let _lock = OutLock::acquire(&args.out)?;
     let (sample, kind): (Sample, String) = match src {

@@ -65,9 +65,8 @@ pub struct ImpactArgs {
     /// Steps between two VTK frames (with --vtk), >= 1.
     #[arg(long, allow_hyphen_values = true, default_value_t = 200)]
     pub vtk_every: u64,
-    /// Worker threads (0 = one per core). Results do not depend on it.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
-    pub threads: usize,
+    #[command(flatten)]
+    pub threads: super::args::Threads,
     /// Output directory (created if missing).
     #[arg(long, default_value = "out/dem_impact")]
     pub out: PathBuf,
@@ -154,7 +153,7 @@ pub fn run(a: &ImpactArgs) -> Result<()> {
     }
     let dem = a.source.dem_params()?;
     a.source.check()?;
-    super::configure_threads(a.threads)?;
+    super::configure_threads(a.threads.n)?;
     super::refuse_other_study(&a.out, "dem impact")?;
     let _lock = attrition::io::OutLock::acquire(&a.out)?;
     let (sample, kind) = a.source.load()?;

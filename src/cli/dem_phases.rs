@@ -47,9 +47,8 @@ pub struct PhasesArgs {
     /// validation/perf/RESULTS.md §10).
     #[arg(long, default_value = "rebound", value_parser = attrition::dem::impact::ImpactEnd::parse_flag)]
     pub end: attrition::dem::impact::ImpactEnd,
-    /// Worker threads (0 = one per core). Results do not depend on it.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
-    pub threads: usize,
+    #[command(flatten)]
+    pub threads: super::args::Threads,
     /// Run only the tasks i mod n (cluster job array). `merge`: run none, merge the finished
     /// shards, or fail naming the missing tasks and the shard indices that own them. Rerunning
     /// without --shard also merges, running what is missing.
@@ -110,7 +109,7 @@ pub fn run(a: &PhasesArgs) -> Result<()> {
     let outcome = phases::run(&PhasesRun {
         source: a.source.spec(),
         study: a.study()?,
-        threads: a.threads,
+        threads: a.threads.n,
         shard: a.shard.clone(),
         out: a.out.clone(),
     })?;

@@ -38,9 +38,8 @@ pub struct SequenceArgs {
     /// DIR/vtk/residue_NNNN.vtk and residue_beams_NNNN.vtk.
     #[arg(long)]
     pub vtk: bool,
-    /// Worker threads (0 = one per core). Results do not depend on it.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
-    pub threads: usize,
+    #[command(flatten)]
+    pub threads: super::args::Threads,
     /// Output directory (created if missing).
     #[arg(long, default_value = "out/dem_sequence")]
     pub out: PathBuf,
@@ -75,7 +74,7 @@ pub fn run(a: &SequenceArgs) -> Result<()> {
         sequence: sp,
         seed: a.seed,
         vtk: a.vtk,
-        threads: a.threads,
+        threads: a.threads.n,
         out: a.out.clone(),
     };
     let summary = sequence::run(&study)?;

@@ -60,9 +60,8 @@ pub struct SweepArgs {
     /// validation/perf/RESULTS.md §10).
     #[arg(long, default_value = "rebound", value_parser = attrition::dem::impact::ImpactEnd::parse_flag)]
     pub end: attrition::dem::impact::ImpactEnd,
-    /// Worker threads (0 = one per core); sequences run in parallel. Results do not depend on it.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
-    pub threads: usize,
+    #[command(flatten)]
+    pub threads: super::args::Threads,
     /// Run only the tasks i mod n (cluster job array). `merge`: run none, merge the finished
     /// shards, or fail naming the missing tasks and the shard indices that own them. Rerunning
     /// without --shard also merges, running what is missing.
@@ -114,7 +113,7 @@ pub fn run(a: &SweepArgs) -> Result<()> {
     let outcome = sweep::run(&SweepStudy {
         source: a.source.spec(),
         params,
-        threads: a.threads,
+        threads: a.threads.n,
         shard: a.shard.clone(),
         out: a.out.clone(),
     })?;

@@ -33,9 +33,8 @@ pub struct AnalyzeArgs {
     /// Read the sequences finished so far from SWEEP_DIR/tasks (a sweep still running).
     #[arg(long)]
     pub partial: bool,
-    /// Worker threads (0 = one per core). Results do not depend on it.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
-    pub threads: usize,
+    #[command(flatten)]
+    pub threads: super::args::Threads,
     /// Output directory (default: SWEEP_DIR).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -64,7 +63,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<()> {
         sweep: a.sweep.clone(),
         phases: a.phases.clone(),
         partial: a.partial,
-        threads: a.threads,
+        threads: a.threads.n,
         out: a.out.clone(),
     };
     let p = AnalyzeParams {

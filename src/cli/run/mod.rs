@@ -64,9 +64,8 @@ pub struct RunArgs {
     /// so it cannot be combined with --particles, --v0, --sequences or --impacts.
     #[arg(long)]
     pub full: bool,
-    /// Worker threads (0 = one per core). Results do not depend on it.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
-    pub threads: usize,
+    #[command(flatten)]
+    pub threads: super::args::Threads,
 }
 
 /// A sweep parameter's error as `run`'s flag (its sequences per speed are `--samples`).
@@ -164,7 +163,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
         .map_err(run_flag)?;
     }
     // Before anything uses rayon (packing the body does): the pool is built once.
-    super::configure_threads(a.threads)?;
+    super::configure_threads(a.threads.n)?;
     // Given speeds against the body's own step (a speed too fast for it was refused by the
     // sweep, after the flows and a phase diagram had run).
     if a.v0.is_some() || a.full {
@@ -178,7 +177,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
     }
     let _lock = OutLock::acquire(&a.out)?;
     let t0 = std::time::Instant::now();
-    let phases = abrasion::body_phases(&source, a.threads, &a.out)?;
+    let phases = abrasion::body_phases(&source, a.threads.n, &a.out)?;
     let chosen = !a.full && a.v0.is_none();
     if chosen {
         let v = abrasion::abrasion_speeds(phases.v_a.value, phases.v_c, 2);
@@ -212,7 +211,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
     let swept = attrition::studies::sweep::run(&SweepStudy {
         source: source.clone(),
         params: sweep.clone(),
-        threads: a.threads,
+        threads: a.threads.n,
         shard: "0/1".into(),
         out: dem.clone(),
     })
@@ -220,7 +219,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
     println!("{}", swept.report(&dem));
     let scaling = analyze::run(
         &AnalyzeRun {
-            threads: a.threads,
+            threads: a.threads.n,
             ..AnalyzeRun::of(dem.clone(), None)
         },
         &AnalyzeParams::default(),
