@@ -485,21 +485,27 @@ impl SweepSummary {
     /// The lines `dem sweep` prints of this merged sweep written into `out` (a line per
     /// speed, then the totals; the last without its newline).
     pub fn report(&self, out: &Path) -> String {
-        let summary = self;
         let mut r = String::new();
-        for s in &summary.speeds {
+        for s in &self.speeds {
             r += &format!(
-            "v0 = {:>7.2} m/s: {} sequences ({} destroyed), mean {:.0} impacts, final m_r = {:.4}, c/a = {:.3}, b/a = {:.3}, {:.2} s/impact",
-            s.v0, s.sequences, s.destroyed, s.mean_impacts, s.mean_final_m_r, s.mean_final_c_over_a, s.mean_final_b_over_a, s.mean_wall_per_impact_s
-        );
-            r.push('\n');
+                "v0 = {:>7.2} m/s: {} sequences ({} destroyed), mean {:.0} impacts, final m_r = \
+                 {:.4}, c/a = {:.3}, b/a = {:.3}, {:.2} s/impact\n",
+                s.v0,
+                s.sequences,
+                s.destroyed,
+                s.mean_impacts,
+                s.mean_final_m_r,
+                s.mean_final_c_over_a,
+                s.mean_final_b_over_a,
+                s.mean_wall_per_impact_s
+            );
         }
         r += &format!(
             "{} sequences, {} impacts ({} run now in {:.0} s); wrote {}",
-            summary.sequences,
-            summary.impacts,
-            summary.impacts_run,
-            summary.wall_seconds,
+            self.sequences,
+            self.impacts,
+            self.impacts_run,
+            self.wall_seconds,
             out.display()
         );
         r

@@ -459,7 +459,7 @@ fn report(j: &ScalingRecord, out: &Path) -> String {
             None => s.n_c.display(1),
         };
         let _ = writeln!(
- r,
+            r,
             "v0 = {:>7.2} m/s: m_r^a = {m_a}, N_c = {n_c}{} ({} sequences, {} destroyed); late c/a = {}, b/a = {}",
             s.v0,
             if s.reached { "" } else { " (the fit's plateau not reached)" },
@@ -471,7 +471,7 @@ fn report(j: &ScalingRecord, out: &Path) -> String {
     }
     let _ = writeln!(r, "abrasion-phase speeds: {:?} m/s", j.abrasion_speeds);
     let _ = writeln!(
- r,
+        r,
         "speeds whose shape rises (gamma): {:?} m/s; whose mass and shape levelled (saturation): {:?} m/s",
         j.gamma_speeds, j.saturated_speeds
     );
@@ -515,7 +515,7 @@ fn report(j: &ScalingRecord, out: &Path) -> String {
     );
     if let Some(g) = j.gamma_at_alpha {
         let _ = writeln!(
- r,
+            r,
             "c/a, b/a collapse with gamma := alpha = {:.2}: dispersion {:.3e}, {} x the best gamma's {:.3e} (unscaled {:.3e}; 1 = alpha collapses the shapes as well)",
             g.alpha,
             g.dispersion_at_alpha,

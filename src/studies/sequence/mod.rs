@@ -229,26 +229,24 @@ pub fn run(a: &SequenceStudy) -> Result<SequenceSummary> {
 impl SequenceSummary {
     /// The line `dem sequence` prints of this sequence written into `out`.
     pub fn report(&self, out: &Path) -> String {
-        let summary = self;
-        let f = &summary.final_row;
+        let f = &self.final_row;
         format!(
-        "{} impacts at v0 = {:.2} m/s ({:?}): m_r = {:.4}, c/a = {:.3}, b/a = {:.3}, R = {:.3}, \
-         S/S0 = {:.3}; μ* (S/S0 = 0) = {}; {:.1} s, {:.0} impacts/h; wrote {}",
-        summary.impacts,
-        summary.v0,
-        summary.end,
-        f.m_r,
-        f.c_over_a(),
-        f.b_over_a(),
-        f.shape.r,
-        f.shape.s_over_s0,
-        summary
-            .mu_star_intact
-            .map_or("not reached".into(), |m| format!("{m:.3}")),
-        summary.wall_seconds,
-        summary.impacts_per_hour,
-        out.display()
-    )
+            "{} impacts at v0 = {:.2} m/s ({:?}): m_r = {:.4}, c/a = {:.3}, b/a = {:.3}, \
+             R = {:.3}, S/S0 = {:.3}; μ* (S/S0 = 0) = {}; {:.1} s, {:.0} impacts/h; wrote {}",
+            self.impacts,
+            self.v0,
+            self.end,
+            f.m_r,
+            f.c_over_a(),
+            f.b_over_a(),
+            f.shape.r,
+            f.shape.s_over_s0,
+            self.mu_star_intact
+                .map_or("not reached".into(), |m| format!("{m:.3}")),
+            self.wall_seconds,
+            self.impacts_per_hour,
+            out.display()
+        )
     }
 }
 
