@@ -24,13 +24,14 @@
 mod abrasion;
 mod summary;
 
-use super::analyze::AnalyzeRun;
-use super::args::{DemParamsSource, SampleSource};
 use anyhow::{bail, Context, Result};
 use attrition::analysis::scaling::AnalyzeParams;
 use attrition::compare::CompareParams;
 use attrition::dem::sequence::sweep::{SweepParams, SweepSpeeds};
 use attrition::io::{write_atomic, OutLock};
+use attrition::studies::analyze::{self, AnalyzeRun};
+use attrition::studies::source::SampleSpec;
+use attrition::studies::sweep::SweepStudy;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -63,9 +64,8 @@ pub struct RunArgs {
     /// so it cannot be combined with --particles, --v0, --sequences or --impacts.
     #[arg(long)]
     pub full: bool,
-    /// Worker threads (0 = one per core). Results do not depend on it.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 0)]
-    pub threads: usize,
+    #[command(flatten)]
+    pub threads: super::args::Threads,
 }
 
 /// A sweep parameter's error as `run`'s flag (its sequences per speed are `--samples`).
@@ -127,14 +127,10 @@ pub fn run(a: &RunArgs) -> Result<()> {
         }
     }
     let dem = a.out.join("dem");
-    let source = SampleSource {
-        sample: None,
+    let source = SampleSpec {
         particles: Some(if a.full { 2000 } else { particles }),
         pack_seed: attrition::DEFAULT_SEED,
-        dem: DemParamsSource {
-            preset: None,
-            params: None,
-        },
+        ..SampleSpec::default()
     };
     let mut sweep = SweepParams {
         // Without --v0 (and without --full) the speeds are chosen below, from the body's
@@ -167,7 +163,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
         .map_err(run_flag)?;
     }
     // Before anything uses rayon (packing the body does): the pool is built once.
-    super::configure_threads(a.threads)?;
+    super::configure_threads(a.threads.n)?;
     // Given speeds against the body's own step (a speed too fast for it was refused by the
     // sweep, after the flows and a phase diagram had run).
     if a.v0.is_some() || a.full {
@@ -181,7 +177,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
     }
     let _lock = OutLock::acquire(&a.out)?;
     let t0 = std::time::Instant::now();
-    let phases = abrasion::body_phases(&source, a.threads, &a.out)?;
+    let phases = abrasion::body_phases(&source, a.threads.n, &a.out)?;
     let chosen = !a.full && a.v0.is_none();
     if chosen {
         let v = abrasion::abrasion_speeds(phases.v_a.value, phases.v_c, 2);
@@ -212,15 +208,24 @@ pub fn run(a: &RunArgs) -> Result<()> {
     super::csf::run_default(&a.out.join("csf"))?;
     super::gcf::run_default(&a.out.join("gcf"))?;
     eprintln!("DEM sequences into {} …", dem.display());
-    super::dem_sweep::run_params(&source, &sweep, a.threads, "0/1", &dem)
-        .context("the DEM sweep of `attrition run` failed")?;
-    super::analyze::run_params(
+    let swept = attrition::studies::sweep::run(&SweepStudy {
+        source: source.clone(),
+        params: sweep.clone(),
+        threads: a.threads.n,
+        shard: "0/1".into(),
+        out: dem.clone(),
+    })
+    .context("the DEM sweep of `attrition run` failed")?;
+    println!("{}", swept.report(&dem));
+    let scaling = analyze::run(
         &AnalyzeRun {
-            threads: a.threads,
+            threads: a.threads.n,
             ..AnalyzeRun::of(dem.clone(), None)
         },
         &AnalyzeParams::default(),
+        &mut |w| eprintln!("{w}"),
     )?;
+    print!("{}", scaling.report(&dem));
     let cmp = a.out.join("compare");
     super::compare::run_params(
         &CompareParams {
