@@ -47,10 +47,7 @@ fn read_sweep(dir: &Path, speeds: &[f64]) -> Vec<Curves> {
     for r in rd.records() {
         let r = r.expect("a row");
         let v0: f64 = r[cv].parse().expect("v0");
-        let Some(k) = speeds
-            .iter()
-            .position(|v| ((v - v0) / v).abs() < 1e-6)
-        else {
+        let Some(k) = speeds.iter().position(|v| ((v - v0) / v).abs() < 1e-6) else {
             continue;
         };
         let s: usize = r[cs].parse().expect("sample");
@@ -112,7 +109,11 @@ fn draw_lost(a: &[String]) {
     let groups: [(&str, fn(Option<usize>) -> bool, usize); 4] = [
         ("kept", |w| w.is_none(), 7),
         ("lost in impacts 1-10", |w| w.is_some_and(|k| k <= 10), 0),
-        ("lost in 11-100", |w| w.is_some_and(|k| (11..=100).contains(&k)), 3),
+        (
+            "lost in 11-100",
+            |w| w.is_some_and(|k| (11..=100).contains(&k)),
+            3,
+        ),
         ("lost after 100", |w| w.is_some_and(|k| k > 100), 1),
     ];
     let mut panels = Vec::new();
@@ -152,7 +153,8 @@ fn main() {
             eprintln!("usage: size_study lost SAMPLE.json LOST.csv OUT.png TITLE");
             std::process::exit(2);
         }
-        return draw_lost(&a);
+        draw_lost(&a);
+        return;
     }
     if a.len() < 4 {
         eprintln!("usage: size_study OUT_DIR V1,V2 N1=SWEEP_DIR1 N2=SWEEP_DIR2 …");
@@ -176,8 +178,17 @@ fn main() {
         .unwrap();
     let mut late = csv::Writer::from_path(out.join("size_late.csv")).expect("size_late.csv");
     late.write_record([
-        "N", "v0", "sequences", "m_r_100", "se_100", "m_r_200", "se_200", "m_r_400", "se_400",
-        "late_loss", "late_loss_se",
+        "N",
+        "v0",
+        "sequences",
+        "m_r_100",
+        "se_100",
+        "m_r_200",
+        "se_200",
+        "m_r_400",
+        "se_400",
+        "late_loss",
+        "late_loss_se",
     ])
     .unwrap();
     let mut panels = Vec::new();
@@ -203,7 +214,11 @@ fn main() {
                     n.to_string(),
                     c.len().to_string(),
                     m.to_string(),
-                    if se.is_finite() { se.to_string() } else { String::new() },
+                    if se.is_finite() {
+                        se.to_string()
+                    } else {
+                        String::new()
+                    },
                 ])
                 .unwrap();
                 pts.push((n as f64, m));
@@ -222,7 +237,13 @@ fn main() {
             let at = |n: usize| mean_se(c, n.min(last));
             let ((m1, s1), (m2, s2), (m4, s4)) = (at(100), at(200), at(400));
             let (ll, lls) = late_loss(c);
-            let f = |x: f64| if x.is_finite() { x.to_string() } else { String::new() };
+            let f = |x: f64| {
+                if x.is_finite() {
+                    x.to_string()
+                } else {
+                    String::new()
+                }
+            };
             late.write_record([
                 n_p.to_string(),
                 v0.to_string(),

@@ -93,21 +93,12 @@ pub fn levels(
     let late = |c: &[(f64, f64)]| window_mean(c, (0.9 * n).ceil(), n);
     let before = |c: &[(f64, f64)]| window_mean(c, (0.65 * n).floor(), 0.75 * n);
     let first = |c: &[(f64, f64)]| c.first().map(|p| p.1);
-    let rise = match (
-        late(c_over_a),
-        first(c_over_a),
-        late(b_over_a),
-        first(b_over_a),
-    ) {
+    let (late_c, late_b) = (late(c_over_a), late(b_over_a));
+    let rise = match (late_c, first(c_over_a), late_b, first(b_over_a)) {
         (Some(lc), Some(fc), Some(lb), Some(fb)) => Some([lc - fc, lb - fb]),
         _ => None,
     };
-    let shape_change = match (
-        late(c_over_a),
-        before(c_over_a),
-        late(b_over_a),
-        before(b_over_a),
-    ) {
+    let shape_change = match (late_c, before(c_over_a), late_b, before(b_over_a)) {
         (Some(lc), Some(bc), Some(lb), Some(bb)) => Some((lc - bc).abs().max((lb - bb).abs())),
         _ => None,
     };

@@ -215,18 +215,16 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
         mass.iter().map(|(v, c)| (*v, fit_asymptote(c))).collect();
     let shape_of =
         |g: &SpeedGroup, get: fn(&SequenceRow) -> f64| mean_curve(&seqs(g), n_max, get, false);
-    let levels: Vec<Levels> = groups
+    // Every speed's mean c/a and b/a curves (sequences alive), built once: for its levels and,
+    // at the rising abrasion speeds, for γ.
+    let shapes: Vec<[Curve; 2]> = groups
         .iter()
-        .zip(&mass)
-        .map(|(g, (v, c))| {
-            levels(
-                *v,
-                c,
-                &shape_of(g, |r| r.c_over_a()),
-                &shape_of(g, |r| r.b_over_a()),
-                n_max,
-            )
-        })
+        .map(|g| [shape_of(g, |r| r.c_over_a()), shape_of(g, |r| r.b_over_a())])
+        .collect();
+    let levels: Vec<Levels> = mass
+        .iter()
+        .zip(&shapes)
+        .map(|((v, c), [ca, ba])| levels(*v, c, ca, ba, n_max))
         .collect();
     // m_r^a from the reached plateaus only: a residue still falling has no m_r^a yet.
     let plateaus: Vec<(f64, f64)> = levels
@@ -268,17 +266,20 @@ pub fn scaling_laws(groups: &[SpeedGroup]) -> Laws {
             .collect::<Vec<_>>(),
     );
     let rises = |v0: f64| levels.iter().any(|l| l.v0 == v0 && l.shape_rises);
-    let ab: Vec<&SpeedGroup> = groups
-        .iter()
-        .filter(|g| abrasion.contains(&g.v0) && rises(g.v0))
+    let ab: Vec<usize> = (0..groups.len())
+        .filter(|&i| abrasion.contains(&groups[i].v0) && rises(groups[i].v0))
         .collect();
-    let gamma_speeds: Vec<f64> = ab.iter().map(|g| g.v0).collect();
+    let gamma_speeds: Vec<f64> = ab.iter().map(|&i| groups[i].v0).collect();
+    let shape_families = [0, 1].map(|k| -> Vec<(f64, Curve)> {
+        ab.iter()
+            .map(|&i| (groups[i].v0, shapes[i][k].clone()))
+            .collect()
+    });
     let shape = |get: fn(&SequenceRow) -> f64| -> Vec<(f64, Curve)> {
         ab.iter()
-            .map(|g| (g.v0, mean_curve(&seqs(g), n_max, get, false)))
+            .map(|&i| (groups[i].v0, shape_of(&groups[i], get)))
             .collect()
     };
-    let shape_families = [shape(|r| r.c_over_a()), shape(|r| r.b_over_a())];
     let gamma = best_collapse(&shape_families, 0.0, 8.0);
     let gamma_at_alpha = match (alpha, gamma) {
         // The ratio needs a best γ that leaves a dispersion to compare with (a perfect
