@@ -29,6 +29,9 @@ use attrition::io::plot::{Figure, LegendAt, Mark, Panel, Series};
 use std::collections::BTreeMap;
 use std::path::Path;
 
+/// Which particles a group of the `lost` figure holds, by the impact each left at.
+type Pick = fn(Option<usize>) -> bool;
+
 /// m_r(n) of every sequence of one speed: sequence index → masses indexed by impact.
 type Curves = BTreeMap<usize, Vec<f64>>;
 
@@ -106,7 +109,7 @@ fn draw_lost(a: &[String]) {
         let k: usize = r[1].parse().expect("impact_lost");
         when[i] = Some(k);
     }
-    let groups: [(&str, fn(Option<usize>) -> bool, usize); 4] = [
+    let groups: [(&str, Pick, usize); 4] = [
         ("kept", |w| w.is_none(), 7),
         ("lost in impacts 1-10", |w| w.is_some_and(|k| k <= 10), 0),
         (
