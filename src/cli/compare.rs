@@ -1,16 +1,16 @@
 //! `attrition compare`: the curvature flows and the DEM sequences side by side on the relative
 //! abraded mass `μ`. The comparison is the library's ([`attrition::compare::study`], docs/shape.md,
-//! docs/analysis.md §4, docs/contracts.md); this file maps the flags to a [`CompareParams`], runs a flow that is not given
-//! on its default scene into `OUT/csf` or `OUT/gcf` (seconds), and prints the summary.
+//! docs/analysis.md §4, docs/contracts.md) and so is its runner ([`attrition::studies::compare`]:
+//! a flow that is not given runs on its default scene into `OUT/csf` or `OUT/gcf`, seconds);
+//! this file maps the flags to a [`CompareParams`] and prints the report.
 //!
 //! Writes into `--out`: `compare.csv`, `compare_summary.json`, `compare.png`, `params.toml`;
 //! with `--fit` also `fit.json` and `compare_fit.png` (see [`attrition::compare::study`]).
 
-use anyhow::{Context, Result};
-use attrition::compare::{list_text, parse_levels, parse_powers, CompareParams, FitOutcome};
-use attrition::io::OutLock;
+use anyhow::Result;
+use attrition::compare::{list_text, parse_levels, parse_powers, CompareParams};
 use clap::Args;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Options of `attrition compare` (the defaults are [`CompareParams::default`]'s).
 #[derive(Debug, Args)]
@@ -104,53 +104,7 @@ impl CompareArgs {
 /// Runs `attrition compare`.
 pub fn run(a: &CompareArgs) -> Result<()> {
     let p = a.params()?;
-    run_params(&p, &a.out, false)
-}
-
-/// The comparison under `p` into `out` (`quiet`: print nothing, for callers that redraw the
-/// figures): the flows not given run on their default scenes first.
-pub fn run_params(p: &CompareParams, out: &Path, quiet: bool) -> Result<()> {
-    super::refuse_other_study(out, "compare")?;
-    p.validate()?;
-    let _lock = OutLock::acquire(out)?;
-    let rows = p.read_sweep()?;
-    let csf = flow_dir(p, "csf", out)?;
-    let gcf = flow_dir(p, "gcf", out)?;
-    let c = attrition::compare::compare(p, &rows, &csf, &gcf)?;
-    c.write(out)?;
-    c.draw(out).context("cannot draw compare.png")?;
-    if p.fit {
-        let f = attrition::compare::fit(p, &c)?;
-        f.write(out, p.fit_normals)?;
-        match &f {
-            FitOutcome::None(why) => {
-                // No fit (e.g. the DEM has not abraded): said in fit.json, not a failure.
-                eprintln!("--fit: no fit: {why}");
-                return Ok(());
-            }
-            FitOutcome::Fitted { .. } => {
-                f.draw(out, &c).context("cannot draw compare_fit.png")?;
-                if !quiet {
-                    println!("{}", f.report());
-                }
-            }
-        }
-    }
-    if !quiet {
-        println!("{}", c.report(out));
-    }
+    let record = attrition::studies::compare::run(&p, &a.out)?;
+    print!("{}", record.report(&a.out));
     Ok(())
-}
-
-/// The run directory of flow `which`; the default scene runs into it when none was given.
-fn flow_dir(p: &CompareParams, which: &str, out: &Path) -> Result<PathBuf> {
-    let (dir, must_run) = p.flow_dir(which, out);
-    if must_run {
-        if which == "csf" {
-            super::csf::run_default(&dir)?
-        } else {
-            super::gcf::run_default(&dir)?
-        }
-    }
-    Ok(dir)
 }

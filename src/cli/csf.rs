@@ -1,19 +1,17 @@
 //! `attrition csf`: the curve-shortening flow `V = κ` of a polygon (docs/csf.md, docs/contracts.md).
 //!
-//! Flags → validated [`CsfParams`] + [`InitialShape`] → `flow::csf::run` → `csf.csv`,
-//! `csf_summary.json`, `params.toml`, `csf.png` in `--out`. Everything is validated and the
-//! whole run finishes before the first file is written, so a refused or failed run leaves no
-//! file behind. Results that do not exist (an area rate of a too short run, a bilinear μ*
+//! Flags → validated [`CsfParams`] + [`InitialShape`] → the library's study
+//! ([`attrition::studies::csf`]: `csf.csv`, `csf_summary.json`, `params.toml`, `csf.png` in
+//! `--out`) → its report. Everything is validated and the whole run finishes before the first
+//! file is written, so a refused or failed run leaves no file behind. Results that do not exist (an area rate of a too short run, a bilinear μ*
 //! of a `b/a` without plateau-then-rise) are printed as `n/a`, written as `null` and
 //! explained under `not_reported` (see `AFTER_HELP`).
 
 use anyhow::{anyhow, bail, Context, Result};
 use attrition::error::InputError;
-use attrition::flow::csf::{self, CsfError, CsfParams, CsfSummary, InitialShape, Scheme};
-use attrition::io::plot::{Figure, Panel, Series};
-use attrition::io::{write_csv, write_json, write_toml};
+use attrition::flow::csf::{CsfParams, InitialShape, Scheme};
+use attrition::studies::csf::{self as csf_study, CsfStudy};
 use clap::{Args, ValueEnum};
-use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -165,25 +163,6 @@ impl Default for CsfArgs {
     }
 }
 
-/// The fully resolved parameters of a run (`params.toml`).
-#[derive(Debug, Serialize)]
-struct Resolved {
-    /// The CSV file the polygon came from, if any.
-    polygon_file: Option<String>,
-    shape: InitialShape,
-    params: CsfParams,
-}
-
-/// `csf_summary.json`.
-#[derive(Debug, Serialize)]
-struct SummaryOut<'a> {
-    /// Requested resolution M (`--vertices`).
-    resolution: usize,
-    shape: &'a InitialShape,
-    #[serde(flatten)]
-    summary: &'a CsfSummary,
-}
-
 fn parse_rect(s: &str) -> Result<(f64, f64)> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     let bad = || {
@@ -313,128 +292,17 @@ fn plan(args: &CsfArgs) -> Result<(InitialShape, CsfParams)> {
     Ok((shape, params))
 }
 
-fn run_error(e: CsfError, args: &CsfArgs) -> anyhow::Error {
-    match e {
-        CsfError::Input(i) => super::flag_error::<CsfArgs>(i),
-        CsfError::Polygon(p) => match &args.polygon {
-            Some(f) => anyhow!("invalid --polygon {}: {p}", f.display()),
-            None => anyhow!("{p}"),
-        },
-        other => anyhow!(other),
-    }
-}
-
-fn figure(run: &csf::CsfRun, scheme: &str) -> Figure {
-    let s = &run.samples;
-    let pick = |f: fn(&csf::CsfRow) -> f64| s.iter().map(|r| (r.mu, f(r))).collect();
-    let mut vlines = Vec::new();
-    if let Some(m) = run.summary.mu_star_bilinear {
-        vlines.push((m, format!(" μ* = {m:.3}")));
-    }
-    let m = run.summary.vertices;
-    let panel = |title: String, y: &str, pts: Vec<(f64, f64)>, color: usize| Panel {
-        title,
-        x_label: "μ = 1 − A/A0".into(),
-        y_label: y.into(),
-        series: vec![Series::line("", pts, color)],
-        x_range: Some((0.0, 1.0)),
-        ..Default::default()
-    };
-    let mut boa = panel(
-        format!("b/a ({scheme}, M = {m})"),
-        "b/a",
-        pick(|r| r.shape.b_over_a),
-        1,
-    );
-    boa.vlines = vlines;
-    let mut flat = panel(
-        format!("flat fraction, δ = {}", run.summary.delta),
-        "flat fraction",
-        pick(|r| r.shape.s_over_s0),
-        4,
-    );
-    flat.y_range = Some((0.0, 1.02));
-    Figure::new(
-        vec![
-            panel(
-                format!("circularity R = 4πA/P² ({scheme})"),
-                "R",
-                pick(|r| r.shape.r),
-                0,
-            ),
-            boa,
-            flat,
-        ],
-        3,
-    )
-}
-
 /// Runs `attrition csf`.
 pub fn run(args: &CsfArgs) -> Result<()> {
     let (shape, params) = plan(args)?;
-    super::refuse_other_study(&args.out, "csf")?;
-    let _lock = attrition::io::OutLock::acquire(&args.out)?;
-    let result =
-        csf::run(&shape, &params, csf::RunOptions::default()).map_err(|e| run_error(e, args))?;
-    let out = &args.out;
-    let summary = &result.summary;
-    write_csv(&out.join("csf.csv"), &result.samples)?;
-    write_json(
-        &out.join("csf_summary.json"),
-        &SummaryOut {
-            resolution: params.vertices,
-            shape: &shape,
-            summary,
-        },
-    )?;
-    write_toml(
-        &out.join("params.toml"),
-        &Resolved {
-            polygon_file: args.polygon.as_ref().map(|p| p.display().to_string()),
-            shape: shape.clone(),
-            params: params.clone(),
-        },
-    )?;
-    figure(&result, &summary.scheme).write_png(&out.join("csf.png"))?;
-    // A closed stdout (e.g. `| head -1`) must not turn a finished run into a panic.
-    let mut stdout = std::io::stdout();
-    let na = || "n/a".to_string();
-    let rate = match (
-        summary.area_rate,
-        summary.area_rate_rel_error,
-        summary.area_rate_exact,
-    ) {
-        (Some(r), Some(e), Some(x)) => format!("{r:.6} (exact -2π = {x:.6}, rel. error {e:.2e})"),
-        (Some(r), _, None) => format!("{r:.6} (V = κ^{}: no constant exact rate)", summary.power),
-        (_, _, Some(x)) => format!("n/a (exact -2π = {x:.6})"),
-        _ => na(),
-    };
-    let _ = writeln!(
-        stdout,
-        "csf: {} M={} steps={} t_end={:.5} mu_end={:.4}: dA/dt = {rate}, mu*_bilinear = {}, {:.3} s",
-        summary.scheme,
-        summary.vertices,
-        summary.steps,
-        summary.t_end,
-        summary.mu_end,
-        summary.mu_star_bilinear.map(|m| format!("{m:.4}")).unwrap_or_else(na),
-        summary.wall_time_s
-    );
-    let _ = writeln!(
-        stdout,
-        "wrote {}/{{csf.csv, csf_summary.json, params.toml, csf.png}}",
-        out.display()
-    );
-    for (what, why) in &summary.not_reported {
-        let _ = writeln!(stdout, "n/a {what}: {why}");
-    }
-    Ok(())
-}
-
-/// Runs the default scene (used by `attrition run`): the 1.4 × 1.2 rectangle, BGN, to μ = 0.95.
-pub fn run_default(out: &Path) -> Result<()> {
-    run(&CsfArgs {
-        out: out.to_path_buf(),
-        ..CsfArgs::default()
+    let record = csf_study::run(&CsfStudy {
+        shape,
+        params,
+        polygon_file: args.polygon.clone(),
+        out: args.out.clone(),
     })
+    .map_err(super::study_error::<CsfArgs>)?;
+    // A closed stdout (e.g. `| head -1`) must not turn a finished run into a panic.
+    let _ = write!(std::io::stdout(), "{}", record.report(&args.out));
+    Ok(())
 }

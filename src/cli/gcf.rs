@@ -1,19 +1,16 @@
 //! `attrition gcf`: the Gauss curvature flow `V = K` of a cuboid (docs/gcf.md, docs/contracts.md).
 //!
-//! Writes `gcf.csv` (columns `t,mu,volume,area,a,b,c,c_over_a,b_over_a,R,S_over_S0,S_a,S_b,S_c`),
-//! `gcf_summary.json`, `params.toml` (the resolved parameters) and `gcf.png` into `--out`.
+//! Flags → validated [`GcfParams`] → the library's study ([`attrition::studies::gcf`]:
+//! `gcf.csv`, `gcf_summary.json`, `params.toml`, `gcf.png` in `--out`) → its report line.
 //! Everything is validated before anything is written; a flag that would be silently ignored
 //! is refused (`--cuboid` with `--polytope`, a flag of one scheme with the other, e.g. `--normals`
 //! or `--rounding` with `--scheme mesh`, `--mesh-cfl` with `--scheme polytope`).
 
 use anyhow::{Context, Result};
-use attrition::flow::gcf::{self, FaceShare, GcfParams, GcfRow, GcfSummary, Scheme};
-use attrition::io::plot::{Figure, Mark, Panel, Series};
-use attrition::io::{write_csv, write_json, write_toml};
-use attrition::shape::FacePair;
+use attrition::flow::gcf::{FaceShare, GcfParams, Scheme};
+use attrition::studies::gcf::{self as gcf_study, GcfStudy};
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 /// Default `--mu-max` of the mesh scheme: the default mesh (12 subdivisions, `--mesh-cfl
 /// 0.02`) is valid to μ = 0.146 (validation/gcf/stability.csv).
@@ -395,147 +392,14 @@ pub fn params(a: &GcfArgs) -> Result<GcfParams> {
     Ok(p)
 }
 
-/// Runs the default scene (used by `attrition run`): every flag at its default but `--out`.
-pub fn run_default(out: &Path) -> Result<()> {
-    run(&GcfArgs {
-        out: out.to_path_buf(),
-        ..GcfArgs::default()
-    })
-}
-
 /// Runs `attrition gcf`.
 pub fn run(args: &GcfArgs) -> Result<()> {
     let p = params(args)?;
-    let out = &args.out;
-    super::refuse_other_study(out, "gcf")?;
-    // Refuse an unusable --out before a run of many seconds, not after it.
-    std::fs::create_dir_all(out).with_context(|| {
-        format!(
-            "invalid --out = {}: cannot create the directory",
-            out.display()
-        )
-    })?;
-    let probe = out.join(".gcf_write_probe");
-    std::fs::write(&probe, b"").with_context(|| {
-        format!(
-            "invalid --out = {}: the directory is not writable",
-            out.display()
-        )
-    })?;
-    let _ = std::fs::remove_file(&probe);
-    let _lock = attrition::io::OutLock::acquire(&args.out)?;
-    // The sparse systems are small: a sequential factorisation keeps the output bitwise
-    // identical whatever the number of cores.
-    faer::set_global_parallelism(faer::Par::Seq);
-    let start = Instant::now();
-    let result = gcf::run(&p).context("Gauss curvature flow failed; nothing was written")?;
-    let wall = start.elapsed().as_secs_f64();
-    let summary = gcf::summarize(&p, &result);
-    write_csv(&out.join("gcf.csv"), &result.samples)?;
-    write_json(
-        &out.join("gcf_summary.json"),
-        &SummaryFile {
-            summary: &summary,
-            wall_s: wall,
-        },
-    )?;
-    write_toml(&out.join("params.toml"), &p)?;
-    plot(&out.join("gcf.png"), &result.samples, &summary)?;
-    println!(
-        "gcf {}{}: {} steps, mu = {:.4}, volume rate {:.6} (exact {}), face extinction mu a/b/c = {}/{}/{}, mu* intact {}, bilinear {} ({:.1} s) -> {}",
-        summary.scheme,
-        if summary.power == 1.0 {
-            String::new()
-        } else {
-            format!(" V = K^{}", summary.power)
-        },
-        summary.steps,
-        summary.mu_final,
-        summary.volume_rate,
-        summary
-            .volume_rate_exact
-            .map_or_else(|| "none: P != 1".into(), |v| format!("{v:.6}")),
-        fmt(summary.face_extinction_mu.a),
-        fmt(summary.face_extinction_mu.b),
-        fmt(summary.face_extinction_mu.c),
-        fmt(summary.mu_star_intact),
-        fmt(summary.mu_star_bilinear),
-        wall,
-        out.display()
-    );
-    Ok(())
-}
-
-fn fmt(v: Option<f64>) -> String {
-    v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into())
-}
-
-#[derive(serde::Serialize)]
-struct SummaryFile<'a> {
-    #[serde(flatten)]
-    summary: &'a GcfSummary,
-    wall_s: f64,
-}
-
-/// `gcf.png`: c/a, b/a, R and S/S0 (with S_a, S_b, S_c) against μ, with the face-pair
-/// extinctions marked.
-pub fn plot(path: &Path, s: &[GcfRow], summary: &GcfSummary) -> Result<()> {
-    let col = |f: fn(&GcfRow) -> f64| s.iter().map(|x| (x.mu, f(x))).collect::<Vec<_>>();
-    let mut vlines: Vec<(f64, String)> = Vec::new();
-    for pair in FacePair::ALL {
-        if let Some(m) = summary.face_extinction_mu.get(pair) {
-            vlines.push((m, format!("{} faces", pair.name())));
-        }
-    }
-    // The polytope runs to μ → 1; a mesh run stops early: follow its data.
-    let x_range = if summary.scheme == "mesh" {
-        Some((0.0, summary.mu_final.max(1e-6)))
-    } else {
-        Some((0.0, 1.0))
-    };
-    // A fitted extinction beyond the data (a short mesh run) is not drawn.
-    let x_hi = x_range.map_or(1.0, |r| r.1);
-    vlines.retain(|(m, _)| *m <= x_hi);
-    let mut ratio_lines = vlines.clone();
-    if let Some(m) = summary.mu_star_bilinear {
-        ratio_lines.push((m, "μ* bilinear".into()));
-    }
-    let ratios = Panel {
-        title: "axis ratios".into(),
-        x_label: "μ".into(),
-        y_label: "ratio".into(),
-        series: vec![
-            Series::line("c/a", col(|x| x.shape.solid_c_over_a()), 0),
-            Series::line("b/a", col(|x| x.shape.b_over_a), 1),
-        ],
-        x_range,
-        vlines: ratio_lines,
-        ..Default::default()
-    };
-    let r = Panel {
-        title: "projected circularity".into(),
-        x_label: "μ".into(),
-        y_label: "R".into(),
-        series: vec![Series::line("R", col(|x| x.shape.r), 2)],
-        x_range,
-        vlines: vlines.clone(),
-        ..Default::default()
-    };
-    let intact = Panel {
-        title: "intact surface".into(),
-        x_label: "μ".into(),
-        y_label: "S/S0".into(),
-        series: vec![
-            Series::line("S/S0", col(|x| x.shape.s_over_s0), 3),
-            Series::line("S_a/S0", col(|x| x.s_a), 4).with_mark(Mark::Dashed),
-            Series::line("S_b/S0", col(|x| x.s_b), 5).with_mark(Mark::Dashed),
-            Series::line("S_c/S0", col(|x| x.s_c), 6).with_mark(Mark::Dashed),
-        ],
-        x_range,
-        y_range: Some((0.0, 1.05)),
-        vlines,
-        ..Default::default()
-    };
-    Figure::new(vec![ratios, r, intact], 3).write_png(path)?;
+    let record = gcf_study::run(&GcfStudy {
+        params: p,
+        out: args.out.clone(),
+    })
+    .map_err(super::study_error::<GcfArgs>)?;
+    println!("{}", record.report(&args.out));
     Ok(())
 }

@@ -108,6 +108,15 @@ pub fn flag_error<A: Args>(e: InputError) -> anyhow::Error {
     })
 }
 
+/// A study's error for the user of command `A`: a parameter out of range named as `A`'s flag
+/// ([`flag_error`]), every other error as it is.
+pub fn study_error<A: Args>(e: attrition::studies::error::StudyError) -> anyhow::Error {
+    match e {
+        attrition::studies::error::StudyError::Input(i) => flag_error::<A>(i),
+        other => anyhow::anyhow!(other),
+    }
+}
+
 /// The flag of command `A` for library field `field` (see [`flag_error`]), else `field`.
 fn flag_name<A: Args>(field: &str) -> String {
     if field.starts_with("--") {

@@ -19,7 +19,7 @@
 //!    is at least [`MIN_SIGNIFICANCE`] times the fit's RMS residual (a rise within the noise is
 //!    not a break).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// Smallest rise of `y` above its first value for a break to be reported (criterion 1).
@@ -95,7 +95,7 @@ impl fmt::Display for NoBreak {
 }
 
 /// Result of [`fit_bilinear`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BilinearFit {
     /// The break `μ*`.
     pub mu_star: f64,

@@ -5,7 +5,8 @@ use crate::error::InputError;
 use std::error::Error;
 use std::fmt;
 
-/// Why a study's runner (`dem sweep`, `dem sequence`, `dem phases`) stopped. The messages name
+/// Why a study's runner (`dem sweep`, `dem sequence`, `dem phases`, `csf`, `gcf`, `compare`)
+/// stopped. The messages name
 /// the flags of the commands; [`Error::source`] is the cause's own, so a printed chain says
 /// every cause once.
 #[derive(Debug)]
@@ -81,6 +82,7 @@ other!(
     super::phases::ReadError,
     super::phases::DrawError,
     super::phases::SummaryError,
+    crate::compare::CompareError,
 );
 
 /// `Result` of a study's runner.

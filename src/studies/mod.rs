@@ -14,7 +14,14 @@
 //! * [`sweep`] — `dem sweep`: its runner ([`sweep::run`]: the task loop, checkpoints, merge),
 //!   `sequences.csv`, `timing.csv`, `sweep_summary.json`;
 //! * [`analyze`] — `analyze`: the scaling laws of a sweep, `scaling.json`, `mass_curves.csv`,
-//!   `scaling_*.png` (redrawn from the record alone by [`analyze::draw_recorded`]).
+//!   `scaling_*.png` (redrawn from the record alone by [`analyze::draw_recorded`]);
+//! * [`csf`] — `csf`: one curve-shortening flow ([`csf::run`]: the flow of
+//!   [`crate::flow::csf`]), `csf.csv`, `csf_summary.json`, `csf.png`;
+//! * [`gcf`] — `gcf`: one Gauss curvature flow ([`gcf::run`]), `gcf.csv`,
+//!   `gcf_summary.json`, `gcf.png`;
+//! * [`compare`] — the runner of `compare` ([`compare::run`]): the flows not given run on
+//!   their default scenes, then the comparison and its fit, whose records and figures are
+//!   [`crate::compare`]'s.
 //!
 //! Beside them what every runner shares: [`source`] (where the body comes from, what the shared
 //! flags map to), [`threads`] (the rule of every `--threads`), [`out`] (the output directories:
@@ -22,14 +29,17 @@
 //! print their progress (bars on a terminal, lines in a batch log) on standard error; what a
 //! command prints on standard output is each record's `report`.
 //!
-//! Still in `cli/`: the flags and their mapping to these parameters, and the runners of `csf`,
-//! `gcf`, `compare`, `dem impact`, `dem compress`, `dem pack`.
+//! Still in `cli/`: the flags and their mapping to these parameters, and the runners of
+//! `dem impact`, `dem compress`, `dem pack`.
 //!
-//! May import `dem`, `analysis`, `compare` (`μ*` of a sequence), `series`, `io`, `sweep`,
-//! `paper`, `clock`, `error`; never `cli`.
+//! May import `dem`, `flow`, `analysis`, `compare` (`μ*` of a sequence; the comparison),
+//! `series`, `shape`, `io`, `sweep`, `paper`, `clock`, `error`; never `cli`.
 
 pub mod analyze;
+pub mod compare;
+pub mod csf;
 pub mod error;
+pub mod gcf;
 pub mod onset;
 pub mod out;
 pub mod phases;

@@ -205,8 +205,10 @@ pub fn run(a: &RunArgs) -> Result<()> {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    super::csf::run_default(&a.out.join("csf"))?;
-    super::gcf::run_default(&a.out.join("gcf"))?;
+    let csf = attrition::studies::csf::run_default(&a.out.join("csf"))?;
+    print!("{}", csf.report(&a.out.join("csf")));
+    let gcf = attrition::studies::gcf::run_default(&a.out.join("gcf"))?;
+    println!("{}", gcf.report(&a.out.join("gcf")));
     eprintln!("DEM sequences into {} …", dem.display());
     let swept = attrition::studies::sweep::run(&SweepStudy {
         source: source.clone(),
@@ -227,7 +229,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
     )?;
     print!("{}", scaling.report(&dem));
     let cmp = a.out.join("compare");
-    super::compare::run_params(
+    let compared = attrition::studies::compare::run(
         &CompareParams {
             csf: Some(a.out.join("csf")),
             gcf: Some(a.out.join("gcf")),
@@ -236,8 +238,8 @@ pub fn run(a: &RunArgs) -> Result<()> {
             ..CompareParams::default()
         },
         &cmp,
-        false,
     )?;
+    print!("{}", compared.report(&cmp));
     let md = summary::summary_md(&a.out, t0.elapsed().as_secs_f64(), &phases, chosen)?;
     write_atomic(&a.out.join("summary.md"), md.as_bytes())?;
     println!("wrote {}", a.out.join("summary.md").display());

@@ -23,7 +23,7 @@ use crate::fitting::{resolved_break, BilinearFit, NoBreak};
 use crate::math::Vec2;
 use crate::shape::polygon::first_self_intersection;
 use crate::shape::polygon_area;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -48,7 +48,7 @@ impl Default for RunOptions {
 }
 
 /// What a run reports besides its samples (`csf_summary.json`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CsfSummary {
     /// Scheme name.
     pub scheme: String,
