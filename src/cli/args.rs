@@ -6,7 +6,6 @@
 
 use anyhow::Result;
 use attrition::dem::params::DemParams;
-use attrition::dem::solid::sample::Sample;
 use attrition::studies::source::SampleSpec;
 pub use attrition::studies::threads::configure_threads;
 use clap::Args;
@@ -109,20 +108,5 @@ impl SampleSource {
             preset: self.dem.preset.clone(),
             params: self.dem.params.clone(),
         }
-    }
-
-    /// Reads the DEM parameters and checks the flags without packing (cheap; before any output).
-    pub fn dem_params(&self) -> Result<DemParams> {
-        Ok(self.spec().dem_params()?)
-    }
-
-    /// Checks the flags that need no work (before anything else runs).
-    pub fn check(&self) -> Result<()> {
-        Ok(self.spec().check()?)
-    }
-
-    /// The sample and a description of where it came from.
-    pub fn load(&self) -> Result<(Sample, String)> {
-        Ok(self.spec().load()?)
     }
 }

@@ -21,7 +21,9 @@
 //!   `gcf_summary.json`, `gcf.png`;
 //! * [`compare`] — the runner of `compare` ([`compare::run`]): the flows not given run on
 //!   their default scenes, then the comparison and its fit, whose records and figures are
-//!   [`crate::compare`]'s.
+//!   [`crate::compare`]'s;
+//! * [`impact`] — `dem impact`: one impact ([`impact::run`]), `impact.json` (read back by
+//!   [`impact::ImpactRecord::read`]), with `vtk` its ParaView frames.
 //!
 //! Beside them what every runner shares: [`source`] (where the body comes from, what the shared
 //! flags map to), [`threads`] (the rule of every `--threads`), [`out`] (the output directories:
@@ -30,7 +32,8 @@
 //! command prints on standard output is each record's `report`.
 //!
 //! Still in `cli/`: the flags and their mapping to these parameters, and the runners of
-//! `dem impact`, `dem compress`, `dem pack`.
+//! `dem compress` (its figure is `figures::dem_material`'s, which reads the studies' records)
+//! and `dem pack`.
 //!
 //! May import `dem`, `flow`, `analysis`, `compare` (`μ*` of a sequence; the comparison),
 //! `series`, `shape`, `io`, `sweep`, `paper`, `clock`, `error`; never `cli`.
@@ -40,6 +43,7 @@ pub mod compare;
 pub mod csf;
 pub mod error;
 pub mod gcf;
+pub mod impact;
 pub mod onset;
 pub mod out;
 pub mod phases;
