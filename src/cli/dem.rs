@@ -4,13 +4,12 @@
 //! of independent packings pooled).
 
 use anyhow::{Context, Result};
-use attrition::dem::solid::pack::{beams::BeamStats, pack_sample, PackInfo, PackParams};
-use attrition::dem::solid::sample::{Sample, SampleSummary};
+use attrition::dem::solid::pack::PackParams;
+use attrition::dem::solid::sample::Sample;
 use attrition::error::InputError;
-use attrition::io::vtk::{write_vtk_beams, write_vtk_particles, VtkBeams, VtkParticles};
-use attrition::io::{write_atomic, write_json, write_toml, OutLock};
+use attrition::io::OutLock;
+use attrition::studies::pack::{self, PackStudy};
 use clap::{Args, Subcommand};
-use serde::Serialize;
 use std::path::PathBuf;
 
 /// Options of `attrition dem`.
@@ -167,23 +166,6 @@ impl PackArgs {
     }
 }
 
-/// `sample_summary.json`.
-#[derive(Debug, Serialize)]
-struct PackSummary {
-    #[serde(flatten)]
-    sample: SampleSummary,
-    /// Target solid fraction.
-    target_solid_fraction: f64,
-    pack: PackInfo,
-    bonding: BeamStats,
-    sample_file_bytes: usize,
-    pack_seconds: f64,
-    delaunay_seconds: f64,
-    /// Serialising and writing sample.json \[s\].
-    sample_write_seconds: f64,
-    threads: usize,
-}
-
 /// Runs `attrition dem …`.
 pub fn run(args: &DemArgs) -> Result<()> {
     match &args.command {
@@ -201,72 +183,13 @@ pub fn run(args: &DemArgs) -> Result<()> {
 
 fn run_pack(a: &PackArgs) -> Result<()> {
     let params = a.params()?;
-    super::configure_threads(a.threads.n)?;
-    super::refuse_other_study(&a.out, "dem pack")?;
-    let _lock = OutLock::acquire(&a.out)?;
-    let (sample, report) = pack_sample(&params).context("cannot make the sample")?;
-    let t_write = std::time::Instant::now();
-    let bytes = sample.to_json()?;
-    write_atomic(&a.out.join("sample.json"), &bytes)?;
-    let sample_write_seconds = t_write.elapsed().as_secs_f64();
-    let summary = PackSummary {
-        sample: sample.summary(),
-        target_solid_fraction: params.solid_fraction,
-        pack: report.pack,
-        bonding: report.beams,
-        sample_file_bytes: bytes.len(),
-        pack_seconds: report.pack_seconds,
-        delaunay_seconds: report.delaunay_seconds,
-        sample_write_seconds,
-        threads: rayon::current_num_threads(),
-    };
-    write_json(&a.out.join("sample_summary.json"), &summary)?;
-    write_toml(&a.out.join("params.toml"), &params)?;
-    if a.vtk {
-        let n = sample.len();
-        write_vtk_particles(
-            &a.out.join("particles.vtk"),
-            &VtkParticles {
-                positions: &sample.positions,
-                radii: &sample.radii,
-                velocities: &vec![[0.0; 3]; n],
-                fragment_id: &vec![0; n],
-                outer_layer: &sample.outer,
-            },
-        )?;
-        write_vtk_beams(
-            &a.out.join("beams.vtk"),
-            &VtkBeams {
-                positions: &sample.positions,
-                beams: &sample.beams,
-                load_ratio: &vec![0.0; sample.beams.len()],
-            },
-        )?;
-    }
-    let s = &summary.sample;
-    if (s.solid_fraction_net - params.solid_fraction).abs() > 0.01 || !summary.pack.converged {
-        eprintln!(
-            "warning: net solid fraction {:.4} (target {}), relaxation converged: {}; overlaps mean {:.4} max {:.4} of <d> — the box is too small or too thin for this solid fraction",
-            s.solid_fraction_net, params.solid_fraction, summary.pack.converged, s.overlap_mean_rel, s.overlap_max_rel
-        );
-    }
-    println!(
-        "{} particles, box {:.4e} x {:.4e} x {:.4e} m, solid fraction {:.4} (net {:.4}), overlap mean {:.4} max {:.4} of <d>, {} beams ({:.3} per particle), {} outer-layer particles; pack {:.1} s, Delaunay {:.2} s -> {}",
-        s.particles,
-        s.box_sides_m[0],
-        s.box_sides_m[1],
-        s.box_sides_m[2],
-        s.solid_fraction,
-        s.solid_fraction_net,
-        s.overlap_mean_rel,
-        s.overlap_max_rel,
-        s.beams,
-        s.beams_per_particle,
-        s.outer_layer_particles,
-        summary.pack_seconds,
-        summary.delaunay_seconds,
-        a.out.display()
-    );
+    let record = pack::run(&PackStudy {
+        params,
+        vtk: a.vtk,
+        threads: a.threads.n,
+        out: a.out.clone(),
+    })?;
+    println!("{}", record.report(&a.out));
     Ok(())
 }
 

@@ -23,7 +23,9 @@
 //!   their default scenes, then the comparison and its fit, whose records and figures are
 //!   [`crate::compare`]'s;
 //! * [`impact`] — `dem impact`: one impact ([`impact::run`]), `impact.json` (read back by
-//!   [`impact::ImpactRecord::read`]), with `vtk` its ParaView frames.
+//!   [`impact::ImpactRecord::read`]), with `vtk` its ParaView frames;
+//! * [`pack`] — `dem pack`: one sample ([`pack::run`]), `sample.json`,
+//!   `sample_summary.json`.
 //!
 //! Beside them what every runner shares: [`source`] (where the body comes from, what the shared
 //! flags map to), [`threads`] (the rule of every `--threads`), [`out`] (the output directories:
@@ -31,9 +33,8 @@
 //! print their progress (bars on a terminal, lines in a batch log) on standard error; what a
 //! command prints on standard output is each record's `report`.
 //!
-//! Still in `cli/`: the flags and their mapping to these parameters, and the runners of
-//! `dem compress` (its figure is `figures::dem_material`'s, which reads the studies' records)
-//! and `dem pack`.
+//! Still in `cli/`: the flags and their mapping to these parameters, and the runner of
+//! `dem compress` (its figure is `figures::dem_material`'s, which reads the studies' records).
 //!
 //! May import `dem`, `flow`, `analysis`, `compare` (`μ*` of a sequence; the comparison),
 //! `series`, `shape`, `io`, `sweep`, `paper`, `clock`, `error`; never `cli`.
@@ -46,6 +47,7 @@ pub mod gcf;
 pub mod impact;
 pub mod onset;
 pub mod out;
+pub mod pack;
 pub mod phases;
 pub mod pool;
 pub mod sequence;
