@@ -216,3 +216,23 @@ fn figure(s: &[CsfRow], summary: &CsfSummary) -> Figure {
         3,
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What a run writes reads back as the record it returned.
+    #[test]
+    fn the_record_reads_back_as_written() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let mut study = CsfStudy::default_scene(dir.path());
+        study.params.mu_max = 0.3;
+        let ran = run(&study).expect("the default scene runs");
+        let read = CsfRecord::read(dir.path()).expect("its record reads back");
+        assert_eq!(read.resolution, ran.resolution);
+        assert_eq!(read.shape, ran.shape);
+        assert_eq!(read.summary, ran.summary);
+        assert_eq!(read.samples, ran.samples);
+        assert!(dir.path().join("csf.png").is_file());
+    }
+}
