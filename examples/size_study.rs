@@ -21,7 +21,7 @@
 //! ```
 //!
 //! draws where the lost particles sat (`LOST.csv` from `validation/dem/sequences/size/lost.py`):
-//! the sample's three projections, kept particles grey, lost ones coloured by when they left
+//! the sample's three projections: the body's outline and the lost particles, coloured by when they left
 //! (first 10 impacts, 10–100, after 100).
 
 use attrition::dem::solid::sample::Sample;
@@ -109,38 +109,57 @@ fn draw_lost(a: &[String]) {
         let k: usize = r[1].parse().expect("impact_lost");
         when[i] = Some(k);
     }
-    let groups: [(&str, Pick, usize); 4] = [
-        ("kept", |w| w.is_none(), 7),
+    let groups: [(&str, Pick, usize); 3] = [
         ("lost in impacts 1-10", |w| w.is_some_and(|k| k <= 10), 0),
-        (
-            "lost in 11-100",
-            |w| w.is_some_and(|k| (11..=100).contains(&k)),
-            3,
-        ),
+        ("lost in 11-100", |w| w.is_some_and(|k| (11..=100).contains(&k)), 3),
         ("lost after 100", |w| w.is_some_and(|k| k > 100), 1),
     ];
+    let kept = when.iter().filter(|w| w.is_none()).count();
+    let (lo, hi) = sample.positions.iter().fold(
+        ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]),
+        |(mut lo, mut hi), p| {
+            for k in 0..3 {
+                lo[k] = lo[k].min(1e3 * p[k]);
+                hi[k] = hi[k].max(1e3 * p[k]);
+            }
+            (lo, hi)
+        },
+    );
     let mut panels = Vec::new();
     for (ax, ay, name) in [(0, 1, "x-y"), (0, 2, "x-z"), (1, 2, "y-z")] {
-        let series = groups
-            .iter()
-            .map(|(label, pick, color)| {
-                let pts: Vec<(f64, f64)> = sample
-                    .positions
-                    .iter()
-                    .zip(&when)
-                    .filter(|(_, w)| pick(**w))
-                    .map(|(p, _)| (1e3 * p[ax], 1e3 * p[ay]))
-                    .collect();
-                let n = pts.len();
-                Series::points(format!("{label} ({n})"), pts, *color)
-            })
-            .collect();
+        // The outline of the packed body's particle centres, with room above for the legend.
+        let outline = vec![
+            (lo[ax], lo[ay]),
+            (hi[ax], lo[ay]),
+            (hi[ax], hi[ay]),
+            (lo[ax], hi[ay]),
+            (lo[ax], lo[ay]),
+        ];
+        let mut series = vec![Series::line(
+            format!("body outline ({kept} particles kept)"),
+            outline,
+            7,
+        )];
+        series.extend(groups.iter().map(|(label, pick, color)| {
+            let pts: Vec<(f64, f64)> = sample
+                .positions
+                .iter()
+                .zip(&when)
+                .filter(|(_, w)| pick(**w))
+                .map(|(p, _)| (1e3 * p[ax], 1e3 * p[ay]))
+                .collect();
+            let n = pts.len();
+            Series::points(format!("{label} ({n})"), pts, *color)
+        }));
+        let pad = 0.05 * (hi[ax] - lo[ax]);
         panels.push(Panel {
             title: format!("{}: {name} projection", a[5]),
             x_label: format!("{} [mm]", ["x", "y", "z"][ax]),
             y_label: format!("{} [mm]", ["x", "y", "z"][ay]),
             series,
-            legend: LegendAt::UpperRight,
+            x_range: Some((lo[ax] - pad, hi[ax] + pad)),
+            y_range: Some((lo[ay] - pad, hi[ay] + 0.6 * (hi[ay] - lo[ay]))),
+            legend: LegendAt::UpperLeft,
             ..Panel::default()
         });
     }
