@@ -111,7 +111,11 @@ fn draw_lost(a: &[String]) {
     }
     let groups: [(&str, Pick, usize); 3] = [
         ("lost in impacts 1-10", |w| w.is_some_and(|k| k <= 10), 0),
-        ("lost in 11-100", |w| w.is_some_and(|k| (11..=100).contains(&k)), 3),
+        (
+            "lost in 11-100",
+            |w| w.is_some_and(|k| (11..=100).contains(&k)),
+            3,
+        ),
         ("lost after 100", |w| w.is_some_and(|k| k > 100), 1),
     ];
     let kept = when.iter().filter(|w| w.is_none()).count();
