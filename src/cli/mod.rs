@@ -22,7 +22,6 @@ use attrition::error::InputError;
 use clap::{Args, Parser, Subcommand};
 
 pub use args::{configure_threads, parse_seed};
-pub use attrition::studies::out::refuse_other_study;
 
 /// attrition — curvature flows and bonded-particle DEM side by side, aligned on the relative
 /// abraded mass μ = 1 − m_r.

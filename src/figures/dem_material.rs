@@ -6,6 +6,7 @@
 use super::{cell, Cells, Drawn};
 use crate::io::plot::{Figure, Mark, Panel, Series};
 use crate::io::{read_csv, OutputError};
+use crate::studies::compress::{draw_compress, CompressLabel, CurvePoint};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -143,17 +144,6 @@ pub fn draw_calibration(dir: &Path, png: &Path) -> Drawn {
     Ok(vec![png.to_path_buf()])
 }
 
-/// One row of `dem compress`'s `compress.csv` (the other columns are not drawn).
-#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
-pub struct CurvePoint {
-    /// Axial strain.
-    pub strain: f64,
-    /// Axial stress [Pa].
-    pub stress_pa: f64,
-    /// Lateral strain of the middle third.
-    pub lateral_strain: f64,
-}
-
 /// (axial strain %, axial stress MPa, lateral strain %) of the curve in `path`.
 fn curve(path: &Path) -> Result<Vec<(f64, f64, f64)>, OutputError> {
     let rows: Vec<CurvePoint> = read_csv(path)?;
@@ -239,93 +229,6 @@ pub fn draw_stress_strain(dir: &Path, png: &Path) -> Drawn {
         },
     ];
     Figure::new(panels, 2).write_png(png)?;
-    Ok(vec![png.to_path_buf()])
-}
-
-/// What the title of a compression figure says (from `compress_summary.json`).
-#[derive(Debug, Clone)]
-pub struct CompressLabel {
-    /// The preset, if the summary names one.
-    pub preset: Option<String>,
-    /// Young's modulus [GPa].
-    pub youngs_modulus_gpa: f64,
-    /// Peak stress [MPa].
-    pub strength_mpa: f64,
-    /// Poisson ratio of the middle third.
-    pub poisson_ratio: f64,
-    /// Particles of the sample.
-    pub particles: usize,
-    /// Height / width of the sample, if known.
-    pub height_over_width: Option<f64>,
-}
-
-/// `dem compress`'s figure: the axial stress and the lateral strain of the middle third
-/// against the axial strain, Table 1's lines dashed.
-pub fn draw_compress(curve: &[CurvePoint], label: &CompressLabel, png: &Path) -> Drawn {
-    let pts: Vec<(f64, f64)> = curve
-        .iter()
-        .map(|s| (100.0 * s.strain, s.stress_pa / 1e6))
-        .collect();
-    let lat: Vec<(f64, f64)> = curve
-        .iter()
-        .map(|s| (100.0 * s.strain, 100.0 * s.lateral_strain))
-        .collect();
-    let eps_max = pts.iter().map(|p| p.0).fold(0.0, f64::max);
-    use crate::paper::table1::{STRENGTH, YOUNGS_MODULUS};
-    let paper_line = vec![
-        (0.0, 0.0),
-        (100.0 * STRENGTH / YOUNGS_MODULUS, STRENGTH / 1e6),
-    ];
-    let preset = label
-        .preset
-        .as_ref()
-        .map(|p| format!("preset {p}: "))
-        .unwrap_or_default();
-    let p1 = Panel {
-        title: format!(
-            "{preset}E = {:.2} GPa, σ_max = {:.0} MPa",
-            label.youngs_modulus_gpa, label.strength_mpa
-        ),
-        x_label: "axial strain [%]".into(),
-        y_label: "axial stress [MPa]".into(),
-        series: vec![
-            Series::line("DEM (this run)", pts, 0),
-            Series::line(
-                format!(
-                    "paper: E = {} GPa up to {} MPa",
-                    YOUNGS_MODULUS / 1e9,
-                    STRENGTH / 1e6
-                ),
-                paper_line,
-                1,
-            )
-            .with_mark(Mark::Dashed),
-        ],
-        ..Default::default()
-    };
-    let shape = label
-        .height_over_width
-        .map(|h| format!(", H/W = {h:.2}"))
-        .unwrap_or_default();
-    let p2 = Panel {
-        title: format!(
-            "middle third: ν = {:.3} (N = {}{shape})",
-            label.poisson_ratio, label.particles
-        ),
-        x_label: "axial strain [%]".into(),
-        y_label: "lateral strain [%]".into(),
-        series: vec![
-            Series::line("DEM (this run)", lat, 0),
-            Series::line(
-                "paper: ν = 0.2",
-                vec![(0.0, 0.0), (eps_max, 0.2 * eps_max)],
-                1,
-            )
-            .with_mark(Mark::Dashed),
-        ],
-        ..Default::default()
-    };
-    Figure::new(vec![p1, p2], 2).write_png(png)?;
     Ok(vec![png.to_path_buf()])
 }
 

@@ -25,7 +25,10 @@
 //! * [`impact`] — `dem impact`: one impact ([`impact::run`]), `impact.json` (read back by
 //!   [`impact::ImpactRecord::read`]), with `vtk` its ParaView frames;
 //! * [`pack`] — `dem pack`: one sample ([`pack::run`]), `sample.json`,
-//!   `sample_summary.json`.
+//!   `sample_summary.json`;
+//! * [`compress`] — `dem compress`: one compression test ([`compress::run`]), `compress.csv`,
+//!   `compress_summary.json`, `compress.png` ([`compress::draw_compress`], which
+//!   `figures::dem_material` redraws from a directory).
 //!
 //! Beside them what every runner shares: [`source`] (where the body comes from, what the shared
 //! flags map to), [`threads`] (the rule of every `--threads`), [`out`] (the output directories:
@@ -33,14 +36,14 @@
 //! print their progress (bars on a terminal, lines in a batch log) on standard error; what a
 //! command prints on standard output is each record's `report`.
 //!
-//! Still in `cli/`: the flags and their mapping to these parameters, and the runner of
-//! `dem compress` (its figure is `figures::dem_material`'s, which reads the studies' records).
+//! Still in `cli/`: the flags, their mapping to these parameters and the printing; no runner.
 //!
 //! May import `dem`, `flow`, `analysis`, `compare` (`μ*` of a sequence; the comparison),
 //! `series`, `shape`, `io`, `sweep`, `paper`, `clock`, `error`; never `cli`.
 
 pub mod analyze;
 pub mod compare;
+pub mod compress;
 pub mod csf;
 pub mod error;
 pub mod gcf;
