@@ -6,6 +6,7 @@ D=validation/dem/sequences/n12000_paper
 [ -f "$D/speeds.txt" ] || python3 "$D/speeds.py"
 [ -f "$D/repro/sweep_summary.json" ] || "$D/run.sh" repro
 [ -f "$D/vf05/phases_summary.json" ] || "$D/run.sh" vf05
+[ -f "$D/vf05lo/phases_summary.json" ] || "$D/run.sh" vf05lo
 # issue 32 item 6 (2 x 2 x 400 at 12,000) goes before the long sequences
 L=validation/dem/sequences/n12000_literal
 [ -f "$L/run/sweep_summary.json" ] || "$L/run.sh"

@@ -15,7 +15,8 @@
 #
 # Every stage is resumable: rerun it after a kill (finished tasks are kept in DIR/tasks).
 #   vf05   v_f again with study_mixed.toml (the sequences' model), 24 orientations per speed.
-# Usage: validation/dem/sequences/n12000_paper/run.sh vf|vf05|repro|seq [BIN]
+#   vf05lo 119.1 and 133.6 m/s with the same model and orientations (vf05's peak sat at 150).
+# Usage: validation/dem/sequences/n12000_paper/run.sh vf|vf05|vf05lo|repro|seq [BIN]
 set -euo pipefail
 STAGE=${1:-vf}
 BIN=${2:-target/release/attrition}
@@ -38,6 +39,14 @@ case "$STAGE" in
       --v0-min 150 --v0-max 300 --velocities 7 --orientations 24 --seed 2 --end partition \
       --threads 2 --out "$D/vf05" >> "$D/vf05_log.txt" 2>&1
     ;;
+  vf05lo)
+    # vf05 put the peak of <m_2nd> at its lowest speed (RESULTS §1b): the two speeds below it on
+    # the same log spacing (ratio 2^(1/6)) and the same 24 orientations (seed 2).
+    /usr/bin/time -a -v -o "$D/vf05lo_time.txt" "$BIN" dem phases --sample "$S/sample.json" \
+      --params validation/dem/variants/study_mixed.toml \
+      --v0-min 119.0551 --v0-max 133.6358 --velocities 2 --orientations 24 --seed 2 --end partition \
+      --threads 2 --out "$D/vf05lo" >> "$D/vf05lo_log.txt" 2>&1
+    ;;
   repro)
     /usr/bin/time -a -v -o "$D/repro_time.txt" "$BIN" dem sweep --sample "$S/sample.json" --params "$P" \
       --v0 22.43635875231176,28.98043719415294 --sequences 2 --impacts 400 --seed 1 --threads 2 \
@@ -53,5 +62,5 @@ case "$STAGE" in
       --v0 "$SPEEDS" --sequences 8 --impacts 800 --seed 1 --threads 2 --out "$D/run" \
       >> "$D/seq_log.txt" 2>&1
     ;;
-  *) echo "unknown stage $STAGE (vf|vf05|repro|seq)" >&2; exit 2 ;;
+  *) echo "unknown stage $STAGE (vf|vf05|vf05lo|repro|seq)" >&2; exit 2 ;;
 esac
