@@ -83,6 +83,7 @@ other!(
     super::phases::DrawError,
     super::phases::SummaryError,
     crate::compare::CompareError,
+    super::analyze::AnalyzeError,
 );
 
 /// `Result` of a study's runner.

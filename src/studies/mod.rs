@@ -53,6 +53,7 @@ pub mod out;
 pub mod pack;
 pub mod phases;
 pub mod pool;
+pub mod run;
 pub mod sequence;
 pub mod source;
 pub mod sweep;

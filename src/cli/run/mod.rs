@@ -1,37 +1,15 @@
-//! `attrition run`: the main job — both mean-field flows and a DEM sequence study on the
-//! embedded default scenes, side by side on `μ` (docs/contracts.md).
+//! `attrition run`: its flags, mapped to [`attrition::studies::run::RunStudy`] (the study,
+//! its speed choice and `OUT/summary.md` are the library's, `studies::run`).
 //!
-//! 1. `OUT/csf`: the curve-shortening flow of the 1.4 × 1.2 rectangle (`attrition csf`
-//!    defaults); `OUT/gcf`: the Gauss curvature flow of the 1.4 × 1.2 × 1.0 cuboid (`attrition
-//!    gcf` defaults) — seconds.
-//! 2. `OUT/dem`: a sweep of impact sequences (`attrition dem sweep`) on a body packed on the
-//!    fly (`--particles`, pack seed 1, default DEM parameters), at `--v0` × `--sequences`
-//!    sequences × `--impacts`, then its scaling laws (`attrition analyze`). Without `--v0` the
-//!    speeds are chosen inside the body's own abrasion phase, `v_a < v0 < v_c` ([`abrasion`]):
-//!    two speeds log-spaced between the first broken beam `v_a` of its phase diagram (the
-//!    committed one of the default body when the recipe matches, else a quick one into
-//!    `OUT/phases`) and `v_c = 0.19 v_f` (the plateau reading of the default model's sequences). The
-//!    default, 2,000 particles × 3 sequences × 400 impacts, takes about 5 min on two cores.
-//!    In the default model's abrasion phase the residue levels off after losing a few per
-//!    cent (validation/dem/variants/RESULTS.md), so its `μ*` is not reached and summary.md
-//!    says so; `--v0` runs other speeds and summary.md names the phase of each. `--full` runs
-//!    the validation-scale study instead (8 speeds 17.4–104.2 m/s, across both phases, × 8
-//!    sequences × 400 impacts).
-//! 3. `OUT/compare`: `attrition compare` of the three.
-//! 4. `OUT/summary.md`: the `μ*` table of every model by both definitions with errors, the
-//!    paper's 0.34 beside them, the DEM's scaling numbers and the figure paths.
+//! The default, 2,000 particles × 3 sequences × 400 impacts at two speeds inside the body's
+//! abrasion phase, takes about 9 min on two cores (validation/run/RESULTS.md). `--v0` runs
+//! other speeds and summary.md names the phase of each. `--full` runs the validation-scale
+//! study instead (8 speeds 17.4–104.2 m/s, across both phases, × 8 sequences × 400 impacts).
 
-mod abrasion;
-mod summary;
-
-use anyhow::{bail, Context, Result};
-use attrition::analysis::scaling::AnalyzeParams;
-use attrition::compare::CompareParams;
+use anyhow::{bail, Result};
 use attrition::dem::sequence::sweep::{SweepParams, SweepSpeeds};
-use attrition::io::{write_atomic, OutLock};
-use attrition::studies::analyze::{self, AnalyzeRun};
+use attrition::studies::run::RunStudy;
 use attrition::studies::source::SampleSpec;
-use attrition::studies::sweep::SweepStudy;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -126,14 +104,13 @@ pub fn run(a: &RunArgs) -> Result<()> {
             ));
         }
     }
-    let dem = a.out.join("dem");
     let source = SampleSpec {
         particles: Some(if a.full { 2000 } else { particles }),
         pack_seed: attrition::DEFAULT_SEED,
         ..SampleSpec::default()
     };
-    let mut sweep = SweepParams {
-        // Without --v0 (and without --full) the speeds are chosen below, from the body's
+    let sweep = SweepParams {
+        // Without --v0 (and without --full) the study chooses the speeds from the body's
         // phases; the range is then unused.
         speeds: match &a.v0 {
             Some(list) if !a.full => SweepSpeeds::parse_list(list)?,
@@ -164,84 +141,14 @@ pub fn run(a: &RunArgs) -> Result<()> {
     }
     // Before anything uses rayon (packing the body does): the pool is built once.
     super::configure_threads(a.threads.n)?;
-    // Given speeds against the body's own step (a speed too fast for it was refused by the
-    // sweep, after the flows and a phase diagram had run).
-    if a.v0.is_some() || a.full {
-        let (sample, _) = source.load()?;
-        let dem = source.dem_params()?;
-        let spec = attrition::dem::impact::specimen::Specimen::new(&sample, &dem)?;
-        for v in sweep.speed_list()? {
-            spec.impact_step(v)
-                .map_err(|e| anyhow::anyhow!("invalid --v0: {e}"))?;
-        }
-    }
-    let _lock = OutLock::acquire(&a.out)?;
-    let t0 = std::time::Instant::now();
-    let phases = abrasion::body_phases(&source, a.threads.n, &a.out)?;
-    let chosen = !a.full && a.v0.is_none();
-    if chosen {
-        let v = abrasion::abrasion_speeds(phases.v_a.value, phases.v_c, 2);
-        if v.is_empty() {
-            bail!(
-                "the body has no abrasion phase by its phase diagram (v_a = {:.2} m/s >= v_c = \
-                 {:.2} m/s = {} v_f; {}): give the speeds with --v0",
-                phases.v_a.value,
-                phases.v_c,
-                abrasion::V_C_OVER_V_F,
-                phases.source
-            );
-        }
-        sweep.speeds = SweepSpeeds::List(v);
-    }
-    let speeds = sweep.speed_list()?;
-    eprintln!(
-        "v_a = {:.2} m/s, v_c = {:.2} m/s ({}); DEM speeds {}",
-        phases.v_a.value,
-        phases.v_c,
-        phases.source,
-        speeds
-            .iter()
-            .map(|v| format!("{v:.2} m/s ({})", phases.phase_of(*v)))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
-    let csf = attrition::studies::csf::run_default(&a.out.join("csf"))?;
-    print!("{}", csf.report(&a.out.join("csf")));
-    let gcf = attrition::studies::gcf::run_default(&a.out.join("gcf"))?;
-    println!("{}", gcf.report(&a.out.join("gcf")));
-    eprintln!("DEM sequences into {} …", dem.display());
-    let swept = attrition::studies::sweep::run(&SweepStudy {
-        source: source.clone(),
-        params: sweep.clone(),
+    let study = RunStudy {
+        out: a.out.clone(),
+        source,
+        sweep,
+        choose_speeds: !a.full && a.v0.is_none(),
         threads: a.threads.n,
-        shard: "0/1".into(),
-        out: dem.clone(),
-    })
-    .context("the DEM sweep of `attrition run` failed")?;
-    println!("{}", swept.report(&dem));
-    let scaling = analyze::run(
-        &AnalyzeRun {
-            threads: a.threads.n,
-            ..AnalyzeRun::of(dem.clone(), None)
-        },
-        &AnalyzeParams::default(),
-        &mut |w| eprintln!("{w}"),
-    )?;
-    print!("{}", scaling.report(&dem));
-    let cmp = a.out.join("compare");
-    let compared = attrition::studies::compare::run(
-        &CompareParams {
-            csf: Some(a.out.join("csf")),
-            gcf: Some(a.out.join("gcf")),
-            dem: dem.clone(),
-            fit: true,
-            ..CompareParams::default()
-        },
-        &cmp,
-    )?;
-    print!("{}", compared.report(&cmp));
-    let md = summary::summary_md(&a.out, t0.elapsed().as_secs_f64(), &phases, chosen)?;
-    write_atomic(&a.out.join("summary.md"), md.as_bytes())?;
-    println!("wrote {}", a.out.join("summary.md").display());
+    };
+    let record = attrition::studies::run::run(&study, &mut |s| print!("{s}"))?;
+    print!("{}", record.report(&a.out));
     Ok(())
 }

@@ -1,14 +1,14 @@
 //! `OUT/summary.md` of `attrition run`, from the files the run wrote and the body's phases.
 
 use super::abrasion::{BodyPhases, V_C_OVER_V_F};
-use anyhow::Result;
-use attrition::analysis::determined::Determined;
-use attrition::compare::PAPER_MU_STAR;
-use attrition::io::read_json;
-use attrition::paper::{
+use crate::analysis::determined::Determined;
+use crate::compare::PAPER_MU_STAR;
+use crate::io::read_json;
+use crate::paper::{
     ALPHA, ALPHA_ERR, GAMMA, GAMMA_ERR, SATURATED_B_OVER_A, SATURATED_C_OVER_A, VA_OVER_VF,
     VA_OVER_VF_ERR, VC_OVER_VF,
 };
+use crate::studies::error::Result;
 use std::fmt::Write as _;
 use std::path::Path;
 

@@ -10,11 +10,11 @@
 //! by the sequences of validation/dem/sequences/n2000_offset_healed (8 speeds × 8 sequences ×
 //! 400 impacts on the default model).
 
-use anyhow::{Context, Result};
-use attrition::analysis::phase_diagram::Estimate;
-use attrition::dem::impact::phase_sweep::{PhasesParams, PhasesStudy};
-use attrition::studies::phases::{self, PhasesRun, PhasesSummary};
-use attrition::studies::source::SampleSpec;
+use crate::analysis::phase_diagram::Estimate;
+use crate::dem::impact::phase_sweep::{PhasesParams, PhasesStudy};
+use crate::studies::error::{Because, Result, StudyError};
+use crate::studies::phases::{self, PhasesRun, PhasesSummary};
+use crate::studies::source::SampleSpec;
 use std::path::Path;
 
 /// `v_c / v_f` of the default model: `analyze` of validation/dem/sequences/n2000_offset_healed
@@ -48,8 +48,10 @@ pub struct BodyPhases {
 
 impl BodyPhases {
     fn from_summary(s: &PhasesSummary, source: String) -> Result<Self> {
-        let v_a = s.v_a.with_context(|| {
-            format!("the phase diagram ({source}) found no first broken beam: no v_a")
+        let v_a = s.v_a.ok_or_else(|| {
+            StudyError::Invalid(format!(
+                "the phase diagram ({source}) found no first broken beam: no v_a"
+            ))
         })?;
         Ok(Self {
             v_a,
@@ -98,7 +100,7 @@ fn committed_matches(fingerprint: &str, dem: &toml::Value) -> Result<(), String>
         .get("dem")
         .cloned()
         .unwrap_or(toml::Value::Boolean(false));
-    let diffs = attrition::sweep::impact_dem_diff(&there, dem);
+    let diffs = crate::sweep::impact_dem_diff(&there, dem);
     if diffs.is_empty() {
         Ok(())
     } else {
@@ -107,15 +109,22 @@ fn committed_matches(fingerprint: &str, dem: &toml::Value) -> Result<(), String>
 }
 
 /// The phases of the body `source` describes: the committed diagram when it matches, else a
-/// quick `dem phases` into `out/phases` (resumable like any phase diagram).
-pub fn body_phases(source: &SampleSpec, threads: usize, out: &Path) -> Result<BodyPhases> {
+/// quick `dem phases` into `out/phases` (resumable like any phase diagram), whose report goes to
+/// `report`.
+pub fn body_phases(
+    source: &SampleSpec,
+    threads: usize,
+    out: &Path,
+    report: &mut dyn FnMut(&str),
+) -> Result<BodyPhases> {
     let dem = source.dem_params()?;
     let (sample, _) = source.load()?;
-    let dem_toml = toml::Value::try_from(&dem).context("cannot record the DEM parameters")?;
+    let dem_toml =
+        toml::Value::try_from(&dem).because(|| "cannot record the DEM parameters".to_string())?;
     match committed_matches(&sample.fingerprint(), &dem_toml) {
         Ok(()) => {
             let s: PhasesSummary = serde_json::from_str(COMMITTED_SUMMARY)
-                .context("the committed phase diagram is corrupt")?;
+                .because(|| "the committed phase diagram is corrupt".to_string())?;
             BodyPhases::from_summary(
                 &s,
                 format!(
@@ -148,9 +157,9 @@ pub fn body_phases(source: &SampleSpec, threads: usize, out: &Path) -> Result<Bo
                 shard: "0/1".into(),
                 out: dir.clone(),
             })
-            .context("the quick phase diagram of `attrition run` failed")?;
+            .because(|| "the quick phase diagram of `attrition run` failed".to_string())?;
             if let Some(line) = outcome.report(&dir) {
-                println!("{line}");
+                report(&format!("{line}\n"));
             }
             let s = PhasesSummary::read(&dir)?;
             BodyPhases::from_summary(
@@ -184,10 +193,10 @@ mod tests {
         // The recorded DEM parameters are today's defaults but for [sequence].
         let rec: toml::Value = toml::from_str(COMMITTED_PARAMS).unwrap();
         let fp = rec["sample_fingerprint"].as_str().unwrap();
-        let dem = toml::Value::try_from(attrition::dem::params::DemParams::default()).unwrap();
+        let dem = toml::Value::try_from(crate::dem::params::DemParams::default()).unwrap();
         assert_eq!(committed_matches(fp, &dem), Ok(()));
         assert!(committed_matches("0000", &dem).is_err());
-        let mut other = attrition::dem::params::DemParams::default();
+        let mut other = crate::dem::params::DemParams::default();
         other.contact.friction *= 0.5;
         let e = committed_matches(fp, &toml::Value::try_from(other).unwrap()).unwrap_err();
         assert!(e.contains("friction"), "{e}");
