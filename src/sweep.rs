@@ -18,8 +18,8 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 pub use crate::tasks::{
-    check_distinct_speeds, check_task_count, log_speeds, speed_key, splitmix64, task_seed,
-    MAX_TASKS,
+    check_distinct_speeds, check_task_count, log_speeds, speed_key, speed_task_key, splitmix64,
+    task_seed, MAX_TASKS,
 };
 
 /// One shard of a sweep: tasks with `index % count == part`.
@@ -138,6 +138,13 @@ pub enum SweepError<E: std::error::Error + 'static> {
 /// The file of task `key` in sweep directory `dir`.
 pub fn task_path(dir: &Path, key: &str) -> PathBuf {
     dir.join("tasks").join(format!("{key}.json"))
+}
+
+/// How many tasks of `shard` have no result file in `dir` yet (what [`run`] will run).
+pub fn pending<T: Task>(dir: &Path, tasks: &[T], shard: Shard) -> usize {
+    (0..tasks.len())
+        .filter(|&i| shard.owns(i) && !task_path(dir, &tasks[i].key()).exists())
+        .count()
 }
 
 /// Runs the tasks of `shard` in parallel, skipping finished ones, writing each result as it

@@ -39,6 +39,12 @@ pub fn speed_key(v0: f64) -> String {
     format!("{v0:.6e}")
 }
 
+/// The task key of orientation or sequence `s` at speed `v0` (`v0_<speed_key>_sNNN`), the one
+/// key of a `dem phases` grid impact and of a `dem sweep` sequence.
+pub fn speed_task_key(v0: f64, s: usize) -> String {
+    format!("v0_{}_s{s:03}", speed_key(v0))
+}
+
 /// `n ≥ 2` log-spaced speeds from `lo` to `hi`, ascending: `lo · (hi/lo)^(k/(n−1))`, the last
 /// one `hi` exactly (the one grid of `dem phases` and `dem sweep`). `n = 1` gives `[lo]`.
 pub fn log_speeds(lo: f64, hi: f64, n: usize) -> Vec<f64> {
@@ -84,4 +90,21 @@ pub fn splitmix64(mut z: u64) -> u64 {
 /// The seed of task `index` of a sweep with master seed `master`.
 pub fn task_seed(master: u64, index: u64) -> u64 {
     splitmix64(splitmix64(master) ^ index.wrapping_mul(0xD6E8_FEB8_6659_FD93))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The committed studies' task files are named by this key: it must not change.
+    #[test]
+    fn the_speed_task_key_is_the_committed_file_stem() {
+        assert_eq!(
+            speed_task_key(22.43635875231176, 1),
+            "v0_2.243636e1_s001",
+            "validation/dem/sequences/n12000_offset_healed/run/tasks"
+        );
+        assert_eq!(speed_task_key(150.0, 23), "v0_1.500000e2_s023");
+        assert_eq!(speed_task_key(119.0551, 0), "v0_1.190551e2_s000");
+    }
 }

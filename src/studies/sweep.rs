@@ -96,7 +96,7 @@ struct SeqTask {
 
 impl Task for SeqTask {
     fn key(&self) -> String {
-        format!("v0_{}_s{:03}", crate::sweep::speed_key(self.v0), self.s)
+        crate::sweep::speed_task_key(self.v0, self.s as usize)
     }
     /// Sequence-major: every speed's sequence 0, then every speed's sequence 1, … so that a
     /// study stopped part-way holds all its speeds.
@@ -218,9 +218,7 @@ pub fn run(s: &SweepStudy) -> Result<SweepOutcome> {
     let owned = (0..tasks.len()).filter(|&i| shard.owns(i)).count();
     let record = |state: &str| sweep::ShardRecord::new(shard, state, "sequences", owned, &resolved);
     record("running")?.write(out)?;
-    let todo = (0..tasks.len())
-        .filter(|&i| shard.owns(i) && !sweep::task_path(out, &tasks[i].key()).exists())
-        .count();
+    let todo = sweep::pending(out, &tasks, shard);
     let progress = Progress::new(impact_bar(
         (todo as u64).saturating_mul(sp.impacts as u64),
         "sequences",

@@ -41,7 +41,7 @@ use crate::dem::params::DemParams;
 use crate::io::{write_csv, write_toml};
 use crate::studies::error::{Because, Result, StudyError};
 use crate::studies::source::SampleSpec;
-use crate::sweep::{self, task_path, Shard, ShardArg, Task};
+use crate::sweep::{self, Shard, ShardArg, Task};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -109,7 +109,7 @@ struct GridTask {
 
 impl Task for GridTask {
     fn key(&self) -> String {
-        format!("v0_{}_s{:03}", crate::sweep::speed_key(self.v0), self.s)
+        crate::sweep::speed_task_key(self.v0, self.s)
     }
 }
 
@@ -258,9 +258,7 @@ fn run_grid(
     let tasks = grid_tasks(pp);
     let owned = (0..tasks.len()).filter(|&i| shard.owns(i)).count();
     record(a, shard, "running", "grid", owned, resolved)?;
-    let todo = (0..tasks.len())
-        .filter(|&i| shard.owns(i) && !task_path(a.out, &tasks[i].key()).exists())
-        .count();
+    let todo = sweep::pending(a.out, &tasks, shard);
     let t0 = std::time::Instant::now();
     let pb = progress(todo, "impacts");
     let info = sweep::run(
@@ -382,9 +380,7 @@ fn run_onsets(
     }
     let owned = (0..onset_tasks.len()).filter(|&i| shard.owns(i)).count();
     record(a, shard, "running", "onsets", owned, resolved)?;
-    let todo = (0..onset_tasks.len())
-        .filter(|&i| shard.owns(i) && !task_path(a.out, &onset_tasks[i].key()).exists())
-        .count();
+    let todo = sweep::pending(a.out, &onset_tasks, shard);
     let pb = progress(todo, "v_a bisections");
     let bisection_impacts = AtomicUsize::new(0);
     let done = sweep::run(

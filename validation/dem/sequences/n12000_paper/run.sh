@@ -16,7 +16,8 @@
 # Every stage is resumable: rerun it after a kill (finished tasks are kept in DIR/tasks).
 #   vf05   v_f again with study_mixed.toml (the sequences' model), 24 orientations per speed.
 #   vf05lo 119.1 and 133.6 m/s with the same model and orientations (vf05's peak sat at 150).
-# Usage: validation/dem/sequences/n12000_paper/run.sh vf|vf05|vf05lo|repro|seq [BIN]
+#   vf05all the CLI's v_f of vf05 + vf05lo pooled into one 9-speed grid (24 impacts rerun).
+# Usage: validation/dem/sequences/n12000_paper/run.sh vf|vf05|vf05lo|vf05all|repro|seq [BIN]
 set -euo pipefail
 STAGE=${1:-vf}
 BIN=${2:-target/release/attrition}
@@ -47,6 +48,18 @@ case "$STAGE" in
       --v0-min 119.0551 --v0-max 133.6358 --velocities 2 --orientations 24 --seed 2 --end partition \
       --threads 2 --out "$D/vf05lo" >> "$D/vf05lo_log.txt" 2>&1
     ;;
+  vf05all)
+    # The CLI's own v_f of the pooled grid: 9 speeds 119.0551-300 m/s on the log spacing 2^(1/6)
+    # (vf05lo's upper speed, 133.6358, is 0.001 m/s off that grid, so its 24 impacts are run
+    # again at 133.6348; the other 192 are vf05's and vf05lo's task files, same seed and model).
+    mkdir -p "$D/vf05all/tasks"
+    [ -f "$D/vf05all/params.toml" ] || { cp -n "$D"/vf05/tasks/*.json "$D/vf05all/tasks/";
+      cp -n "$D"/vf05lo/tasks/v0_1.190551e2_*.json "$D/vf05all/tasks/"; }
+    /usr/bin/time -a -v -o "$D/vf05all_time.txt" "$BIN" dem phases --sample "$S/sample.json" \
+      --params validation/dem/variants/study_mixed.toml \
+      --v0-min 119.0551 --v0-max 300 --velocities 9 --orientations 24 --seed 2 --end partition \
+      --threads "${THREADS:-2}" --out "$D/vf05all" >> "$D/vf05all_log.txt" 2>&1
+    ;;
   repro)
     /usr/bin/time -a -v -o "$D/repro_time.txt" "$BIN" dem sweep --sample "$S/sample.json" --params "$P" \
       --v0 22.43635875231176,28.98043719415294 --sequences 2 --impacts 400 --seed 1 --threads 2 \
@@ -62,5 +75,5 @@ case "$STAGE" in
       --v0 "$SPEEDS" --sequences 8 --impacts 800 --seed 1 --threads 2 --out "$D/run" \
       >> "$D/seq_log.txt" 2>&1
     ;;
-  *) echo "unknown stage $STAGE (vf|vf05|vf05lo|repro|seq)" >&2; exit 2 ;;
+  *) echo "unknown stage $STAGE (vf|vf05|vf05lo|vf05all|repro|seq)" >&2; exit 2 ;;
 esac
