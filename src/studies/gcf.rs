@@ -15,9 +15,9 @@
 use super::error::{Because, Result};
 use crate::flow::gcf::{self, GcfParams, GcfRow, GcfSummary};
 use crate::io::plot::{Figure, Mark, Panel, Series};
-use crate::io::{write_csv, write_json, write_toml, OutLock, OutputError};
+use crate::io::{read_csv, read_json, write_csv, write_json, write_toml, OutLock, OutputError};
 use crate::shape::FacePair;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -31,7 +31,7 @@ pub struct GcfStudy {
 }
 
 /// The record of a run: `gcf_summary.json` (and the rows of `gcf.csv`, not in the JSON).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct GcfRecord {
     /// The run's summary.
     #[serde(flatten)]
@@ -96,6 +96,13 @@ impl GcfRecord {
     pub fn write(&self, dir: &Path) -> Result<(), OutputError> {
         write_csv(&dir.join("gcf.csv"), &self.samples)?;
         write_json(&dir.join("gcf_summary.json"), self)
+    }
+
+    /// Reads the record a run wrote into `dir` (`gcf_summary.json`, `gcf.csv`).
+    pub fn read(dir: &Path) -> Result<Self, OutputError> {
+        let mut r: Self = read_json(&dir.join("gcf_summary.json"))?;
+        r.samples = read_csv(&dir.join("gcf.csv"))?;
+        Ok(r)
     }
 
     /// Draws `gcf.png` into `path` ([`plot`]).
@@ -196,4 +203,34 @@ pub fn plot(path: &Path, s: &[GcfRow], summary: &GcfSummary) -> Result<(), Outpu
         ..Default::default()
     };
     Figure::new(vec![ratios, r, intact], 3).write_png(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What a run writes reads back as the record it returned.
+    #[test]
+    fn the_record_reads_back_as_written() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let mut params = GcfParams::default();
+        params.mu_max = 0.2;
+        let ran = run(&GcfStudy {
+            params,
+            out: dir.path().to_path_buf(),
+        })
+        .expect("the default scene runs");
+        let read = GcfRecord::read(dir.path()).expect("its record reads back");
+        assert_eq!(read.summary, ran.summary);
+        assert_eq!(read.samples, ran.samples);
+        assert_eq!(read.wall_s, ran.wall_s);
+        assert!(dir.path().join("gcf.png").is_file());
+        // The committed flow run the comparisons read (validation/compare/run.sh).
+        let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("validation/compare/n2000/gcf");
+        let c = GcfRecord::read(&committed).expect("the committed gcf run reads back");
+        assert_eq!(
+            c.summary.mu_star_intact.map(|m| (m * 1e4).round()),
+            Some(5054.0)
+        );
+    }
 }

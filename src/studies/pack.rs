@@ -11,8 +11,8 @@ use super::error::{Because, Result};
 use crate::dem::solid::pack::{beams::BeamStats, pack_sample, PackInfo, PackParams};
 use crate::dem::solid::sample::SampleSummary;
 use crate::io::vtk::{write_vtk_beams, write_vtk_particles, VtkBeams, VtkParticles};
-use crate::io::{write_atomic, write_json, write_toml, OutLock, OutputError};
-use serde::Serialize;
+use crate::io::{read_json, write_atomic, write_json, write_toml, OutLock, OutputError};
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// One sample to make and where it goes.
@@ -29,7 +29,7 @@ pub struct PackStudy {
 }
 
 /// The record of a packing, `sample_summary.json`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct PackRecord {
     /// The sample's summary.
     #[serde(flatten)]
@@ -116,6 +116,11 @@ impl PackRecord {
         write_json(&dir.join("sample_summary.json"), self)
     }
 
+    /// Reads the record `dem pack` wrote into `dir` (`sample_summary.json`).
+    pub fn read(dir: &Path) -> Result<Self, OutputError> {
+        read_json(&dir.join("sample_summary.json"))
+    }
+
     /// The line `dem pack` prints of this sample written into `out`.
     pub fn report(&self, out: &Path) -> String {
         let s = &self.sample;
@@ -137,5 +142,32 @@ impl PackRecord {
         summary.delaunay_seconds,
             out.display()
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What `dem pack` writes reads back as the record it returned.
+    #[test]
+    fn the_record_reads_back_as_written() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let ran = run(&PackStudy {
+            params: PackParams {
+                particles: 200,
+                ..PackParams::default()
+            },
+            vtk: false,
+            threads: 1,
+            out: dir.path().to_path_buf(),
+        })
+        .expect("a small packing");
+        let read = PackRecord::read(dir.path()).expect("its record reads back");
+        assert_eq!(read.sample, ran.sample);
+        assert_eq!(read.pack, ran.pack);
+        assert_eq!(read.bonding, ran.bonding);
+        assert_eq!(read.sample_file_bytes, ran.sample_file_bytes);
+        assert_eq!(read.threads, ran.threads);
     }
 }

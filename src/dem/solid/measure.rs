@@ -24,7 +24,7 @@ use serde::Serialize;
 use std::f64::consts::PI;
 
 /// Contact and volume statistics of a packing.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, serde::Deserialize)]
 pub struct PackingStats {
     /// Overlapping pairs.
     pub contacts: usize,

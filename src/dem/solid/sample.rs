@@ -206,7 +206,7 @@ fn invalid(field: impl Into<String>, value: impl std::fmt::Debug, allowed: &str)
 pub const MAX_OVERLAP: f64 = 0.25;
 
 /// What `sample_summary.json` reports about a sample (computed from the sample alone).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SampleSummary {
     /// Sample format version.
     pub format_version: u32,

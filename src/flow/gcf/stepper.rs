@@ -80,7 +80,7 @@ pub struct StepStats {
 }
 
 /// Rejected trial steps by reason.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RejectionCounts {
     /// Error estimate above the tolerance.
     pub error: usize,

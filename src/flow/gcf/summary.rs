@@ -34,7 +34,7 @@ use crate::fitting::bilinear::{self, NoBreak};
 use crate::fitting::extinction::{crossing, fit_power_law, window};
 use crate::fitting::fit_bilinear;
 use crate::shape::FacePair;
-use serde::Serialize;
+use serde::{Deserialize, Deserializer, Serialize};
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
@@ -74,7 +74,7 @@ pub fn bilinear_break_or_why(x: &[f64], y: &[f64], x_lo: f64, x_hi: f64) -> Resu
 }
 
 /// One value per face pair.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 pub struct PairValues<T = f64> {
     /// The `a` faces (smallest, `b0 × c0`).
     pub a: Option<T>,
@@ -104,7 +104,7 @@ impl<T: Copy> PairValues<T> {
 }
 
 /// Two values per face pair: the faces on the `+` and `−` side of the pair's axis.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 pub struct PairFaces {
     /// The `a` faces.
     pub a: [Option<f64>; 2],
@@ -115,7 +115,7 @@ pub struct PairFaces {
 }
 
 /// The `μ` at which a series falls below `level`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Crossing {
     /// The level.
     pub level: f64,
@@ -127,7 +127,7 @@ pub struct Crossing {
 pub const INTACT_LEVELS: [f64; 4] = [0.1, 0.05, 0.02, 0.01];
 
 /// The content of `gcf_summary.json`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GcfSummary {
     /// `polytope` or `mesh`.
     pub scheme: String,
@@ -168,6 +168,7 @@ pub struct GcfSummary {
     /// lies within the run and before any observed zero), or `observed zero crossing` (the
     /// first sample at which the pair's intact area is zero, where the fit lies beyond it or
     /// beyond the run).
+    #[serde(deserialize_with = "extinction_methods")]
     pub face_extinction_methods: PairValues<&'static str>,
     /// `μ*` from the bilinear fit of `b/a(μ)` over `mu_star_bilinear_window`; `None` if no
     /// break is resolved (b/a never rises, or the break is at the window's edge).
@@ -197,6 +198,35 @@ pub struct GcfSummary {
     /// Why a result above is `null`, keyed by its name (e.g. `mu_star_bilinear`,
     /// `face_extinction_mu.b`): a result that does not exist is not reported.
     pub not_reported: BTreeMap<String, String>,
+}
+
+/// The ways a pair's extinction is found (the values of `face_extinction_methods`).
+pub const EXTINCTION_METHODS: [&str; 3] = ["event", "power-law fit", "observed zero crossing"];
+
+/// Reads `face_extinction_methods` back: each value one of [`EXTINCTION_METHODS`].
+fn extinction_methods<'de, D: Deserializer<'de>>(
+    d: D,
+) -> Result<PairValues<&'static str>, D::Error> {
+    let named = |m: Option<String>| -> Result<Option<&'static str>, D::Error> {
+        m.map(|m| {
+            EXTINCTION_METHODS
+                .iter()
+                .copied()
+                .find(|k| *k == m)
+                .ok_or_else(|| {
+                    serde::de::Error::custom(format!(
+                        "face_extinction_methods: {m:?} is none of {EXTINCTION_METHODS:?}"
+                    ))
+                })
+        })
+        .transpose()
+    };
+    let p = PairValues::<String>::deserialize(d)?;
+    Ok(PairValues {
+        a: named(p.a)?,
+        b: named(p.b)?,
+        c: named(p.c)?,
+    })
 }
 
 /// Linear interpolation of `y(x)` at `xq` (x increasing).

@@ -14,10 +14,10 @@
 
 use crate::dem::solid::delaunay::Delaunay;
 use crate::math::Vec3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Bonding statistics.
-#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct BeamStats {
     /// The cutoff `λ` in units of `r_i + r_j`.
     pub cutoff: f64,

@@ -208,7 +208,7 @@ pub enum PackError {
 }
 
 /// Diagnostics of a packing run.
-#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct PackInfo {
     /// FIRE steps over all stages.
     pub fire_steps: usize,
