@@ -18,7 +18,7 @@ use crate::dem::params::DemParams;
 use crate::dem::solid::lattice::{lattice_sample, LatticeParams};
 use crate::dem::solid::sample::Sample;
 use crate::io::plot::{Figure, Mark, Panel, Series};
-use crate::io::{write_csv, write_json, write_toml, OutLock, OutputError};
+use crate::io::{read_csv, read_json, write_csv, write_json, write_toml, OutLock, OutputError};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -65,8 +65,9 @@ struct Resolved<'a> {
     dem: &'a DemParams,
 }
 
-/// The record of a compression test, `compress_summary.json`.
-#[derive(Debug, Clone, Serialize)]
+/// The record of a compression test, `compress_summary.json` (and the rows of
+/// `compress.csv`, not in the JSON).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CompressRecord {
     /// Young's modulus \[GPa\].
     pub youngs_modulus_gpa: f64,
@@ -208,7 +209,6 @@ pub fn run(a: &CompressStudy) -> Result<CompressRecord> {
         series: r.series,
     };
     let out = &a.out;
-    write_csv(&out.join("compress.csv"), &record.series)?;
     record.write(out)?;
     write_toml(
         &out.join("params.toml"),
@@ -224,9 +224,17 @@ pub fn run(a: &CompressStudy) -> Result<CompressRecord> {
 }
 
 impl CompressRecord {
-    /// Writes `dir/compress_summary.json`.
+    /// Writes `dir/compress.csv` and `dir/compress_summary.json`.
     pub fn write(&self, dir: &Path) -> Result<(), OutputError> {
+        write_csv(&dir.join("compress.csv"), &self.series)?;
         write_json(&dir.join("compress_summary.json"), self)
+    }
+
+    /// Reads the record [`Self::write`] wrote into `dir`.
+    pub fn read(dir: &Path) -> Result<Self, OutputError> {
+        let mut r: Self = read_json(&dir.join("compress_summary.json"))?;
+        r.series = read_csv(&dir.join("compress.csv"))?;
+        Ok(r)
     }
 
     /// Draws `png` ([`draw_compress`]): the axial stress and the lateral strain of the middle
@@ -379,4 +387,51 @@ pub fn draw_compress(
     };
     Figure::new(vec![p1, p2], 2).write_png(png)?;
     Ok(vec![png.to_path_buf()])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What `dem compress` writes reads back as the record it returned.
+    #[test]
+    fn the_record_reads_back_as_written() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let ran = run(&CompressStudy {
+            dem: DemParams::resolve(None, None).expect("the default parameters"),
+            params: CompressParams {
+                strain_rate: 400.0,
+                ..CompressParams::default()
+            },
+            source: CompressSource::Lattice(vec![5, 5, 10]),
+            seed: crate::DEFAULT_SEED,
+            threads: 1,
+            out: dir.path().to_path_buf(),
+        })
+        .expect("a small compression test");
+        let read = CompressRecord::read(dir.path()).expect("its record reads back");
+        assert_eq!(read, ran);
+        assert!(!read.series.is_empty());
+    }
+
+    /// The committed records read; those written before `strength_is_lower_bound` (and
+    /// `preset`, `height_over_width`) existed do not.
+    #[test]
+    fn the_committed_records_read() {
+        let v = Path::new(env!("CARGO_MANIFEST_DIR")).join("validation/dem");
+        for d in [
+            "variants/compress/offset",
+            "calibration/stretching/n2000_s1",
+        ] {
+            let r = CompressRecord::read(&v.join(d)).expect("a committed record reads");
+            assert!(!r.series.is_empty(), "{d}");
+        }
+        for (d, field) in [
+            ("compress_rate20", "strength_is_lower_bound"),
+            ("compress_random2000", "youngs_modulus_in_paper_band"),
+        ] {
+            let e = CompressRecord::read(&v.join(d)).expect_err("an older record");
+            assert!(e.to_string().contains(field), "{d}: {e}");
+        }
+    }
 }

@@ -15,8 +15,8 @@ use crate::dem::impact::row::ImpactRow;
 use crate::dem::sequence::SequenceRow;
 use crate::dem::solid::sample::Sample;
 use crate::error::InputError;
-use crate::io::{read_csv, write_json, OutputError};
-use serde::Serialize;
+use crate::io::{read_csv, read_json, write_json, OutputError};
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -68,7 +68,7 @@ pub enum OnsetError {
 }
 
 /// One size's entry.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SizeRow {
     pub run: String,
     pub particles: usize,
@@ -83,7 +83,7 @@ pub struct SizeRow {
 }
 
 /// The paper's reading at the largest size.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PaperReading {
     pub name: String,
     pub particles: usize,
@@ -94,7 +94,7 @@ pub struct PaperReading {
 }
 
 /// Mean residual mass of the sequence screen at one speed.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ScreenRow {
     pub v0: f64,
     pub sequences: usize,
@@ -104,7 +104,7 @@ pub struct ScreenRow {
 }
 
 /// `onset_summary.json`.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OnsetSummary {
     pub variant: String,
     pub commit: String,
@@ -316,6 +316,11 @@ impl OnsetSummary {
     pub fn write(&self, out: &Path) -> Result<(), OutputError> {
         write_json(&out.join("onset_summary.json"), self)
     }
+
+    /// Reads the record [`Self::write`] wrote into `dir`.
+    pub fn read(dir: &Path) -> Result<Self, OutputError> {
+        read_json(&dir.join("onset_summary.json"))
+    }
 }
 
 /// The sequence screen of a sweep directory: mean `m_r` after 50, 100, 150, 200 impacts.
@@ -376,4 +381,40 @@ fn screen(dir: &Path) -> Result<Vec<ScreenRow>, OnsetError> {
             }
         })
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const OFFSET: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/validation/dem/onset/offset");
+
+    /// The onset record of the committed `offset` phase diagrams reads back as written.
+    #[test]
+    fn the_record_reads_back_as_written() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let phases = Path::new(OFFSET).join("phases");
+        let ran = run(
+            &OnsetParams {
+                runs: ["n300", "n1000"].map(|n| phases.join(n)).to_vec(),
+                variant: "offset".into(),
+                paper_reading: "loss_0.3pct".into(),
+                sweep: None,
+            },
+            &mut |_| {},
+        )
+        .expect("the committed phase diagrams read");
+        ran.write(dir.path()).expect("the record writes");
+        let read = OnsetSummary::read(dir.path()).expect("its record reads back");
+        assert_eq!(read, ran);
+    }
+
+    /// The committed `validation/dem/onset/offset/onset_summary.json` is of an older format:
+    /// written before `sizes[].mass_from` was recorded, it does not read as today's record
+    /// (every committed `onset_summary.json` lacks it; rerun `dem onset` to read it).
+    #[test]
+    fn the_committed_record_is_older() {
+        let e = OnsetSummary::read(Path::new(OFFSET)).expect_err("an older record");
+        assert!(e.to_string().contains("mass_from"), "{e}");
+    }
 }

@@ -6,9 +6,9 @@
 use super::phases::{PhasesSummary, ReadError};
 use crate::analysis::phase_diagram::{pool, Estimate, Pooled};
 use crate::error::InputError;
-use crate::io::{write_json, OutputError};
+use crate::io::{read_json, write_json, OutputError};
 use crate::paper::{VA_OVER_VF, VA_OVER_VF_ERR};
-use serde::Serialize;
+use serde::{Deserialize, Deserializer, Serialize};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -32,7 +32,7 @@ pub enum PoolError {
 }
 
 /// One packing's estimates in `phases_pooled.json`.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PackingRow {
     pub run: String,
     pub particles: usize,
@@ -46,7 +46,7 @@ pub struct PackingRow {
 }
 
 /// `phases_pooled.json`.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PooledSummary {
     pub n_packings: usize,
     /// Orientations per speed in each packing.
@@ -58,9 +58,29 @@ pub struct PooledSummary {
     pub v1pct_over_vf: Option<Pooled>,
     pub paper_va_over_vf: f64,
     pub paper_va_over_vf_err: f64,
-    /// How `err` is formed (see `attrition::analysis::phase_diagram::Pooled`).
-    pub method: &'static str,
+    /// How `err` is formed ([`POOL_METHOD`]; see `attrition::analysis::phase_diagram::Pooled`).
+    #[serde(deserialize_with = "pool_method")]
+    pub method: Method,
     pub packings: Vec<PackingRow>,
+}
+
+/// The type of `method`: a `&'static str` ([`POOL_METHOD`]), named so that serde does not
+/// borrow it from the input (it reads into the constant).
+pub type Method = &'static str;
+
+/// How the pooled `err` is formed (the `method` of `phases_pooled.json`).
+pub const POOL_METHOD: &str = "mean over packings; err = sqrt(max(s^2, <err_i^2>)/P), s the standard deviation between packings";
+
+/// Reads `method` back: [`POOL_METHOD`], the only one.
+fn pool_method<'de, D: Deserializer<'de>>(d: D) -> Result<Method, D::Error> {
+    let m = String::deserialize(d)?;
+    if m == POOL_METHOD {
+        Ok(POOL_METHOD)
+    } else {
+        Err(serde::de::Error::custom(format!(
+            "method: {m:?} is not {POOL_METHOD:?}"
+        )))
+    }
 }
 
 /// Pools the phase diagrams of `p.runs`: refuses one packing given twice (the same directory,
@@ -166,7 +186,7 @@ pub fn run(p: &PoolParams) -> Result<PooledSummary, PoolError> {
         v1pct_over_vf: all(|r| r.v1pct_over_vf),
         paper_va_over_vf: crate::paper::VA_OVER_VF,
         paper_va_over_vf_err: crate::paper::VA_OVER_VF_ERR,
-        method: "mean over packings; err = sqrt(max(s^2, <err_i^2>)/P), s the standard deviation between packings",
+        method: POOL_METHOD,
         packings: rows,
     };
     Ok(summary)
@@ -176,6 +196,11 @@ impl PooledSummary {
     /// Writes `out/phases_pooled.json`.
     pub fn write(&self, out: &Path) -> Result<(), OutputError> {
         write_json(&out.join("phases_pooled.json"), self)
+    }
+
+    /// Reads the record [`Self::write`] wrote into `dir`.
+    pub fn read(dir: &Path) -> Result<Self, OutputError> {
+        read_json(&dir.join("phases_pooled.json"))
     }
 
     /// The summary line on standard output (the record written into `out`).
@@ -200,5 +225,44 @@ impl PooledSummary {
             f(self.v1pct_over_vf),
             out.join("phases_pooled.json").display()
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PHASES: &str = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/validation/dem/onset/offset/phases"
+    );
+
+    /// The pool of the committed `offset` packings at 2,000 particles reads back as written.
+    #[test]
+    fn the_record_reads_back_as_written() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let ran = run(&PoolParams {
+            runs: ["n2000", "n2000_pack2", "n2000_pack3"]
+                .map(|n| Path::new(PHASES).join(n))
+                .to_vec(),
+        })
+        .expect("the committed packings pool");
+        ran.write(dir.path()).expect("the record writes");
+        let read = PooledSummary::read(dir.path()).expect("its record reads back");
+        assert_eq!(read, ran);
+    }
+
+    /// The committed `phases_pooled.json` records read.
+    #[test]
+    fn the_committed_records_read() {
+        for d in [
+            Path::new(PHASES).join("n2000_pooled"),
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("validation/dem/phases/defaults/n2000_pooled"),
+        ] {
+            let r = PooledSummary::read(&d).expect("a committed record reads");
+            assert_eq!(r.n_packings, 3, "{}", d.display());
+            assert_eq!(r.method, POOL_METHOD);
+        }
     }
 }

@@ -39,7 +39,7 @@ use crate::dem::sequence::sweep::SweepParams;
 use crate::dem::sequence::{
     dt_range, run_sequence_from, SequenceEnd, SequenceResult, SequenceRow, SequenceState,
 };
-use crate::io::{write_csv, write_json, write_toml, OutLock};
+use crate::io::{read_json, write_csv, write_json, write_toml, OutLock, OutputError};
 use crate::sweep::{self, Shard, ShardArg, Task};
 use indicatif::ProgressBar;
 use serde::{Deserialize, Serialize};
@@ -109,7 +109,7 @@ impl Task for SeqTask {
 const HEARTBEAT_SECONDS: u64 = 60;
 
 /// Per-speed lines of `sweep_summary.json`.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct SpeedSummary {
     v0: f64,
     sequences: usize,
@@ -127,8 +127,9 @@ struct SpeedSummary {
     dt_max: Option<f64>,
 }
 
-/// `sweep_summary.json`.
-#[derive(Debug, Serialize)]
+/// The record of a merged sweep, `sweep_summary.json` ([`SweepSummary::write`],
+/// [`SweepSummary::read`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SweepSummary {
     speeds: Vec<SpeedSummary>,
     sequences: usize,
@@ -405,7 +406,7 @@ fn write_merged(
         .collect();
     write_csv(&out.join("sequences.csv"), &rows)?;
     write_csv(&out.join("timing.csv"), timing)?;
-    write_json(&out.join("sweep_summary.json"), summary)?;
+    summary.write(out)?;
     plot_sequences(
         &rows,
         &format!("N = {}", summary.particles),
@@ -480,6 +481,16 @@ fn read_checkpoint(path: &Path) -> Option<SequenceState> {
 }
 
 impl SweepSummary {
+    /// Writes `dir/sweep_summary.json`.
+    pub fn write(&self, dir: &Path) -> Result<(), OutputError> {
+        write_json(&dir.join("sweep_summary.json"), self)
+    }
+
+    /// Reads the record [`Self::write`] wrote into `dir`.
+    pub fn read(dir: &Path) -> Result<Self, OutputError> {
+        read_json(&dir.join("sweep_summary.json"))
+    }
+
     /// The lines `dem sweep` prints of this merged sweep written into `out` (a line per
     /// speed, then the totals; the last without its newline).
     pub fn report(&self, out: &Path) -> String {
@@ -507,5 +518,58 @@ impl SweepSummary {
             out.display()
         );
         r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::sequence::sweep::SweepSpeeds;
+
+    /// What a merged sweep writes reads back as the record it returned.
+    #[test]
+    fn the_record_reads_back_as_written() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let outcome = run(&SweepStudy {
+            source: SampleSpec {
+                particles: Some(150),
+                ..SampleSpec::default()
+            },
+            params: SweepParams {
+                speeds: SweepSpeeds::List(vec![30.0, 90.0]),
+                sequences: 2,
+                impacts: 2,
+                seed: 4,
+                ..SweepParams::default()
+            },
+            threads: 1,
+            shard: "0/1".into(),
+            out: dir.path().to_path_buf(),
+        })
+        .expect("a small sweep");
+        let SweepOutcome::Merged(ran) = outcome else {
+            panic!("one shard merges: {outcome:?}");
+        };
+        let read = SweepSummary::read(dir.path()).expect("its record reads back");
+        assert_eq!(read, ran);
+        assert_eq!(read.sequences, 4);
+    }
+
+    /// The committed `sweep_summary.json` records read (those without `dt_min`, `dt_max`
+    /// too); `n12000/run`'s is older (no `impact_seconds_total`) and does not.
+    #[test]
+    fn the_committed_records_read() {
+        let v = Path::new(env!("CARGO_MANIFEST_DIR")).join("validation");
+        for d in [
+            "dem/sequences/n2000_offset_healed/run",
+            "dem/sequences/n12000_literal/run",
+            "dem/onset/offset/sequences",
+            "compare/readings_n1000/sweep",
+        ] {
+            let r = SweepSummary::read(&v.join(d)).expect("a committed record reads");
+            assert!(r.sequences > 0 && !r.speeds.is_empty(), "{d}");
+        }
+        let e = SweepSummary::read(&v.join("dem/sequences/n12000/run")).expect_err("older");
+        assert!(e.to_string().contains("impact_seconds_total"), "{e}");
     }
 }

@@ -1,11 +1,9 @@
 //! The figures of `analyze`, drawn from the analysis just made or from its record alone
 //! (`--replot`, `attrition figures`).
 
-use crate::analysis::determined::Determined;
 use crate::analysis::scaling::{group, mean_curve, SpeedGroup};
 use crate::dem::sequence::SequenceRow;
 use crate::io::plot::{Figure, Mark, Panel, Series};
-use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
 use super::record::ScalingRecord;
@@ -55,34 +53,6 @@ pub(super) struct Drawn {
     critical: Option<(f64, f64, f64)>,
 }
 
-/// The part of `scaling.json` the figures read.
-#[derive(Deserialize)]
-struct Recorded {
-    n_max: usize,
-    sequences: usize,
-    m_r_asymptotic: Vec<RecordedSpeed>,
-    alpha: Determined,
-    gamma: Determined,
-    abrasion_speeds: Vec<f64>,
-    v_c: Determined,
-    beta: Determined,
-    #[serde(default)]
-    v_c_amplitude: Option<f64>,
-}
-
-#[derive(Deserialize)]
-struct RecordedSpeed {
-    v0: f64,
-    /// `m_r^a`: the plateau's (null where not levelled); in records written before issue 32
-    /// item 3, the fit's asymptote.
-    value: Option<f64>,
-    /// The fit's asymptote (records before issue 32 item 3: absent, `value` is it).
-    #[serde(default)]
-    fit_m_a: Option<f64>,
-    #[serde(default)]
-    m_r_last: Option<f64>,
-}
-
 /// One speed of [`Drawn`].
 #[derive(Debug, Clone, Copy)]
 struct DrawnSpeed {
@@ -94,52 +64,11 @@ struct DrawnSpeed {
     last: f64,
 }
 
-impl RecordedSpeed {
-    fn drawn(&self) -> DrawnSpeed {
-        match self.fit_m_a {
-            Some(fit) => DrawnSpeed {
-                v0: self.v0,
-                plateau: self.value,
-                norm: self.value.unwrap_or(fit.min(self.m_r_last.unwrap_or(fit))),
-                last: self.m_r_last.unwrap_or(fit),
-            },
-            // An older record: its value is the fit's asymptote, drawn as before.
-            None => {
-                let v = self.value.unwrap_or(0.0);
-                DrawnSpeed {
-                    v0: self.v0,
-                    plateau: Some(v),
-                    norm: v,
-                    last: v,
-                }
-            }
-        }
-    }
-}
-
 impl Drawn {
-    /// What the record `json` (to be written at `path`) draws: the same as [`Self::read`]
-    /// of the file.
+    /// What the record `json` (written, or to be written, at `path`) draws: the same
+    /// numbers as the record read back from the file ([`Self::read`]).
     pub(super) fn of(json: &ScalingRecord, path: &Path) -> Result<Self> {
-        let r: Recorded = serde_json::to_value(json)
-            .and_then(serde_json::from_value)
-            .because(|| "cannot read back the analysis record".into())?;
-        Self::recorded(r, path)
-    }
-
-    fn read(path: &Path) -> Result<Self> {
-        let text = crate::io::read_text(path)?;
-        let r: Recorded = serde_json::from_str(&text).because(|| {
-            format!(
-                "{} is not a scaling.json of `attrition analyze`",
-                path.display()
-            )
-        })?;
-        Self::recorded(r, path)
-    }
-
-    fn recorded(r: Recorded, path: &Path) -> Result<Self> {
-        let critical = match (r.v_c.value(), r.beta.value(), r.v_c_amplitude) {
+        let critical = match (json.v_c.value(), json.beta.value(), json.v_c_amplitude) {
             (Some(c), Some(b), Some(a)) => Some((c, b, a)),
             (Some(_), _, None) => {
                 return Err(AnalyzeError::Invalid(format!(
@@ -151,14 +80,37 @@ impl Drawn {
             _ => None,
         };
         Ok(Self {
-            n_max: r.n_max,
-            sequences: r.sequences,
-            asymptotes: r.m_r_asymptotic.iter().map(RecordedSpeed::drawn).collect(),
-            alpha: r.alpha.value(),
-            gamma: r.gamma.value(),
-            abrasion: r.abrasion_speeds,
+            n_max: json.n_max,
+            sequences: json.sequences,
+            asymptotes: json
+                .m_r_asymptotic
+                .iter()
+                .map(|s| DrawnSpeed {
+                    v0: s.v0,
+                    plateau: s.value,
+                    norm: s.value.unwrap_or(s.fit_m_a.min(s.m_r_last)),
+                    last: s.m_r_last,
+                })
+                .collect(),
+            alpha: json.alpha.value(),
+            gamma: json.gamma.value(),
+            abrasion: json.abrasion_speeds.clone(),
             critical,
         })
+    }
+
+    /// What the record at `path` draws: the file read as the [`ScalingRecord`] it is (a
+    /// record of an older format, without `fit_m_a` and `m_r_last` per speed, is refused).
+    fn read(path: &Path) -> Result<Self> {
+        let text = crate::io::read_text(path)?;
+        let r: ScalingRecord = serde_json::from_str(&text).because(|| {
+            format!(
+                "{} is not a scaling.json of `attrition analyze` (or one written before \
+                 fit_m_a and m_r_last were recorded: run `attrition analyze` on its sweep again)",
+                path.display()
+            )
+        })?;
+        Self::of(&r, path)
     }
 
     pub(super) fn plots(&self, groups: &[SpeedGroup], png: &ScalingPngs) -> Result<()> {

@@ -391,3 +391,56 @@ fn mass_rows(groups: &[SpeedGroup], n_max: usize) -> Vec<MassRow> {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn validation(d: &str) -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("validation")
+            .join(d)
+    }
+
+    /// The analysis of a committed sweep reads back as the record it returned.
+    #[test]
+    fn the_record_reads_back_as_written() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let a = AnalyzeRun {
+            threads: 1,
+            out: Some(dir.path().to_path_buf()),
+            ..AnalyzeRun::of(validation("compare/readings_n1000/sweep"), None)
+        };
+        let p = AnalyzeParams {
+            bootstrap: 20,
+            ..AnalyzeParams::default()
+        };
+        let ran = run(&a, &p, &mut |_| {}).expect("the committed sweep analyses");
+        let read = ScalingRecord::read(dir.path()).expect("its record reads back");
+        assert_eq!(read, ran);
+    }
+
+    /// The committed `scaling.json` records read, but the two of `work_precision`, written
+    /// before `m_r_last` and `fit_m_a` (issue 32 item 3), `v_c_amplitude` and the plateau
+    /// reading were recorded.
+    #[test]
+    fn the_committed_records_read() {
+        for d in [
+            "dem/sequences/n2000_offset_healed/run",
+            "dem/sequences/n2000/run",
+            "dem/sequences/n12000/run",
+            "dem/sequences/n12000_literal/run",
+            "dem/sequences/n12000_offset_healed/run",
+        ] {
+            let r = ScalingRecord::read(&validation(d)).expect("a committed record reads");
+            assert!(r.sequences > 0 && !r.m_r_asymptotic.is_empty(), "{d}");
+        }
+        for d in [
+            "dem/work_precision/n300/run",
+            "dem/work_precision/n1000/run",
+        ] {
+            let e = ScalingRecord::read(&validation(d)).expect_err("an older record");
+            assert!(e.to_string().contains("missing field"), "{d}: {e}");
+        }
+    }
+}

@@ -9,31 +9,31 @@ use crate::paper::{
     ALPHA, ALPHA_ERR, BETA, BETA_ERR, GAMMA, GAMMA_ERR, SATURATED_B_OVER_A, SATURATED_C_OVER_A,
     VC_OVER_VF, VC_OVER_VF_ERR,
 };
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::Path;
 
 use super::AnalyzeRun;
 
-#[derive(Debug, Serialize)]
-struct SpeedOut {
-    v0: f64,
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub(super) struct SpeedOut {
+    pub(super) v0: f64,
     /// `m_r^a` from the reached plateau (`analysis::scaling::Levels::m_plateau`: the mean
     /// residue after the last impact, where it lost less than 1 % of itself over the last
     /// quarter); `null` where the residue did not level off (`reason`).
-    value: Option<f64>,
+    pub(super) value: Option<f64>,
     /// Its bootstrap error; `null` where the data do not determine `m_r^a` (`reason`).
     err: Option<f64>,
     /// Why `m_r^a` is not determined (`analysis::determined`); absent where it is.
     #[serde(skip_serializing_if = "Option::is_none")]
     reason: Option<String>,
     /// The mean residue after the last impact.
-    m_r_last: f64,
+    pub(super) m_r_last: f64,
     /// `(m(3N/4) − m(N)) / m(3N/4)` of the mean residue.
     late_loss: Option<f64>,
     /// The asymptote `m_a` of the exponential fit m_a + (1 − m_a) e^(−N/N_c): an
     /// extrapolation, kept for comparison (`m_r^a` is `value`).
-    fit_m_a: f64,
+    pub(super) fit_m_a: f64,
     n_c: Determined,
     /// Whether the fit's plateau is reached (N_max >= 3 N_c, on a curve that left its
     /// initial value).
@@ -58,7 +58,7 @@ struct SpeedOut {
     late_b_over_a_err: Option<f64>,
 }
 
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct Dispersions {
     alpha: Option<[f64; 2]>,
     gamma: Option<[f64; 2]>,
@@ -67,9 +67,9 @@ struct Dispersions {
 
 /// `scaling.json`. Every law is a [`Determined`]: `{value, err}`, or `{value: null, err: null,
 /// reason}` where the data do not determine it (`analysis::determined`).
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ScalingRecord {
-    v_c: Determined,
+    pub(super) v_c: Determined,
     /// Whether the fitted v_c lies at an end of its search bracket (then it is only a bound,
     /// and beta with it is not determined by the data).
     v_c_at_bound: Option<bool>,
@@ -78,7 +78,7 @@ pub struct ScalingRecord {
     v_c_bracket: Option<[f64; 2]>,
     /// The amplitude `A` of the fit `m_r^a = A (v_c − v0)^β` (its point estimate), so the
     /// figure's power law can be redrawn from this record.
-    v_c_amplitude: Option<f64>,
+    pub(super) v_c_amplitude: Option<f64>,
     v_f: Determined,
     vc_over_vf: Determined,
     /// `v_c` by the plateau of the residue (`analysis::scaling::plateau_reading`): between
@@ -89,37 +89,37 @@ pub struct ScalingRecord {
     /// Its data: every speed's relative loss over the last quarter of the sequences, the
     /// bracket, the threshold.
     plateau: Option<PlateauOut>,
-    alpha: Determined,
+    pub(super) alpha: Determined,
     alpha_lifetime: Determined,
-    beta: Determined,
-    gamma: Determined,
+    pub(super) beta: Determined,
+    pub(super) gamma: Determined,
     gamma_pca: Determined,
     /// The shape collapse with γ := α (μ-universality): D of c/a, b/a at γ = α beside D at
     /// the best γ, and their ratio with its bootstrap error.
     gamma_at_alpha: Option<crate::analysis::scaling::GammaAtAlpha>,
     gamma_at_alpha_ratio: Determined,
-    m_r_asymptotic: Vec<SpeedOut>,
+    pub(super) m_r_asymptotic: Vec<SpeedOut>,
     /// The speeds γ is measured on: abrasion-phase speeds whose shape rises.
     gamma_speeds: Vec<f64>,
     /// The speeds whose late ratios are the saturation values.
     saturated_speeds: Vec<f64>,
     /// Speeds of a `--partial` analysis left out: fewer than two finished sequences (no
     /// bootstrap error), `[v0, sequences]`.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     speeds_left_out: Vec<[f64; 2]>,
     saturated_c_over_a: Determined,
     saturated_b_over_a: Determined,
     /// `[D at the exponent, D unscaled]` of every collapse.
     collapse_dispersion: Dispersions,
-    abrasion_speeds: Vec<f64>,
-    n_max: usize,
-    sequences: usize,
+    pub(super) abrasion_speeds: Vec<f64>,
+    pub(super) n_max: usize,
+    pub(super) sequences: usize,
     bootstrap: usize,
     partial: bool,
     paper: Paper,
 }
 
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct PlateauOut {
     /// `[v0, (m(3N/4) − m(N)) / m(3N/4)]` per speed.
     late_loss: Vec<[f64; 2]>,
@@ -128,7 +128,7 @@ struct PlateauOut {
     threshold: f64,
 }
 
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct Paper {
     vc_over_vf: [f64; 2],
     alpha: [f64; 2],
@@ -435,6 +435,11 @@ fn with_unit(e: &Determined, unit: &str) -> String {
 }
 
 impl ScalingRecord {
+    /// Reads the record `analyze` wrote into `dir` (`dir/scaling.json`).
+    pub fn read(dir: &Path) -> Result<Self, crate::io::OutputError> {
+        crate::io::read_json(&dir.join("scaling.json"))
+    }
+
     /// The report `analyze` prints of this record written into `out`: a line per speed, then
     /// the laws beside the paper's values (each line ends in a newline).
     pub fn report(&self, out: &Path) -> String {

@@ -143,7 +143,7 @@ impl PhasesSummary {
 }
 
 /// One reading of the onset in `phases_summary.json`: the speed and its ratio to `v_f`.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct VaReading {
     pub v: Estimate,
     pub over_vf: Estimate,

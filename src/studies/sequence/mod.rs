@@ -34,7 +34,7 @@ use crate::dem::params::DemParams;
 use crate::dem::sequence::{dt_range, run_sequence, SequenceEnd, SequenceParams, SequenceRow};
 use crate::dem::solid::sample::Sample;
 use crate::io::vtk::{write_vtk_beams, write_vtk_particles, VtkBeams, VtkParticles};
-use crate::io::{write_csv, write_json, write_toml, OutLock, OutputError};
+use crate::io::{read_json, write_csv, write_json, write_toml, OutLock, OutputError};
 use crate::series::ShapeSeries;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
@@ -107,8 +107,9 @@ impl Resolved {
     }
 }
 
-/// `sequence_summary.json`.
-#[derive(Debug, Serialize)]
+/// The record of a sequence, `sequence_summary.json` ([`SequenceSummary::write`],
+/// [`SequenceSummary::read`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SequenceSummary {
     v0: f64,
     seed: u64,
@@ -216,7 +217,7 @@ pub fn run(a: &SequenceStudy) -> Result<SequenceSummary> {
     };
     write_csv(&a.out.join("sequence.csv"), rows)?;
     write_csv(&a.out.join("timing.csv"), &result.costs)?;
-    write_json(&a.out.join("sequence_summary.json"), &summary)?;
+    summary.write(&a.out)?;
     write_toml(&a.out.join("params.toml"), &resolved)?;
     plot_sequences(
         rows,
@@ -227,6 +228,16 @@ pub fn run(a: &SequenceStudy) -> Result<SequenceSummary> {
 }
 
 impl SequenceSummary {
+    /// Writes `dir/sequence_summary.json`.
+    pub fn write(&self, dir: &Path) -> Result<(), OutputError> {
+        write_json(&dir.join("sequence_summary.json"), self)
+    }
+
+    /// Reads the record [`Self::write`] wrote into `dir`.
+    pub fn read(dir: &Path) -> Result<Self, OutputError> {
+        read_json(&dir.join("sequence_summary.json"))
+    }
+
     /// The line `dem sequence` prints of this sequence written into `out`.
     pub fn report(&self, out: &Path) -> String {
         let f = &self.final_row;
@@ -283,4 +294,34 @@ fn write_residue(dir: &Path, impact: u32, s: &Sample) -> Result<(), OutputError>
             load_ratio: &vec![0.0; intact.len()],
         },
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What `dem sequence` writes reads back as the record it returned.
+    #[test]
+    fn the_record_reads_back_as_written() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let ran = run(&SequenceStudy {
+            source: SampleSpec {
+                particles: Some(150),
+                ..SampleSpec::default()
+            },
+            impact: ImpactParams {
+                v0: 40.0,
+                ..ImpactParams::default()
+            },
+            sequence: SequenceParams { impacts: 3 },
+            seed: 4,
+            vtk: false,
+            threads: 1,
+            out: dir.path().to_path_buf(),
+        })
+        .expect("a short sequence");
+        let read = SequenceSummary::read(dir.path()).expect("its record reads back");
+        assert_eq!(read, ran);
+        assert_eq!(read.impacts, 3);
+    }
 }
