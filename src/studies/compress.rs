@@ -1,6 +1,6 @@
 //! The virtual uniaxial compression test of the DEM solid, `attrition dem compress`
 //! (calibration against Table 1: E = 7.4 ± 0.5 GPa, ν = 0.2, strength 110 MPa):
-//! [`CompressStudy`] → [`run`] → [`CompressRecord`] (`write`, `report`). The test itself is
+//! [`CompressStudy`] → [`run`] → [`CompressRecord`] (`write`, `read`, `draw`, `report`). The test itself is
 //! [`crate::dem::calibration::compress`]'s.
 //!
 //! Writes into `out`: `compress.csv` (`time_s,strain,stress_pa,lateral_strain,broken_beams`),
@@ -405,7 +405,8 @@ mod tests {
             },
             source: CompressSource::Lattice(vec![5, 5, 10]),
             seed: crate::DEFAULT_SEED,
-            threads: 1,
+            // The global pool, shared with the other tests of this process (a count builds it).
+            threads: 0,
             out: dir.path().to_path_buf(),
         })
         .expect("a small compression test");
@@ -421,13 +422,19 @@ mod tests {
         let v = Path::new(env!("CARGO_MANIFEST_DIR")).join("validation/dem");
         for d in [
             "variants/compress/offset",
+            "variants/compress/bonded_hertz",
+            "variants/compress/never",
+            "variants/compress/threshold",
             "calibration/stretching/n2000_s1",
+            "calibration/stretching/n2000_s1_literal",
+            "calibration/stretching/n2000_s2",
         ] {
             let r = CompressRecord::read(&v.join(d)).expect("a committed record reads");
             assert!(!r.series.is_empty(), "{d}");
         }
         for (d, field) in [
             ("compress_rate20", "strength_is_lower_bound"),
+            ("compress_rate40", "strength_is_lower_bound"),
             ("compress_random2000", "youngs_modulus_in_paper_band"),
         ] {
             let e = CompressRecord::read(&v.join(d)).expect_err("an older record");

@@ -213,8 +213,10 @@ mod tests {
     #[test]
     fn the_record_reads_back_as_written() {
         let dir = tempfile::tempdir().expect("a temporary directory");
-        let mut params = GcfParams::default();
-        params.mu_max = 0.2;
+        let params = GcfParams {
+            mu_max: 0.2,
+            ..GcfParams::default()
+        };
         let ran = run(&GcfStudy {
             params,
             out: dir.path().to_path_buf(),

@@ -1,7 +1,8 @@
 //! The studies as library records, above the models and their analyses: each study's record
 //! (what it writes, read back by the commands that compose studies) and its figures drawn
 //! beside it, the way [`crate::compare`] is. `cli` maps flags to them; `run` and `figures` read
-//! them from here, never from another CLI file.
+//! them from here, never from another CLI file. Every record reads back what its `write` wrote
+//! (`read(dir)`; a record of an older format is refused, naming the field it lacks).
 //!
 //! * [`phases`] — `dem phases`: its runner ([`phases::run`]: the grid and onset tasks,
 //!   resumable and shardable), `phases_summary.json`, `fragment_histogram.csv`, `phases.png`,

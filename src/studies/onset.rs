@@ -409,12 +409,25 @@ mod tests {
         assert_eq!(read, ran);
     }
 
-    /// The committed `validation/dem/onset/offset/onset_summary.json` is of an older format:
-    /// written before `sizes[].mass_from` was recorded, it does not read as today's record
-    /// (every committed `onset_summary.json` lacks it; rerun `dem onset` to read it).
+    /// The committed `validation/dem/onset/*/onset_summary.json` are of an older format:
+    /// written before `sizes[].mass_from` was recorded, they do not read as today's record
+    /// (rerun `dem onset` on their phase diagrams to read them).
     #[test]
-    fn the_committed_record_is_older() {
-        let e = OnsetSummary::read(Path::new(OFFSET)).expect_err("an older record");
-        assert!(e.to_string().contains("mass_from"), "{e}");
+    fn the_committed_records_are_older() {
+        let onset = Path::new(OFFSET).parent().expect("validation/dem/onset");
+        let mut n = 0;
+        for e in std::fs::read_dir(onset).expect("the onset records") {
+            let dir = e.expect("a directory entry").path();
+            if dir.join("onset_summary.json").is_file() {
+                let e = OnsetSummary::read(&dir).expect_err("an older record");
+                assert!(
+                    e.to_string().contains("mass_from"),
+                    "{}: {e}",
+                    dir.display()
+                );
+                n += 1;
+            }
+        }
+        assert!(n >= 14, "{n} records");
     }
 }

@@ -159,7 +159,8 @@ mod tests {
                 ..PackParams::default()
             },
             vtk: false,
-            threads: 1,
+            // The global pool, shared with the other tests of this process (a count builds it).
+            threads: 0,
             out: dir.path().to_path_buf(),
         })
         .expect("a small packing");

@@ -1,7 +1,7 @@
 //! The study `attrition dem sweep`: impact sequences over a list of speeds × `K` sequences per
 //! speed (docs/dem.md §7–8), the data of the scaling laws ([`super::analyze`]):
-//! [`SweepStudy`] → [`run`] → [`SweepOutcome`] (the merged [`SweepSummary`], or this shard's
-//! part).
+//! [`SweepStudy`] → [`run`] → [`SweepOutcome`] (the merged [`SweepSummary`]: `write`, `read`,
+//! `report`; or this shard's part).
 //!
 //! A resumable, shardable sweep ([`crate::sweep`]): sequence `s` at speed `v0` is one task
 //! (`DIR/tasks/v0_<v0>_s<s>.json`, written atomically when it ends), its seed derived from the
@@ -542,7 +542,8 @@ mod tests {
                 seed: 4,
                 ..SweepParams::default()
             },
-            threads: 1,
+            // The global pool, shared with the other tests of this process (a count builds it).
+            threads: 0,
             shard: "0/1".into(),
             out: dir.path().to_path_buf(),
         })
@@ -562,9 +563,20 @@ mod tests {
         let v = Path::new(env!("CARGO_MANIFEST_DIR")).join("validation");
         for d in [
             "dem/sequences/n2000_offset_healed/run",
+            "dem/sequences/n2000/run",
             "dem/sequences/n12000_literal/run",
+            "dem/sequences/n12000_offset_healed/run",
+            "dem/onset/never/sequences",
             "dem/onset/offset/sequences",
+            "dem/onset/offset_healed/sequences",
+            "dem/onset/spring/sequences",
+            "dem/onset/spring_never/sequences",
+            "dem/onset/spring_offset/sequences",
+            "dem/onset/stock/sequences",
+            "dem/work_precision/n300/run",
+            "dem/work_precision/n1000/run",
             "compare/readings_n1000/sweep",
+            "perf/mixed/sequences_n2000",
         ] {
             let r = SweepSummary::read(&v.join(d)).expect("a committed record reads");
             assert!(r.sequences > 0 && !r.speeds.is_empty(), "{d}");

@@ -407,7 +407,8 @@ mod tests {
     fn the_record_reads_back_as_written() {
         let dir = tempfile::tempdir().expect("a temporary directory");
         let a = AnalyzeRun {
-            threads: 1,
+            // The global pool, shared with the other tests of this process (a count builds it).
+            threads: 0,
             out: Some(dir.path().to_path_buf()),
             ..AnalyzeRun::of(validation("compare/readings_n1000/sweep"), None)
         };

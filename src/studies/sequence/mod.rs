@@ -1,6 +1,7 @@
 //! The study of one impact sequence, `attrition dem sequence` (docs/dem.md §7): the body hit
 //! again and again at `v0`, its largest fragment carried on as the residue
-//! ([`crate::dem::sequence`]): [`SequenceStudy`] → [`run`] → [`SequenceSummary`]; the
+//! ([`crate::dem::sequence`]): [`SequenceStudy`] → [`run`] → [`SequenceSummary`] (`write`,
+//! `read`, `report`); the
 //! figure of its rows, `sequence.png` ([`plot_sequences`], also `dem sweep`'s); the
 //! parameter record [`Resolved`] a sweep extends.
 //!
@@ -316,7 +317,8 @@ mod tests {
             sequence: SequenceParams { impacts: 3 },
             seed: 4,
             vtk: false,
-            threads: 1,
+            // The global pool, shared with the other tests of this process (a count builds it).
+            threads: 0,
             out: dir.path().to_path_buf(),
         })
         .expect("a short sequence");
