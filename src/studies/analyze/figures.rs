@@ -44,7 +44,8 @@ pub(super) struct Drawn {
     sequences: usize,
     /// Per speed ascending: `v0`, `m_r^a` from the reached plateau (`None` where the residue
     /// did not level off), the level its mass curve is normalised by in the collapse (that
-    /// plateau, else the fit's asymptote but never above the data), the fit's asymptote.
+    /// plateau, else the fit's asymptote but never above the data), the mean residue after
+    /// the last impact.
     asymptotes: Vec<DrawnSpeed>,
     alpha: Option<f64>,
     gamma: Option<f64>,
