@@ -157,8 +157,14 @@ pub fn summary_md(out: &Path, wall: f64, phases: &BodyPhases, chosen: bool) -> R
     if c["mu_star"]["dem"]["bilinear"].is_null() && c["mu_star"]["dem"]["intact"].is_null() {
         let _ = writeln!(
             m,
-            "\nThe DEM's μ* is not reached at these speeds: in the default model's abrasion phase the residue levels off after losing a few per cent of its mass (a finite residue, the paper's abrasion phase; validation/dem/variants/RESULTS.md), far from μ ≈ {}. Speeds near or above v_c (`--v0`, or `--full`) reach larger μ.",
-            PAPER_MU_STAR
+            "\nThe DEM's μ* is not reached at these speeds ({} particles): the residue loses too little mass to get near μ ≈ {}.{} The comparison inside the abrasion phase at the paper's size is validation/dem/sequences/n12000_paper (running; its comparison goes to validation/compare). Speeds near or above v_c (`--v0`, or `--full`) reach larger μ.",
+            w["particles"],
+            PAPER_MU_STAR,
+            if w["particles"].as_u64().is_some_and(|n| n < 12_000) {
+                " Below 12,000 particles that is mostly a size effect, not the paper's abrasion phase: at the same speeds the default model's 2,000- and 4,000-particle residues level off after a few per cent while 8,000 and 12,000 keep abrading (validation/dem/sequences/size/RESULTS.md)."
+            } else {
+                ""
+            }
         );
     }
     let _ = writeln!(
