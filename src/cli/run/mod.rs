@@ -2,7 +2,7 @@
 //! its speed choice and `OUT/summary.md` are the library's, `studies::run`).
 //!
 //! The default, 2,000 particles × 3 sequences × 400 impacts at two speeds inside the body's
-//! abrasion phase, takes about 9 min on two cores (validation/run/RESULTS.md). `--v0` runs
+//! abrasion phase, takes 5–9 min on two cores by the host (validation/run/RESULTS.md). `--v0` runs
 //! other speeds and summary.md names the phase of each. `--full` runs the validation-scale
 //! study instead (8 speeds 17.4–104.2 m/s, across both phases, × 8 sequences × 400 impacts).
 
