@@ -30,6 +30,8 @@
 //! * [`compress`] — `dem compress`: one compression test ([`compress::run`]), `compress.csv`,
 //!   `compress_summary.json`, `compress.png` ([`compress::draw_compress`], which
 //!   `figures::dem_material` redraws from a directory).
+//! * [`run`] — `attrition run`: the flows, a DEM sweep inside the body's abrasion phase, its
+//!   analysis and comparison ([`run::run`]), `summary.md` ([`run::RunRecord`]).
 //!
 //! Beside them what every runner shares: [`source`] (where the body comes from, what the shared
 //! flags map to), [`threads`] (the rule of every `--threads`), [`out`] (the output directories:
