@@ -101,6 +101,20 @@ pub fn require_poisson(field: &str, value: f64) -> Result<(), InputError> {
     }
 }
 
+/// A name a record wrote (`value` of `field`), read back as the one of `allowed` it equals (the
+/// records keep such names as `&'static str` constants); any other name is refused, naming them.
+pub fn recorded_name<E: serde::de::Error>(
+    field: &str,
+    value: &str,
+    allowed: &[&'static str],
+) -> Result<&'static str, E> {
+    allowed
+        .iter()
+        .copied()
+        .find(|k| *k == value)
+        .ok_or_else(|| E::custom(format!("{field}: {value:?} is none of {allowed:?}")))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -74,13 +74,7 @@ pub const POOL_METHOD: &str = "mean over packings; err = sqrt(max(s^2, <err_i^2>
 /// Reads `method` back: [`POOL_METHOD`], the only one.
 fn pool_method<'de, D: Deserializer<'de>>(d: D) -> Result<Method, D::Error> {
     let m = String::deserialize(d)?;
-    if m == POOL_METHOD {
-        Ok(POOL_METHOD)
-    } else {
-        Err(serde::de::Error::custom(format!(
-            "method: {m:?} is not {POOL_METHOD:?}"
-        )))
-    }
+    crate::error::recorded_name("method", &m, &[POOL_METHOD])
 }
 
 /// Pools the phase diagrams of `p.runs`: refuses one packing given twice (the same directory,

@@ -207,19 +207,9 @@ pub const EXTINCTION_METHODS: [&str; 3] = ["event", "power-law fit", "observed z
 fn extinction_methods<'de, D: Deserializer<'de>>(
     d: D,
 ) -> Result<PairValues<&'static str>, D::Error> {
-    let named = |m: Option<String>| -> Result<Option<&'static str>, D::Error> {
-        m.map(|m| {
-            EXTINCTION_METHODS
-                .iter()
-                .copied()
-                .find(|k| *k == m)
-                .ok_or_else(|| {
-                    serde::de::Error::custom(format!(
-                        "face_extinction_methods: {m:?} is none of {EXTINCTION_METHODS:?}"
-                    ))
-                })
-        })
-        .transpose()
+    let named = |m: Option<String>| {
+        m.map(|m| crate::error::recorded_name("face_extinction_methods", &m, &EXTINCTION_METHODS))
+            .transpose()
     };
     let p = PairValues::<String>::deserialize(d)?;
     Ok(PairValues {

@@ -12,6 +12,7 @@
 
 use crate::analysis::phase_diagram::Estimate;
 use crate::dem::impact::phase_sweep::{PhasesParams, PhasesStudy};
+use crate::dem::solid::sample::Sample;
 use crate::studies::error::{Because, Result, StudyError};
 use crate::studies::phases::{self, PhasesRun, PhasesSummary};
 use crate::studies::source::SampleSpec;
@@ -108,17 +109,17 @@ fn committed_matches(fingerprint: &str, dem: &toml::Value) -> Result<(), String>
     }
 }
 
-/// The phases of the body `source` describes: the committed diagram when it matches, else a
-/// quick `dem phases` into `out/phases` (resumable like any phase diagram), whose report goes to
-/// `report`.
+/// The phases of the body `source` describes (`sample`, loaded from it): the committed diagram
+/// when it matches, else a quick `dem phases` into `out/phases` (resumable like any phase
+/// diagram), whose report goes to `report`.
 pub fn body_phases(
     source: &SampleSpec,
+    sample: &Sample,
     threads: usize,
     out: &Path,
     report: &mut dyn FnMut(&str),
 ) -> Result<BodyPhases> {
     let dem = source.dem_params()?;
-    let (sample, _) = source.load()?;
     let dem_toml =
         toml::Value::try_from(&dem).because(|| "cannot record the DEM parameters".to_string())?;
     match committed_matches(&sample.fingerprint(), &dem_toml) {

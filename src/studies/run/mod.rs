@@ -72,10 +72,11 @@ impl RunRecord {
 pub fn run(r: &RunStudy, report: &mut dyn FnMut(&str)) -> Result<RunRecord> {
     let out = &r.out;
     let mut sweep = r.sweep.clone();
+    // The body, once (packed on the fly: the sweep packs its own).
+    let (sample, _) = r.source.load()?;
     // Given speeds against the body's own step (a speed too fast for it was refused by the
     // sweep, after the flows and a phase diagram had run).
     if !r.choose_speeds {
-        let (sample, _) = r.source.load()?;
         let dem = r.source.dem_params()?;
         let spec = crate::dem::impact::specimen::Specimen::new(&sample, &dem)?;
         for v in sweep.speed_list()? {
@@ -84,7 +85,7 @@ pub fn run(r: &RunStudy, report: &mut dyn FnMut(&str)) -> Result<RunRecord> {
     }
     let _lock = OutLock::acquire(out)?;
     let t0 = std::time::Instant::now();
-    let phases = body_phases(&r.source, r.threads, out, report)?;
+    let phases = body_phases(&r.source, &sample, r.threads, out, report)?;
     if r.choose_speeds {
         let v = abrasion_speeds(phases.v_a.value, phases.v_c, 2);
         if v.is_empty() {
