@@ -262,6 +262,58 @@ fn analyze_and_compare_write_their_contracts() {
             == std::fs::read(d.join("cmp/compare.png")).unwrap(),
         "compare.png redrawn from its records differs"
     );
+    // compare --partial reads the finished task files of a sweep still running: on a
+    // finished sweep it is the same comparison as from sequences.csv, byte for byte.
+    let flows = ["--csf", "cmp/csf", "--gcf", "cmp/gcf", "--bootstrap", "10"];
+    let partial = |dem: &str, out: &str| {
+        let mut args = vec!["compare", "--dem", dem, "--partial", "--out", out];
+        args.extend(flows);
+        run_in(d, &args)
+    };
+    let o = partial("sw", "cmp_partial");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = |dir: &str| std::fs::read(d.join(dir).join("compare.csv")).unwrap();
+    let summary = |dir: &str| -> serde_json::Value {
+        serde_json::from_str(
+            &std::fs::read_to_string(d.join(dir).join("compare_summary.json")).unwrap(),
+        )
+        .unwrap()
+    };
+    let mut args = vec!["compare", "--dem", "sw", "--out", "cmp_given"];
+    args.extend(flows);
+    assert!(run_in(d, &args).status.success());
+    assert!(
+        csv("cmp_partial") == csv("cmp_given"),
+        "--partial changed compare.csv"
+    );
+    assert_eq!(summary("cmp_partial"), summary("cmp_given"));
+    let recorded = std::fs::read_to_string(d.join("cmp_partial/params.toml")).unwrap();
+    assert!(recorded.contains("partial = true"), "{recorded}");
+    // A speed with one finished sequence has no bootstrap error: left out, and named.
+    let tasks = d.join("running/tasks");
+    std::fs::create_dir_all(&tasks).unwrap();
+    for e in std::fs::read_dir(d.join("sw/tasks")).unwrap() {
+        let f = e.unwrap().path();
+        let name = f.file_name().unwrap().to_string_lossy().to_string();
+        if !(name.starts_with("v0_2.500000e1_s00") && !name.contains("s000")) {
+            std::fs::copy(&f, tasks.join(&name)).unwrap();
+        }
+    }
+    let o = partial("running", "cmp_running");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("leaves out v0 = 25 m/s (1 sequence)"),
+        "{}",
+        stderr(&o)
+    );
+    let s = summary("cmp_running");
+    assert!(
+        !s["mu_star_dem_speeds"]
+            .as_object()
+            .unwrap()
+            .contains_key("v0=25.00"),
+        "{s}"
+    );
 }
 
 /// A sweep that cannot determine the laws' errors is refused, not reported with a vanishing

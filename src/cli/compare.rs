@@ -24,6 +24,10 @@ pub struct CompareArgs {
     /// A `dem sweep` directory (sequences.csv).
     #[arg(long)]
     pub dem: PathBuf,
+    /// Read the sequences finished so far from DEM/tasks (a sweep still running); a speed with
+    /// fewer than two finished sequences is left out (no bootstrap error) and named.
+    #[arg(long)]
+    pub partial: bool,
     /// Step d of the common μ grid 0, d, 2d, …, in [1e-4, 0.1] (at most 10,001 grid points:
     /// finer than any model resolves).
     #[arg(long, allow_hyphen_values = true, default_value_t = CompareParams::default().grid_step)]
@@ -82,6 +86,7 @@ impl CompareArgs {
             csf: self.csf.clone(),
             gcf: self.gcf.clone(),
             dem: self.dem.clone(),
+            partial: self.partial,
             grid_step: self.grid_step,
             window: self.window,
             onset_threshold: self.onset_threshold,

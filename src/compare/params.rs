@@ -22,6 +22,10 @@ pub struct CompareParams {
     pub gcf: Option<PathBuf>,
     /// A `dem sweep` directory (its `sequences.csv`). Required; default empty.
     pub dem: PathBuf,
+    /// Read the sequences finished so far from `dem/tasks` (a sweep still running) instead of
+    /// its `sequences.csv`; a speed with fewer than two finished sequences is left out (no
+    /// bootstrap error). Read by the runner, [`crate::studies::compare::run`]. Default false.
+    pub partial: bool,
     /// Step `d` of the common μ grid `0, d, 2d, … ≤ 1` [-]. Default 0.01; in `[1e-4, 0.1]`
     /// (at most 10,001 grid points: finer than any model resolves).
     pub grid_step: f64,
@@ -64,6 +68,7 @@ impl Default for CompareParams {
             csf: None,
             gcf: None,
             dem: PathBuf::new(),
+            partial: false,
             grid_step: 0.01,
             window: 0.5,
             intact_levels: vec![0.0, 0.01, 0.05],
@@ -246,11 +251,21 @@ impl CompareParams {
                 "must be 2 to 100,000 resamplings",
             ));
         }
-        if !self.dem.join("sequences.csv").exists() {
+        if self.partial {
+            if !self.dem.join("tasks").is_dir() {
+                return Err(InputError::new(
+                    "--dem",
+                    self.dem.display(),
+                    "no tasks/ directory (--partial reads a running `attrition dem sweep`'s \
+                     finished task files)",
+                ));
+            }
+        } else if !self.dem.join("sequences.csv").exists() {
             return Err(InputError::new(
                 "--dem",
                 self.dem.display(),
-                "no sequences.csv (a finished `attrition dem sweep` directory)",
+                "no sequences.csv (a finished `attrition dem sweep` directory; --partial reads \
+                 a running one's finished task files)",
             ));
         }
         Ok(())

@@ -43,6 +43,10 @@ pub struct Resolved {
     pub gcf: String,
     /// The DEM sweep read.
     pub dem: String,
+    /// [`CompareParams::partial`]: the sweep's finished task files were read, not its
+    /// `sequences.csv` (absent in records written before it existed).
+    #[serde(default)]
+    pub partial: bool,
     /// [`CompareParams::grid_step`].
     pub grid_step: f64,
     /// [`CompareParams::window`].
@@ -438,6 +442,7 @@ pub fn compare(
         csf: csf_dir.display().to_string(),
         gcf: gcf_dir.display().to_string(),
         dem: p.dem.display().to_string(),
+        partial: p.partial,
         grid_step: p.grid_step,
         window: p.window,
         window_move: WINDOW_MOVE,

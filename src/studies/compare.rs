@@ -6,9 +6,11 @@
 //! `OUT/gcf`, seconds: [`super::csf::run_default`], [`super::gcf::run_default`]).
 
 use super::csf::CsfRecord;
-use super::error::{Because, Result};
+use super::error::{Because, Result, StudyError};
 use super::gcf::GcfRecord;
 use crate::compare::{CompareParams, Comparison, FitOutcome};
+use crate::dem::sequence::SequenceRow;
+use crate::error::InputError;
 use crate::io::OutLock;
 use std::path::{Path, PathBuf};
 
@@ -33,7 +35,10 @@ pub fn run(p: &CompareParams, out: &Path) -> Result<CompareRecord> {
     super::out::refuse_other_study(out, "compare")?;
     p.validate()?;
     let _lock = OutLock::acquire(out)?;
-    let rows = p.read_sweep()?;
+    let rows = match p.partial {
+        false => p.read_sweep()?,
+        true => finished_so_far(p)?,
+    };
     let (csf, csf_run) = p.flow_dir("csf", out);
     let csf_run = match csf_run {
         true => Some((csf.clone(), super::csf::run_default(&csf)?)),
@@ -66,6 +71,33 @@ pub fn run(p: &CompareParams, out: &Path) -> Result<CompareRecord> {
         comparison: c,
         fit,
     })
+}
+
+/// The sequences of the running sweep `p.dem` finished so far (`p.partial`), without the
+/// speeds that have fewer than two (no bootstrap error; said on standard error).
+fn finished_so_far(p: &CompareParams) -> Result<Vec<SequenceRow>> {
+    let rows = super::analyze::read_task_rows(&p.dem, "--dem")?;
+    let groups = crate::analysis::scaling::group(&rows);
+    let (kept, left): (Vec<_>, Vec<_>) = groups.iter().partition(|g| g.sequences.len() >= 2);
+    if kept.is_empty() {
+        return Err(StudyError::Input(InputError::new(
+            "--dem",
+            p.dem.display(),
+            "no speed of the running sweep has two finished sequences yet (the errors are a \
+             bootstrap over them): compare it later",
+        )));
+    }
+    if !left.is_empty() {
+        eprintln!(
+            "note: --partial leaves out {} (fewer than two finished sequences: no bootstrap error)",
+            left.iter()
+                .map(|g| format!("v0 = {} m/s ({} sequence)", g.v0, g.sequences.len()))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    let keep: Vec<f64> = kept.iter().map(|g| g.v0).collect();
+    Ok(rows.into_iter().filter(|r| keep.contains(&r.v0)).collect())
 }
 
 impl CompareRecord {

@@ -149,14 +149,16 @@ fn read_rows(a: &AnalyzeRun) -> Result<Vec<SequenceRow>> {
         }
         return read_checked(&a.sweep, &csv);
     }
-    let dir = a.sweep.join("tasks");
+    read_task_rows(&a.sweep, "SWEEP_DIR")
+}
+
+/// The rows of every sequence finished so far in the sweep `sweep` (its `tasks/*.json`, a
+/// sweep still running: `--partial`), in the order of their file names; `flag` names the
+/// sweep directory in an error (`SWEEP_DIR`, `--dem`).
+pub(crate) fn read_task_rows(sweep: &Path, flag: &str) -> Result<Vec<SequenceRow>> {
+    let dir = sweep.join("tasks");
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .because(|| {
-            format!(
-                "invalid SWEEP_DIR = {}: no tasks/ directory",
-                a.sweep.display()
-            )
-        })?
+        .because(|| format!("invalid {flag} = {}: no tasks/ directory", sweep.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "json"))
         .collect();
