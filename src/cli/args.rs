@@ -1,8 +1,13 @@
 //! The flags several commands share, declared once: where the body comes from
 //! ([`SampleSource`]: `--sample` or `--particles` with `--pack-seed`, and the DEM parameters
 //! [`DemParamsSource`]: `--preset`, `--params`; the library's [`SampleSpec`]), every `--threads` ([`Threads`]; its rule
-//! is the library's, [`attrition::studies::threads`]: [`configure_threads`]) and of every `--seed`
-//! ([`parse_seed`]).
+//! is the library's, [`attrition::studies::threads`]: [`configure_threads`]), every `--seed`
+//! ([`Seed`], parsed by [`parse_seed`]) and every `--out` ([`Out`], or [`OutBeside`] where the
+//! default is another argument's directory).
+//!
+//! A command states what its `--seed` seeds and where its `--out` defaults, on the struct that
+//! flattens the flag: `#[command(mut_arg("seed", |a| a.help("…")))]` (clap applies a struct's
+//! `command` attributes after its arguments, flattened ones included).
 
 use anyhow::Result;
 use attrition::dem::params::DemParams;
@@ -27,10 +32,50 @@ pub struct Threads {
     pub n: usize,
 }
 
-/// Value parser of every `--seed` (and `--pack-seed`): an integer from 0 to 2^64 − 1. Use it
+/// `--seed`, one flag for every command that draws random numbers: an integer from 0 to
+/// 2^64 − 1, default [`attrition::DEFAULT_SEED`]. Its help (what it seeds) is the command's,
+/// by `mut_arg("seed", …)`.
+#[derive(Debug, Args, Clone, Copy)]
+pub struct Seed {
+    /// Seed (ChaCha8).
+    #[arg(
+        id = "seed",
+        long = "seed",
+        value_name = "SEED",
+        allow_hyphen_values = true,
+        default_value_t = attrition::DEFAULT_SEED,
+        value_parser = parse_seed
+    )]
+    pub n: u64,
+}
+
+/// `--out DIR`, the output directory of every command that writes one. Its default and help
+/// are the command's, by `mut_arg("out", |a| out_arg(a, "out/…", "…"))`.
+#[derive(Debug, Args, Clone)]
+pub struct Out {
+    /// Output directory (created if missing).
+    #[arg(id = "out", long = "out", value_name = "OUT")]
+    pub dir: PathBuf,
+}
+
+/// The `--out` of a command: its default directory and its help (`mut_arg("out", |a|
+/// out_arg(a, "out/…", "…"))`).
+pub fn out_arg(a: clap::Arg, default: &'static str, help: &'static str) -> clap::Arg {
+    a.required(false).default_value(default).help(help)
+}
+
+/// `--out DIR` where its default is another argument's directory (the sweep's for `analyze`,
+/// the repository's `figures/` for `figures`); the help says which.
+#[derive(Debug, Args, Clone)]
+pub struct OutBeside {
+    /// Output directory.
+    #[arg(id = "out", long = "out", value_name = "OUT")]
+    pub dir: Option<PathBuf>,
+}
+
+/// Value parser of [`Seed`] and of `--pack-seed`: an integer from 0 to 2^64 − 1. Both take it
 /// with `allow_hyphen_values = true`, so that `--seed -1` reaches it and is refused by name
-/// instead of clap's "unexpected argument '-1'":
-/// `#[arg(long, default_value_t = attrition::DEFAULT_SEED, allow_hyphen_values = true, value_parser = parse_seed)]`.
+/// instead of clap's "unexpected argument '-1'".
 pub fn parse_seed(text: &str) -> Result<u64, String> {
     text.trim().parse::<u64>().map_err(|_| {
         let negative = text.trim().parse::<i128>().is_ok_and(|v| v < 0);

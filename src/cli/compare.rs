@@ -14,6 +14,7 @@ use std::path::PathBuf;
 
 /// Options of `attrition compare` (the defaults are [`CompareParams::default`]'s).
 #[derive(Debug, Args)]
+#[command(mut_arg("seed", |a| a.help("Seed of the bootstrap")), mut_arg("out", |a| super::args::out_arg(a, "out/compare", "Output directory")))]
 pub struct CompareArgs {
     /// A `csf` run directory (csf.csv); without it the default CSF scene runs into OUT/csf.
     #[arg(long)]
@@ -67,12 +68,10 @@ pub struct CompareArgs {
     /// Bootstrap resamplings of the DEM sequences, >= 2.
     #[arg(long, allow_hyphen_values = true, default_value_t = CompareParams::default().bootstrap)]
     pub bootstrap: usize,
-    /// Seed of the bootstrap.
-    #[arg(long, allow_hyphen_values = true, default_value_t = CompareParams::default().seed, value_parser = super::parse_seed)]
-    pub seed: u64,
-    /// Output directory.
-    #[arg(long, default_value = "out/compare")]
-    pub out: PathBuf,
+    #[command(flatten)]
+    pub seed: super::args::Seed,
+    #[command(flatten)]
+    pub out: super::args::Out,
 }
 
 impl CompareArgs {
@@ -89,7 +88,7 @@ impl CompareArgs {
             fit_floor: self.fit_floor,
             fit_normals: self.fit_normals,
             bootstrap: self.bootstrap,
-            seed: self.seed,
+            seed: self.seed.n,
             ..CompareParams::default()
         };
         p.intact_levels = parse_levels(&self.intact_levels)?;
@@ -104,7 +103,7 @@ impl CompareArgs {
 /// Runs `attrition compare`.
 pub fn run(a: &CompareArgs) -> Result<()> {
     let p = a.params()?;
-    let record = attrition::studies::compare::run(&p, &a.out)?;
-    print!("{}", record.report(&a.out));
+    let record = attrition::studies::compare::run(&p, &a.out.dir)?;
+    print!("{}", record.report(&a.out.dir));
     Ok(())
 }

@@ -53,6 +53,7 @@ impl From<SchemeArg> for Scheme {
 /// flow unit [length²] (V = κ). The initial curve is one of --rect (default), --ngon, --polygon.
 #[derive(Debug, Args)]
 #[command(after_help = AFTER_HELP)]
+#[command(mut_arg("out", |a| super::args::out_arg(a, "out/csf", "Output directory (created if missing)")))]
 pub struct CsfArgs {
     /// Initial rectangle: side A along x, side B along y [length], both > 0. This is the default
     /// curve (1.4,1.2) when neither --ngon nor --polygon is given.
@@ -131,9 +132,8 @@ pub struct CsfArgs {
     /// r^(P+1) = r0^(P+1) − (P+1) t.
     #[arg(long, default_value_t = defaults().power, allow_hyphen_values = true)]
     pub power: f64,
-    /// Output directory (created if missing).
-    #[arg(long, default_value = "out/csf")]
-    pub out: PathBuf,
+    #[command(flatten)]
+    pub out: super::args::Out,
 }
 
 impl Default for CsfArgs {
@@ -158,7 +158,9 @@ impl Default for CsfArgs {
             explicit_cfl: d.explicit_cfl,
             sample_dmu: d.sample_dmu,
             power: d.power,
-            out: PathBuf::from("out/csf"),
+            out: super::args::Out {
+                dir: PathBuf::from("out/csf"),
+            },
         }
     }
 }
@@ -299,10 +301,10 @@ pub fn run(args: &CsfArgs) -> Result<()> {
         shape,
         params,
         polygon_file: args.polygon.clone(),
-        out: args.out.clone(),
+        out: args.out.dir.clone(),
     })
     .map_err(super::study_error::<CsfArgs>)?;
     // A closed stdout (e.g. `| head -1`) must not turn a finished run into a panic.
-    let _ = write!(std::io::stdout(), "{}", record.report(&args.out));
+    let _ = write!(std::io::stdout(), "{}", record.report(&args.out.dir));
     Ok(())
 }

@@ -70,13 +70,13 @@ fn default_sides() -> String {
 
 /// Options of `attrition dem pack`.
 #[derive(Debug, Args)]
+#[command(mut_arg("seed", |a| a.help("Seed of the packing (diameters and initial positions; ChaCha8)")), mut_arg("out", |a| super::args::out_arg(a, "out/dem", "Output directory (created if missing; locked against a second run while this one writes it, by DIR/.attrition.lock)")))]
 pub struct PackArgs {
     /// Number of spheres N (4 to 10,000,000).
     #[arg(long, default_value_t = PackParams::default().particles as i64, allow_hyphen_values = true)]
     pub particles: i64,
-    /// Seed of the packing (diameters and initial positions; ChaCha8).
-    #[arg(long, default_value_t = PackParams::default().seed, allow_hyphen_values = true, value_parser = super::parse_seed)]
-    pub seed: u64,
+    #[command(flatten)]
+    pub seed: super::args::Seed,
     /// Relative box sides A,B,C along x,y,z with A >= B >= C > 0 (the box is scaled to the
     /// solid fraction).
     #[arg(long, default_value_t = default_sides(), allow_hyphen_values = true)]
@@ -109,10 +109,8 @@ pub struct PackArgs {
     /// Also write ParaView files (legacy VTK): DIR/particles.vtk and DIR/beams.vtk.
     #[arg(long)]
     pub vtk: bool,
-    /// Output directory (created if missing; locked against a second run while this one
-    /// writes it, by DIR/.attrition.lock).
-    #[arg(long, default_value = "out/dem")]
-    pub out: PathBuf,
+    #[command(flatten)]
+    pub out: super::args::Out,
 }
 
 /// Options of `attrition dem check`.
@@ -151,7 +149,7 @@ impl PackArgs {
     pub fn params(&self) -> Result<PackParams, InputError> {
         let p = PackParams {
             particles: attrition::dem::solid::pack::check_particles(self.particles)?,
-            seed: self.seed,
+            seed: self.seed.n,
             sides: parse_sides(&self.sides)?,
             solid_fraction: self.solid_fraction,
             mean_diameter: self.mean_diameter,
@@ -187,9 +185,9 @@ fn run_pack(a: &PackArgs) -> Result<()> {
         params,
         vtk: a.vtk,
         threads: a.threads.n,
-        out: a.out.clone(),
+        out: a.out.dir.clone(),
     })?;
-    println!("{}", record.report(&a.out));
+    println!("{}", record.report(&a.out.dir));
     Ok(())
 }
 

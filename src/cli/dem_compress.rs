@@ -16,11 +16,10 @@ use std::path::PathBuf;
 /// The sample is, in order: --sample FILE, --lattice NX,NY,NZ, else a random packing of
 /// --particles spheres (`dem pack` defaults, seed --seed) of shape --sample-shape.
 #[derive(Debug, Args)]
+#[command(mut_arg("seed", |a| a.help("Seed of the packing (or of the lattice jitter and radii)")), mut_arg("out", |a| super::args::out_arg(a, "out/dem_compress", "Output directory (created if missing; locked against a second run while this one writes it, by DIR/.attrition.lock)")))]
 pub struct CompressArgs {
-    /// Output directory (created if missing; locked against a second run while this one
-    /// writes it, by DIR/.attrition.lock).
-    #[arg(long, default_value = "out/dem_compress")]
-    pub out: PathBuf,
+    #[command(flatten)]
+    pub out: super::args::Out,
     #[command(flatten)]
     pub dem: DemParamsSource,
     /// A sample file written by `attrition dem pack` (loaded along z as it lies).
@@ -39,9 +38,8 @@ pub struct CompressArgs {
     /// ν comes out lower and E, strength higher).
     #[arg(long, default_value = "tall", value_name = "SHAPE")]
     pub sample_shape: String,
-    /// Seed of the packing (or of the lattice jitter and radii).
-    #[arg(long, default_value_t = attrition::DEFAULT_SEED, allow_hyphen_values = true, value_parser = super::parse_seed)]
-    pub seed: u64,
+    #[command(flatten)]
+    pub seed: super::args::Seed,
     /// Axial strain rate ε̇ [1/s]; the top platen moves at ε̇H after a 20 µs ramp. The default
     /// 20 is quasi-static: a 2,000-particle tall sample (H ≈ 9 mm, wave transit H/c ≈ 5 µs)
     /// reaches its peak (≈ 1.5 % strain) in ≈ 0.75 ms, ≈ 150 transits; 40 s⁻¹ changes E by
@@ -82,11 +80,11 @@ pub fn run(args: &CompressArgs) -> Result<()> {
         dem,
         params,
         source,
-        seed: args.seed,
+        seed: args.seed.n,
         threads: args.threads.n,
-        out: args.out.clone(),
+        out: args.out.dir.clone(),
     };
     let record = compress::run(&study).map_err(super::study_error::<CompressArgs>)?;
-    println!("{}", record.report(&args.out));
+    println!("{}", record.report(&args.out.dir));
     Ok(())
 }

@@ -10,19 +10,18 @@ use anyhow::Result;
 use attrition::dem::impact::ImpactParams;
 use attrition::studies::impact::{self, ImpactStudy};
 use clap::Args;
-use std::path::PathBuf;
 
 /// Options of `attrition dem impact`.
 #[derive(Debug, Args)]
+#[command(mut_arg("seed", |a| a.help("Seed of the orientation (uniform on SO(3); ChaCha8)")), mut_arg("out", |a| super::args::out_arg(a, "out/dem_impact", "Output directory (created if missing)")))]
 pub struct ImpactArgs {
     #[command(flatten)]
     pub source: SampleSource,
     /// Impact speed toward the wall [m/s], > 0.
     #[arg(long, allow_hyphen_values = true)]
     pub v0: f64,
-    /// Seed of the orientation (uniform on SO(3); ChaCha8).
-    #[arg(long, default_value_t = attrition::DEFAULT_SEED, allow_hyphen_values = true, value_parser = super::parse_seed)]
-    pub seed: u64,
+    #[command(flatten)]
+    pub seed: super::args::Seed,
     /// Safety cap on the number of steps (reaching it is an error, never a silent stop).
     #[arg(long, allow_hyphen_values = true, default_value_t = ImpactParams::default().max_steps)]
     pub max_steps: u64,
@@ -44,9 +43,8 @@ pub struct ImpactArgs {
     pub vtk_every: u64,
     #[command(flatten)]
     pub threads: super::args::Threads,
-    /// Output directory (created if missing).
-    #[arg(long, default_value = "out/dem_impact")]
-    pub out: PathBuf,
+    #[command(flatten)]
+    pub out: super::args::Out,
 }
 
 /// Runs `attrition dem impact`.
@@ -62,12 +60,12 @@ pub fn run(a: &ImpactArgs) -> Result<()> {
     let record = impact::run(&ImpactStudy {
         source: a.source.spec(),
         impact: ip,
-        seed: a.seed,
+        seed: a.seed.n,
         vtk: a.vtk,
         vtk_every: a.vtk_every,
         threads: a.threads.n,
-        out: a.out.clone(),
+        out: a.out.dir.clone(),
     })?;
-    println!("{}", record.report(&a.out));
+    println!("{}", record.report(&a.out.dir));
     Ok(())
 }

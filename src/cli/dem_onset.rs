@@ -10,6 +10,7 @@ use std::path::PathBuf;
 
 /// Options of `attrition dem onset`.
 #[derive(Debug, Args)]
+#[command(mut_arg("out", |a| super::args::out_arg(a, "out/dem_onset", "Output directory (created if missing): DIR/onset_summary.json")))]
 pub struct OnsetArgs {
     /// Phase-diagram directories of one model variant at different body sizes (written by
     /// `dem phases`, each with phases.csv and phases_summary.json), comma separated.
@@ -29,9 +30,8 @@ pub struct OnsetArgs {
     /// still works; `--sequences` is a count in every other command.)
     #[arg(long, visible_alias = "sequences", value_name = "SWEEP_DIR")]
     pub sweep: Option<PathBuf>,
-    /// Output directory (created if missing): DIR/onset_summary.json.
-    #[arg(long, default_value = "out/dem_onset")]
-    pub out: PathBuf,
+    #[command(flatten)]
+    pub out: super::args::Out,
 }
 
 /// Runs `attrition dem onset`.
@@ -45,13 +45,13 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
         },
         &mut |w| eprintln!("{w}"),
     )?;
-    std::fs::create_dir_all(&a.out).with_context(|| {
+    std::fs::create_dir_all(&a.out.dir).with_context(|| {
         format!(
             "invalid --out = {}: cannot create the directory",
-            a.out.display()
+            a.out.dir.display()
         )
     })?;
-    summary.write(&a.out)?;
+    summary.write(&a.out.dir)?;
     println!(
         "{}: kappa (first beam) = {}",
         a.variant,
@@ -79,6 +79,6 @@ pub fn run(a: &OnsetArgs) -> Result<()> {
         let m: Vec<String> = r.m_r.iter().map(|(k, v)| format!("{k}: {v:.3}")).collect();
         println!("  screen v0 = {} m/s: m_r {}", r.v0, m.join(", "));
     }
-    println!("wrote {}", a.out.join("onset_summary.json").display());
+    println!("wrote {}", a.out.dir.join("onset_summary.json").display());
     Ok(())
 }

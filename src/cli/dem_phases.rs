@@ -11,10 +11,10 @@ use anyhow::{bail, Result};
 use attrition::dem::impact::phase_sweep::{PhasesParams, PhasesStudy};
 use attrition::studies::phases::{self, PhasesRun};
 use clap::Args;
-use std::path::PathBuf;
 
 /// Options of `attrition dem phases`.
 #[derive(Debug, Args)]
+#[command(mut_arg("seed", |a| a.help("Master seed: orientation s is drawn from a seed derived from it and s")), mut_arg("out", |a| super::args::out_arg(a, "out/dem_phases", "Output directory (created if missing); rerunning into it resumes")))]
 pub struct PhasesArgs {
     #[command(flatten)]
     pub source: SampleSource,
@@ -34,9 +34,8 @@ pub struct PhasesArgs {
     /// Relative tolerance of the v_a bisection (hi - lo <= tol * hi), in (0, 1).
     #[arg(long, default_value_t = PhasesParams::default().va_tolerance, allow_hyphen_values = true)]
     pub va_tolerance: f64,
-    /// Master seed: orientation s is drawn from a seed derived from it and s.
-    #[arg(long, default_value_t = PhasesStudy::default().seed, allow_hyphen_values = true, value_parser = super::parse_seed)]
-    pub seed: u64,
+    #[command(flatten)]
+    pub seed: super::args::Seed,
     /// Safety cap on the steps of one impact (reaching it is an error).
     #[arg(long, allow_hyphen_values = true, default_value_t = PhasesStudy::default().max_steps)]
     pub max_steps: u64,
@@ -57,9 +56,8 @@ pub struct PhasesArgs {
     /// Only redraw DIR/phases.png from DIR/phases.csv and DIR/phases_summary.json.
     #[arg(long)]
     pub replot: bool,
-    /// Output directory (created if missing); rerunning into it resumes.
-    #[arg(long, default_value = "out/dem_phases")]
-    pub out: PathBuf,
+    #[command(flatten)]
+    pub out: super::args::Out,
 }
 
 impl PhasesArgs {
@@ -67,7 +65,7 @@ impl PhasesArgs {
     pub fn study(&self) -> Result<PhasesStudy> {
         Ok(PhasesStudy {
             grid: self.phases_params()?,
-            seed: self.seed,
+            seed: self.seed.n,
             max_steps: self.max_steps,
             end: self.end,
         })
@@ -103,17 +101,17 @@ impl PhasesArgs {
 /// Runs `attrition dem phases`.
 pub fn run(a: &PhasesArgs) -> Result<()> {
     if a.replot {
-        let _lock = attrition::io::OutLock::acquire(&a.out)?;
-        return Ok(phases::plot(&a.out)?);
+        let _lock = attrition::io::OutLock::acquire(&a.out.dir)?;
+        return Ok(phases::plot(&a.out.dir)?);
     }
     let outcome = phases::run(&PhasesRun {
         source: a.source.spec(),
         study: a.study()?,
         threads: a.threads.n,
         shard: a.shard.clone(),
-        out: a.out.clone(),
+        out: a.out.dir.clone(),
     })?;
-    if let Some(line) = outcome.report(&a.out) {
+    if let Some(line) = outcome.report(&a.out.dir) {
         println!("{line}");
     }
     Ok(())

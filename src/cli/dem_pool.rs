@@ -9,14 +9,14 @@ use std::path::PathBuf;
 
 /// Options of `attrition dem pool`.
 #[derive(Debug, Args)]
+#[command(mut_arg("out", |a| super::args::out_arg(a, "out/dem_pool", "Output directory (created if missing): DIR/phases_pooled.json")))]
 pub struct PoolArgs {
     /// Phase-diagram directories of independent packings (written by `dem phases`), comma
     /// separated; each must hold a complete phases_summary.json.
     #[arg(long, value_delimiter = ',', required = true, num_args = 1..)]
     pub runs: Vec<PathBuf>,
-    /// Output directory (created if missing): DIR/phases_pooled.json.
-    #[arg(long, default_value = "out/dem_pool")]
-    pub out: PathBuf,
+    #[command(flatten)]
+    pub out: super::args::Out,
 }
 
 /// Runs `attrition dem pool`.
@@ -24,8 +24,8 @@ pub fn run_pool(a: &PoolArgs) -> Result<()> {
     let summary = pool::run(&PoolParams {
         runs: a.runs.clone(),
     })?;
-    let _lock = attrition::io::OutLock::acquire(&a.out)?;
-    summary.write(&a.out)?;
-    println!("{}", summary.report(&a.out));
+    let _lock = attrition::io::OutLock::acquire(&a.out.dir)?;
+    summary.write(&a.out.dir)?;
+    println!("{}", summary.report(&a.out.dir));
     Ok(())
 }

@@ -10,10 +10,10 @@ use attrition::dem::impact::ImpactParams;
 use attrition::dem::sequence::SequenceParams;
 use attrition::studies::sequence::{self, SequenceStudy};
 use clap::Args;
-use std::path::PathBuf;
 
 /// Options of `attrition dem sequence`.
 #[derive(Debug, Args)]
+#[command(mut_arg("seed", |a| a.help("Seed of the orientations (impact k is drawn from a seed derived from it and k)")), mut_arg("out", |a| super::args::out_arg(a, "out/dem_sequence", "Output directory (created if missing)")))]
 pub struct SequenceArgs {
     #[command(flatten)]
     pub source: SampleSource,
@@ -24,9 +24,8 @@ pub struct SequenceArgs {
     /// n2000_offset_healed).
     #[arg(long, allow_hyphen_values = true)]
     pub v0: f64,
-    /// Seed of the orientations (impact k is drawn from a seed derived from it and k).
-    #[arg(long, default_value_t = attrition::DEFAULT_SEED, allow_hyphen_values = true, value_parser = super::parse_seed)]
-    pub seed: u64,
+    #[command(flatten)]
+    pub seed: super::args::Seed,
     /// Largest number of impacts N_max, 1 to 1,000,000; the sequence ends earlier when the
     /// residue is a single particle (destroyed).
     #[arg(long, default_value_t = SequenceParams::default().impacts as i64, allow_hyphen_values = true)]
@@ -40,9 +39,8 @@ pub struct SequenceArgs {
     pub vtk: bool,
     #[command(flatten)]
     pub threads: super::args::Threads,
-    /// Output directory (created if missing).
-    #[arg(long, default_value = "out/dem_sequence")]
-    pub out: PathBuf,
+    #[command(flatten)]
+    pub out: super::args::Out,
 }
 
 /// The `--impacts` flag as a validated setting.
@@ -72,12 +70,12 @@ pub fn run(a: &SequenceArgs) -> Result<()> {
         source: a.source.spec(),
         impact: ip,
         sequence: sp,
-        seed: a.seed,
+        seed: a.seed.n,
         vtk: a.vtk,
         threads: a.threads.n,
-        out: a.out.clone(),
+        out: a.out.dir.clone(),
     };
     let summary = sequence::run(&study)?;
-    println!("{}", summary.report(&a.out));
+    println!("{}", summary.report(&a.out.dir));
     Ok(())
 }

@@ -14,10 +14,10 @@ use attrition::dem::sequence::sweep::{
 use attrition::error::InputError;
 use attrition::studies::sweep::{self, SweepStudy};
 use clap::Args;
-use std::path::PathBuf;
 
 /// Options of `attrition dem sweep`.
 #[derive(Debug, Args)]
+#[command(mut_arg("seed", |a| a.help("Master seed: sequence s at speed k is drawn from a seed derived from it and the task index")), mut_arg("out", |a| super::args::out_arg(a, "out/dem_sweep", "Output directory (created if missing); rerunning into it resumes")))]
 pub struct SweepArgs {
     #[command(flatten)]
     pub source: SampleSource,
@@ -47,9 +47,8 @@ pub struct SweepArgs {
     /// Largest number of impacts per sequence N_max, 1 to 1,000,000.
     #[arg(long, default_value_t = SweepParams::default().impacts as i64, allow_hyphen_values = true)]
     pub impacts: i64,
-    /// Master seed: sequence s at speed k is drawn from a seed derived from it and the task index.
-    #[arg(long, default_value_t = SweepParams::default().seed, allow_hyphen_values = true, value_parser = super::parse_seed)]
-    pub seed: u64,
+    #[command(flatten)]
+    pub seed: super::args::Seed,
     /// Safety cap on the steps of one impact (reaching it is an error).
     #[arg(long, allow_hyphen_values = true, default_value_t = SweepParams::default().max_steps)]
     pub max_steps: u64,
@@ -67,9 +66,8 @@ pub struct SweepArgs {
     /// without --shard also merges, running what is missing.
     #[arg(long, default_value = "0/1", value_name = "i/n|merge")]
     pub shard: String,
-    /// Output directory (created if missing); rerunning into it resumes.
-    #[arg(long, default_value = "out/dem_sweep")]
-    pub out: PathBuf,
+    #[command(flatten)]
+    pub out: super::args::Out,
 }
 
 impl SweepArgs {
@@ -99,7 +97,7 @@ impl SweepArgs {
             speeds,
             sequences,
             impacts,
-            seed: self.seed,
+            seed: self.seed.n,
             max_steps: self.max_steps,
             end: self.end,
         })
@@ -115,8 +113,8 @@ pub fn run(a: &SweepArgs) -> Result<()> {
         params,
         threads: a.threads.n,
         shard: a.shard.clone(),
-        out: a.out.clone(),
+        out: a.out.dir.clone(),
     })?;
-    println!("{}", outcome.report(&a.out));
+    println!("{}", outcome.report(&a.out.dir));
     Ok(())
 }

@@ -18,13 +18,13 @@ use std::time::Instant;
 
 /// Options of `attrition figures`.
 #[derive(Debug, Args)]
+#[command(mut_arg("out", |a| a.help("Where the PNGs go (default: ROOT/figures)")))]
 pub struct FiguresArgs {
     /// The repository's root: where `validation/` is read from.
     #[arg(long, default_value = ".")]
     pub root: PathBuf,
-    /// Where the PNGs go (default: ROOT/figures).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub out: super::args::OutBeside,
     /// Draw only the figures whose name contains one of these (comma separated), e.g.
     /// `csf_,compare`; the figures of one study are drawn together (`--only csf_mu_star`
     /// draws the five CSF figures).
@@ -402,7 +402,7 @@ struct Drawn {
 
 /// Runs `attrition figures`.
 pub fn run(a: &FiguresArgs) -> Result<()> {
-    let fig = a.out.clone().unwrap_or_else(|| a.root.join("figures"));
+    let fig = a.out.dir.clone().unwrap_or_else(|| a.root.join("figures"));
     // `--only ""` (or `--only ,`) names no figure: refused, not read as "all of them".
     let only: Vec<String> = a.only.clone().unwrap_or_default();
     if a.only.is_some() && only.iter().all(|o| o.trim().is_empty()) {
@@ -413,7 +413,7 @@ pub fn run(a: &FiguresArgs) -> Result<()> {
              `attrition figures --list` lists them, and without --only every figure is drawn"
         ));
     }
-    if let Some(out) = &a.out {
+    if let Some(out) = &a.out.dir {
         if out.exists() && !out.is_dir() {
             bail!(attrition::error::InputError::new(
                 "--out",

@@ -104,11 +104,10 @@ rise (same criteria as csf --help).";
 /// the other scheme is refused rather than ignored.
 #[derive(Debug, Args)]
 #[command(after_help = AFTER_HELP)]
+#[command(mut_arg("out", |a| super::args::out_arg(a, "out/gcf", "Output directory (created if missing, before the run: an unusable one is refused at once)")))]
 pub struct GcfArgs {
-    /// Output directory (created if missing, before the run: an unusable one is refused at
-    /// once).
-    #[arg(long, default_value = "out/gcf")]
-    pub out: PathBuf,
+    #[command(flatten)]
+    pub out: super::args::Out,
     /// Sides of the initial cuboid along x, y, z (dimensionless lengths, each finite > 0; the
     /// time unit follows: V = K with unit constant, lifetime V0/(4π)). Default 1.4,1.2,1.0
     /// when --polytope is not given; refused together with --polytope (one initial body).
@@ -207,7 +206,9 @@ pub struct GcfArgs {
 impl Default for GcfArgs {
     fn default() -> Self {
         Self {
-            out: PathBuf::from("out/gcf"),
+            out: super::args::Out {
+                dir: PathBuf::from("out/gcf"),
+            },
             cuboid: None,
             polytope: None,
             scheme: SchemeArg::from(defaults().scheme),
@@ -397,9 +398,9 @@ pub fn run(args: &GcfArgs) -> Result<()> {
     let p = params(args)?;
     let record = gcf_study::run(&GcfStudy {
         params: p,
-        out: args.out.clone(),
+        out: args.out.dir.clone(),
     })
     .map_err(super::study_error::<GcfArgs>)?;
-    println!("{}", record.report(&args.out));
+    println!("{}", record.report(&args.out.dir));
     Ok(())
 }

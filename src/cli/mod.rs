@@ -21,7 +21,7 @@ use anyhow::Result;
 use attrition::error::InputError;
 use clap::{Args, Parser, Subcommand};
 
-pub use args::{configure_threads, parse_seed};
+pub use args::configure_threads;
 
 /// attrition — curvature flows and bonded-particle DEM side by side, aligned on the relative
 /// abraded mass μ = 1 − m_r.
@@ -204,10 +204,14 @@ mod tests {
 
     #[test]
     fn seeds_are_parsed_and_negative_ones_named() {
-        assert_eq!(parse_seed("7"), Ok(7));
-        assert_eq!(parse_seed(&u64::MAX.to_string()), Ok(u64::MAX));
-        assert!(parse_seed("-1").unwrap_err().contains("never negative"));
-        assert!(parse_seed("1.5").unwrap_err().contains("integer from 0"));
+        assert_eq!(args::parse_seed("7"), Ok(7));
+        assert_eq!(args::parse_seed(&u64::MAX.to_string()), Ok(u64::MAX));
+        assert!(args::parse_seed("-1")
+            .unwrap_err()
+            .contains("never negative"));
+        assert!(args::parse_seed("1.5")
+            .unwrap_err()
+            .contains("integer from 0"));
     }
 
     #[test]

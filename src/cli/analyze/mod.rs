@@ -17,6 +17,7 @@ use std::path::PathBuf;
 /// Options of `attrition analyze` (the defaults of what it computes are
 /// [`AnalyzeParams::default`]'s).
 #[derive(Debug, Args)]
+#[command(mut_arg("seed", |a| a.help("Seed of the bootstrap")), mut_arg("out", |a| a.help("Output directory (default: SWEEP_DIR)")))]
 pub struct AnalyzeArgs {
     /// A directory written by `attrition dem sweep`.
     pub sweep: PathBuf,
@@ -27,17 +28,15 @@ pub struct AnalyzeArgs {
     /// Bootstrap resamplings of the sequences (for the errors), 2 to 100,000.
     #[arg(long, allow_hyphen_values = true, default_value_t = AnalyzeParams::default().bootstrap)]
     pub bootstrap: usize,
-    /// Seed of the bootstrap.
-    #[arg(long, allow_hyphen_values = true, default_value_t = AnalyzeParams::default().seed, value_parser = super::parse_seed)]
-    pub seed: u64,
+    #[command(flatten)]
+    pub seed: super::args::Seed,
     /// Read the sequences finished so far from SWEEP_DIR/tasks (a sweep still running).
     #[arg(long)]
     pub partial: bool,
     #[command(flatten)]
     pub threads: super::args::Threads,
-    /// Output directory (default: SWEEP_DIR).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub out: super::args::OutBeside,
     /// Redraw the three figures from the records alone, without analysing again: the
     /// sweep's sequences.csv and the scaling.json an earlier `analyze` wrote in the output
     /// directory (the same PNGs, byte for byte).
@@ -48,7 +47,7 @@ pub struct AnalyzeArgs {
 /// Runs `attrition analyze`.
 pub fn run(a: &AnalyzeArgs) -> Result<()> {
     if a.replot {
-        let out = a.out.clone().unwrap_or_else(|| a.sweep.clone());
+        let out = a.out.dir.clone().unwrap_or_else(|| a.sweep.clone());
         let png = ScalingPngs::in_dir(&out);
         let _lock = OutLock::acquire(&out)?;
         draw_recorded(&a.sweep, &out.join("scaling.json"), &png)?;
@@ -64,11 +63,11 @@ pub fn run(a: &AnalyzeArgs) -> Result<()> {
         phases: a.phases.clone(),
         partial: a.partial,
         threads: a.threads.n,
-        out: a.out.clone(),
+        out: a.out.dir.clone(),
     };
     let p = AnalyzeParams {
         bootstrap: a.bootstrap,
-        seed: a.seed,
+        seed: a.seed.n,
     };
     let record = analyze::run(&r, &p, &mut |w| eprintln!("{w}"))?;
     print!("{}", record.report(&r.out.unwrap_or(r.sweep)));

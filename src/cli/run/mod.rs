@@ -11,15 +11,13 @@ use attrition::dem::sequence::sweep::{SweepParams, SweepSpeeds};
 use attrition::studies::run::RunStudy;
 use attrition::studies::source::SampleSpec;
 use clap::Args;
-use std::path::PathBuf;
 
 /// Options of `attrition run`.
 #[derive(Debug, Args)]
+#[command(mut_arg("out", |a| super::args::out_arg(a, "out", "Output directory (created if missing; locked against a second run while this one writes it, by DIR/.attrition.lock)")))]
 pub struct RunArgs {
-    /// Output directory (created if missing; locked against a second run while this one
-    /// writes it, by DIR/.attrition.lock).
-    #[arg(long, default_value = "out")]
-    pub out: PathBuf,
+    #[command(flatten)]
+    pub out: super::args::Out,
     /// Particles of the DEM body (packed on the fly, pack seed 1), 4 to 10,000,000. Default
     /// 2000.
     #[arg(long, allow_hyphen_values = true)]
@@ -142,13 +140,13 @@ pub fn run(a: &RunArgs) -> Result<()> {
     // Before anything uses rayon (packing the body does): the pool is built once.
     super::configure_threads(a.threads.n)?;
     let study = RunStudy {
-        out: a.out.clone(),
+        out: a.out.dir.clone(),
         source,
         sweep,
         choose_speeds: !a.full && a.v0.is_none(),
         threads: a.threads.n,
     };
     let record = attrition::studies::run::run(&study, &mut |s| print!("{s}"))?;
-    print!("{}", record.report(&a.out));
+    print!("{}", record.report(&a.out.dir));
     Ok(())
 }
