@@ -295,7 +295,8 @@ fn analyze_and_compare_write_their_contracts() {
     for e in std::fs::read_dir(d.join("sw/tasks")).unwrap() {
         let f = e.unwrap().path();
         let name = f.file_name().unwrap().to_string_lossy().to_string();
-        if !(name.starts_with("v0_2.500000e1_s00") && !name.contains("s000")) {
+        let later_sequence_of_25 = name.starts_with("v0_2.500000e1_s00") && !name.contains("s000");
+        if !later_sequence_of_25 {
             std::fs::copy(&f, tasks.join(&name)).unwrap();
         }
     }
