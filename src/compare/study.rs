@@ -44,8 +44,8 @@ pub struct Resolved {
     /// The DEM sweep read.
     pub dem: String,
     /// [`CompareParams::partial`]: the sweep's finished task files were read, not its
-    /// `sequences.csv` (absent in records written before it existed).
-    #[serde(default)]
+    /// `sequences.csv`; written only when true, so a finished sweep's record is as before.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub partial: bool,
     /// [`CompareParams::grid_step`].
     pub grid_step: f64,
